@@ -1,0 +1,32 @@
+add_library(sandfish_lib
+  sandfish/scene/value.cpp
+  sandfish/scene/schema.cpp
+  sandfish/scene/scene.cpp
+  sandfish/dem/grains.cpp
+  sandfish/dem/engine.cpp
+  sandfish/dem/bed.cpp
+  sandfish/io/h5.cpp
+  sandfish/io/h5md.cpp
+  sandfish/io/grainfile.cpp
+  sandfish/io/atomic.cpp
+  sandfish/io/xdmf.cpp
+  sandfish/run/console.cpp
+  sandfish/run/model.cpp
+  sandfish/run/runner.cpp
+)
+target_include_directories(sandfish_lib PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+target_link_libraries(sandfish_lib PUBLIC
+  PkgConfig::YAMLCPP PkgConfig::BULLET Eigen3::Eigen assimp::assimp ${HDF5_C_LIBRARIES}
+  fmt::fmt nlohmann_json::nlohmann_json)
+if(SANDFISH_OPENMP)
+  target_link_libraries(sandfish_lib PUBLIC OpenMP::OpenMP_CXX)
+endif()
+target_compile_options(sandfish_lib PRIVATE -Wall -Wextra)
+if(SANDFISH_NATIVE)
+  target_compile_options(sandfish_lib PUBLIC -march=native)
+endif()
+
+add_executable(sandfish main.cpp)
+target_link_libraries(sandfish PRIVATE sandfish_lib CLI11::CLI11)
+set_target_properties(sandfish PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

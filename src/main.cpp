@@ -1,0 +1,103 @@
+// The sandfish command line: run, check, info, schema. Maps library errors
+// to exit codes (docs/cli.md): 0 ok, 1 run failure or instability, 64 usage,
+// 65 scene error, 74 I/O error, 130 interrupted.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "sandfish/errors.hpp"
+#include "sandfish/run/console.hpp"
+#include "sandfish/run/runner.hpp"
+#include "sandfish/scene/scene.hpp"
+#include "sandfish/scene/schema.hpp"
+#include "sandfish/version.hpp"
+
+namespace {
+constexpr int kOk = 0, kFailure = 1, kUsage = 64, kSceneError = 65, kIoError = 74,
+              kInterrupted = 130;
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"sandfish: the sandfish lizard swimming through a DEM granular bed"};
+  app.require_subcommand(1);
+  std::string scene_path, out_dir;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool resume = false, quiet = false;
+
+  auto* run = app.add_subcommand("run", "Run a scene and write its results");
+  run->add_option("scene", scene_path, "Scene file (YAML)")->required();
+  run->add_option("-o,--output", out_dir, "Run folder (overrides output.dir)");
+  run->add_option("--set", sets, "Override a scene key: --set key.path=value (repeatable)");
+  run->add_option("--threads", threads, "Worker threads (overrides the scene's threads)")
+      ->check(CLI::Range(1, 1024));
+  run->add_flag("--resume", resume, "Continue from <run folder>/checkpoint.h5 if present");
+  run->add_flag("-q,--quiet", quiet, "Print nothing (log.txt is still written)");
+
+  auto* check = app.add_subcommand("check", "Validate a scene and print it resolved");
+  check->add_option("scene", scene_path, "Scene file (YAML)")->required();
+  check->add_option("--set", sets, "Override a scene key: --set key.path=value (repeatable)");
+
+  auto* info = app.add_subcommand("info", "Version, build flags and scene kinds");
+  auto* schema = app.add_subcommand("schema", "Print the scene reference (Markdown)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kOk : kUsage;
+  }
+
+  std::string cmdline;
+  for (int i = 0; i < argc; ++i) cmdline += (i ? " " : "") + std::string(argv[i]);
+
+  try {
+    if (*info) {
+      std::printf("sandfish %s (%s)\nbuild: %s, %s, C++20, OpenMP, Bullet double precision\n",
+                  sandfish::kVersion, sandfish::kGitVersion, sandfish::kBuildType,
+                  sandfish::kCompiler);
+      std::printf("scene kinds:\n");
+      for (const auto& f : sandfish::scene::scene_schema().fields)
+        if (f.key == "kind")
+          for (const auto& c : f.choices) std::printf("  %s\n", c.c_str());
+      return kOk;
+    }
+    if (*schema) {
+      std::cout << sandfish::scene::schema_markdown(sandfish::scene::scene_schema());
+      return kOk;
+    }
+    const sandfish::scene::Scene scene = sandfish::scene::load_scene(scene_path, sets);
+    if (*check) {
+      std::printf("# %s: valid (kind %s)\n%s", scene_path.c_str(), scene.kind.c_str(),
+                  scene.resolved_yaml.c_str());
+      return kOk;
+    }
+    sandfish::run::install_signal_handlers();
+    sandfish::run::RunOptions opt;
+    opt.out_dir = out_dir;
+    opt.threads = threads;
+    opt.resume = resume;
+    opt.quiet = quiet;
+    opt.command_line = cmdline;
+    sandfish::run::run_scene(scene, opt);
+    return kOk;
+  } catch (const sandfish::SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kSceneError;
+  } catch (const sandfish::UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kUsage;
+  } catch (const sandfish::IoError& e) {
+    std::fprintf(stderr, "I/O error: %s\n", e.what());
+    return kIoError;
+  } catch (const sandfish::Interrupted& e) {
+    std::fprintf(stderr, "interrupted: %s\n", e.what());
+    return kInterrupted;
+  } catch (const sandfish::InstabilityError& e) {
+    std::fprintf(stderr, "instability: %s\n", e.what());
+    return kFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kFailure;
+  }
+}

@@ -1,0 +1,46 @@
+#pragma once
+// Bed preparation and measurement: pour a bidisperse mix from a loose
+// lattice, and measure a settled bed (volume fraction, coordination number,
+// pressure against depth).
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "sandfish/dem/engine.hpp"
+#include "sandfish/dem/grains.hpp"
+
+namespace sandfish::dem {
+
+struct PourSpec {
+  std::vector<double> diameters{3.0e-3, 3.4e-3};
+  std::vector<double> fractions{0.5, 0.5};
+  std::int64_t count = 0;
+  double spacing = 1.15;  // lattice spacing in largest diameters
+  double jitter = 0.05;   // in largest diameters
+  double drop_speed = 0;  // m/s, downward
+  std::uint64_t seed = 1;
+};
+
+// Number of grains that fill a box of floor area A and height h at volume fraction phi.
+std::int64_t grains_for(const PourSpec& spec, double floor_area, double height, double phi);
+// Lattice of grains above the floor of the container, sizes shuffled by seed.
+Grains pour_lattice(const PourSpec& spec, const std::array<double, 3>& box);
+
+// Volume of a sphere (centre z0, radius r) between heights a < b (exact caps).
+double sphere_slab_volume(double z0, double r, double a, double b);
+
+struct BedStats {
+  double surface_height = 0;   // m, where the volume fraction falls below half its bulk value
+  double volume_fraction = 0;  // interior: > 2 mean diameters from walls, floor and surface
+  double coordination = 0;     // mean grain-grain contacts per grain (all grains)
+  double coordination_nonrattler = 0;  // same, over grains with >= 2 contacts
+  std::vector<double> depth;           // m, bin centres below the surface
+  std::vector<double> pressure;        // Pa, mean normal stress -tr(sigma)/3 in each depth bin
+  std::vector<double> sigma_zz;        // Pa, vertical normal stress in each depth bin
+  std::vector<double> phi_profile;     // volume fraction in each bin
+};
+
+// Measure a bed from the engine's current state (runs one force pass).
+BedStats measure_bed(Engine& engine, double bin_height);
+
+}  // namespace sandfish::dem

@@ -1,0 +1,420 @@
+#include "sandfish/dem/engine.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+namespace sandfish::dem {
+
+namespace {
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+Engine::Engine(const EngineParams& params, Grains grains) : p_(params), g_(std::move(grains)) {
+  invalidate();
+}
+
+void Engine::invalidate() {
+  dirty_ = true;
+  forces_valid_ = false;
+  const std::size_t n = g_.size();
+  for (auto* a : {&fx, &fy, &fz, &tx, &ty, &tz}) a->assign(n, 0.0);
+  ncontact.assign(n, 0);
+  refresh_mass();
+}
+
+void Engine::refresh_mass() {
+  const std::size_t n = g_.size();
+  mass.resize(n);
+  inv_mass.resize(n);
+  inv_inertia.resize(n);
+  r_max_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = g_.r[i];
+    const double m = p_.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    mass[i] = m;
+    inv_mass[i] = 1.0 / m;
+    inv_inertia[i] = 1.0 / (0.4 * m * r * r);
+    r_max_ = std::max(r_max_, r);
+  }
+}
+
+void Engine::rebuild() {
+  const std::size_t n = g_.size();
+  ++rebuilds_;
+  // Grid over the grains' bounding box; cells at least one cutoff wide.
+  const double cell = 2.0 * r_max_ + p_.skin;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c[3] = {g_.x[i], g_.y[i], g_.z[i]};
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], c[d]);
+      hi[d] = std::max(hi[d], c[d]);
+    }
+  }
+  int nc[3];
+  for (int d = 0; d < 3; ++d) {
+    if (n == 0) lo[d] = hi[d] = 0;
+    nc[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
+  }
+  const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  std::vector<std::uint32_t> cell_of(n), count(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int ix = std::min(nc[0] - 1, static_cast<int>((g_.x[i] - lo[0]) / cell));
+    const int iy = std::min(nc[1] - 1, static_cast<int>((g_.y[i] - lo[1]) / cell));
+    const int iz = std::min(nc[2] - 1, static_cast<int>((g_.z[i] - lo[2]) / cell));
+    cell_of[i] = (static_cast<std::uint32_t>(ix) * nc[1] + iy) * nc[2] + iz;
+    ++count[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
+  // Counting sort by cell (stable: keeps the previous order inside a cell).
+  std::vector<std::uint32_t> perm(n), cell_start(count.begin(), count.end());
+  {
+    std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) perm[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  // Forces need no permuting: the force pass that follows every rebuild overwrites them.
+  g_.permute(perm);
+  refresh_mass();
+  // Slabs: one per x cell.
+  slab_start_.resize(nc[0] + 1);
+  for (int s = 0; s <= nc[0]; ++s)
+    slab_start_[s] = cell_start[static_cast<std::size_t>(s) * nc[1] * nc[2]];
+  // Half neighbour list, two passes (count, fill).
+  std::vector<std::uint32_t> sorted_cell(n);
+  for (std::size_t c = 0; c < ncell; ++c)
+    for (std::uint32_t i = cell_start[c]; i < cell_start[c + 1]; ++i)
+      sorted_cell[i] = static_cast<std::uint32_t>(c);
+  // Forward stencil: own cell (j > i) and the 13 cells after it in x-major order.
+  std::vector<std::array<int, 3>> stencil;
+  for (int dx = 0; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (dx > 0 || dy > 0 || (dy == 0 && dz >= 0)) stencil.push_back({dx, dy, dz});
+  const double* X = g_.x.data();
+  const double* Y = g_.y.data();
+  const double* Z = g_.z.data();
+  const double* R = g_.r.data();
+  const double skin = p_.skin;
+  auto visit = [&](std::uint32_t i, auto&& emit) {
+    const std::uint32_t c = sorted_cell[i];
+    const int iz = c % nc[2], iy = (c / nc[2]) % nc[1], ix = c / (nc[2] * nc[1]);
+    for (const auto& s : stencil) {
+      const int jx = ix + s[0], jy = iy + s[1], jz = iz + s[2];
+      if (jx >= nc[0] || jy < 0 || jy >= nc[1] || jz < 0 || jz >= nc[2]) continue;
+      const std::uint32_t cj = (static_cast<std::uint32_t>(jx) * nc[1] + jy) * nc[2] + jz;
+      std::uint32_t j0 = cell_start[cj];
+      if (cj == c) j0 = i + 1;
+      for (std::uint32_t j = j0; j < cell_start[cj + 1]; ++j) {
+        const double dx = X[i] - X[j], dy = Y[i] - Y[j], dz = Z[i] - Z[j];
+        const double cut = R[i] + R[j] + skin;
+        if (dx * dx + dy * dy + dz * dz < cut * cut) emit(j);
+      }
+    }
+  };
+  nbr_start_.assign(n + 1, 0);
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < sn; ++i) {
+    std::uint32_t k = 0;
+    visit(static_cast<std::uint32_t>(i), [&k](std::uint32_t) { ++k; });
+    nbr_start_[i + 1] = k;
+  }
+  for (std::size_t i = 0; i < n; ++i) nbr_start_[i + 1] += nbr_start_[i];
+  nbr_.resize(nbr_start_[n]);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < sn; ++i) {
+    std::uint32_t k = nbr_start_[i];
+    visit(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { nbr_[k++] = j; });
+  }
+  x0_ = g_.x;
+  y0_ = g_.y;
+  z0_ = g_.z;
+  slab_elastic_.assign(nc[0], 0.0);
+  slab_overlap_.assign(nc[0], 0.0);
+  slab_contacts_.assign(nc[0], 0);
+  dirty_ = false;
+}
+
+namespace {
+// Read-only grain arrays for the pair kernel.
+struct PairView {
+  const double *X, *Y, *Z, *VX, *VY, *VZ, *WX, *WY, *WZ, *R, *M;
+};
+
+// Contact between grains i and j, if they overlap: the force on i (f), the
+// unit normal n from j to i, the lever arms a_i, a_j and the overlap. The
+// lever arms a = r - delta/2 put both grains' contact point at one place, so
+// angular momentum is conserved exactly.
+inline bool pair_contact(const PairView& g, contact::LawParams& law, double kc, std::uint32_t i,
+                         std::uint32_t j, double f[3], double n[3], double& ai, double& aj,
+                         double& delta) {
+  const double dx = g.X[i] - g.X[j], dy = g.Y[i] - g.Y[j], dz = g.Z[i] - g.Z[j];
+  const double rs = g.R[i] + g.R[j];
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  if (d2 >= rs * rs) return false;
+  const double dist = std::sqrt(d2);
+  delta = rs - dist;
+  const double inv = 1.0 / dist;
+  n[0] = dx * inv;
+  n[1] = dy * inv;
+  n[2] = dz * inv;
+  ai = g.R[i] - 0.5 * delta;
+  aj = g.R[j] - 0.5 * delta;
+  // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
+  const double sx = ai * g.WX[i] + aj * g.WX[j], sy = ai * g.WY[i] + aj * g.WY[j],
+               sz = ai * g.WZ[i] + aj * g.WZ[j];
+  const double v[3] = {g.VX[i] - g.VX[j] - (sy * n[2] - sz * n[1]),
+                       g.VY[i] - g.VY[j] - (sz * n[0] - sx * n[2]),
+                       g.VZ[i] - g.VZ[j] - (sx * n[1] - sy * n[0])};
+  const double mi = g.M[i], mj = g.M[j];
+  law.c_max = kc * mi * mj / (mi + mj);
+  contact::contact_force(law, delta, n, v, f);
+  return true;
+}
+}  // namespace
+
+void Engine::for_each_contact_impl(
+    const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn) {
+  if (dirty_) rebuild();
+  const PairView view{g_.x.data(),  g_.y.data(),  g_.z.data(),  g_.vx.data(),
+                      g_.vy.data(), g_.vz.data(), g_.wx.data(), g_.wy.data(),
+                      g_.wz.data(), g_.r.data(),  mass.data()};
+  contact::LawParams law{p_.k, p_.G_n, p_.mu_pp, 0};
+  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
+  for (std::uint32_t i = 0; i + 1 < nbr_start_.size(); ++i)
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+      const std::uint32_t j = nbr_[k];
+      double f[3], n[3], ai, aj, delta;
+      if (!pair_contact(view, law, kc, i, j, f, n, ai, aj, delta)) continue;
+      const double l[3] = {g_.x[i] - g_.x[j], g_.y[i] - g_.y[j], g_.z[i] - g_.z[j]};
+      fn(i, j, f, l);
+    }
+}
+
+void Engine::pair_forces() {
+  const PairView view{g_.x.data(),  g_.y.data(),  g_.z.data(),  g_.vx.data(),
+                      g_.vy.data(), g_.vz.data(), g_.wx.data(), g_.wy.data(),
+                      g_.wz.data(), g_.r.data(),  mass.data()};
+  double* FX = fx.data();
+  double* FY = fy.data();
+  double* FZ = fz.data();
+  double* TX = tx.data();
+  double* TY = ty.data();
+  double* TZ = tz.data();
+  std::uint16_t* NC = ncontact.data();
+  const std::uint32_t* start = nbr_start_.data();
+  const std::uint32_t* nbr = nbr_.data();
+  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
+  const double k = p_.k;
+  const contact::LawParams base{p_.k, p_.G_n, p_.mu_pp, 0};
+  const int nslab = static_cast<int>(slab_start_.size()) - 1;
+  for (int colour = 0; colour < 2; ++colour) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int s = colour; s < nslab; s += 2) {
+      contact::LawParams law = base;
+      double elastic = 0, overlap = 0;
+      std::size_t contacts = 0;
+      for (std::uint32_t i = slab_start_[s]; i < slab_start_[s + 1]; ++i) {
+        double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+        std::uint16_t nci = 0;
+        for (std::uint32_t kk = start[i]; kk < start[i + 1]; ++kk) {
+          const std::uint32_t j = nbr[kk];
+          double f[3], n[3], ai, aj, delta;
+          if (!pair_contact(view, law, kc, i, j, f, n, ai, aj, delta)) continue;
+          // Torque on i: (-a_i n) x f; on j: (a_j n) x (-f) = -a_j n x f.
+          const double cx = n[1] * f[2] - n[2] * f[1], cy = n[2] * f[0] - n[0] * f[2],
+                       cz = n[0] * f[1] - n[1] * f[0];
+          fxi += f[0];
+          fyi += f[1];
+          fzi += f[2];
+          txi -= ai * cx;
+          tyi -= ai * cy;
+          tzi -= ai * cz;
+          FX[j] -= f[0];
+          FY[j] -= f[1];
+          FZ[j] -= f[2];
+          TX[j] -= aj * cx;
+          TY[j] -= aj * cy;
+          TZ[j] -= aj * cz;
+          ++nci;
+          ++NC[j];
+          elastic += 0.4 * k * delta * delta * std::sqrt(delta);
+          overlap = std::max(overlap, delta / (view.R[i] + view.R[j]));
+          ++contacts;
+        }
+        FX[i] += fxi;
+        FY[i] += fyi;
+        FZ[i] += fzi;
+        TX[i] += txi;
+        TY[i] += tyi;
+        TZ[i] += tzi;
+        NC[i] += nci;
+      }
+      slab_elastic_[s] = elastic;
+      slab_overlap_[s] = overlap;
+      slab_contacts_[s] = contacts;
+    }
+  }
+}
+
+void Engine::wall_forces() {
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  const double L[3] = {p_.box[0], p_.box[1], p_.box[2]};
+  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
+  const contact::LawParams base{p_.k, p_.G_n, p_.mu_pw, 0};
+  double elastic = 0, overlap = 0;
+  std::size_t contacts = 0;
+#pragma omp parallel for schedule(static) reduction(+ : elastic, contacts) reduction(max : overlap)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double pos[3] = {g_.x[i], g_.y[i], g_.z[i]};
+    const double r = g_.r[i];
+    // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).
+    const double gap[5] = {pos[2], pos[0], L[0] - pos[0], pos[1], L[1] - pos[1]};
+    static constexpr int axis[5] = {2, 0, 0, 1, 1};
+    static constexpr double sign[5] = {1, 1, -1, 1, -1};
+    for (int w = 0; w < 5; ++w) {
+      const double delta = r - gap[w];
+      if (delta <= 0) continue;
+      double nrm[3] = {0, 0, 0};
+      nrm[axis[w]] = sign[w];
+      const double a = r - delta;  // centre to contact point on the wall plane
+      // Contact point velocity: v + w x (-a n).
+      const double v[3] = {g_.vx[i] - a * (g_.wy[i] * nrm[2] - g_.wz[i] * nrm[1]),
+                           g_.vy[i] - a * (g_.wz[i] * nrm[0] - g_.wx[i] * nrm[2]),
+                           g_.vz[i] - a * (g_.wx[i] * nrm[1] - g_.wy[i] * nrm[0])};
+      contact::LawParams law = base;
+      law.c_max = kc * mass[i];
+      double f[3];
+      contact::contact_force(law, delta, nrm, v, f);
+      fx[i] += f[0];
+      fy[i] += f[1];
+      fz[i] += f[2];
+      // Torque (-a n) x f.
+      tx[i] -= a * (nrm[1] * f[2] - nrm[2] * f[1]);
+      ty[i] -= a * (nrm[2] * f[0] - nrm[0] * f[2]);
+      tz[i] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
+      ++ncontact[i];
+      elastic += 0.4 * p_.k * delta * delta * std::sqrt(delta);
+      overlap = std::max(overlap, delta / (2 * r));
+      ++contacts;
+    }
+  }
+  wall_elastic_ = elastic;
+  wall_overlap_ = overlap;
+  wall_contacts_ = contacts;
+}
+
+void Engine::begin_step() {
+  // Velocity Verlet needs F(t) for the first half-kick.
+  if (!forces_valid_) compute_forces();
+  const double t0 = now();
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  const double h = 0.5 * p_.dt, dt = p_.dt;
+  double maxd2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : maxd2)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double im = inv_mass[i], ii = inv_inertia[i];
+    g_.vx[i] += h * fx[i] * im;
+    g_.vy[i] += h * fy[i] * im;
+    g_.vz[i] += h * fz[i] * im;
+    g_.wx[i] += h * tx[i] * ii;
+    g_.wy[i] += h * ty[i] * ii;
+    g_.wz[i] += h * tz[i] * ii;
+    g_.x[i] += dt * g_.vx[i];
+    g_.y[i] += dt * g_.vy[i];
+    g_.z[i] += dt * g_.vz[i];
+    if (!dirty_) {
+      const double dx = g_.x[i] - x0_[i], dy = g_.y[i] - y0_[i], dz = g_.z[i] - z0_[i];
+      maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
+    }
+  }
+  const double t1 = now();
+  times_.integrate += t1 - t0;
+  if (dirty_ || maxd2 > 0.25 * p_.skin * p_.skin) {
+    rebuild();
+    times_.neighbor += now() - t1;
+  }
+}
+
+void Engine::compute_forces() {
+  if (dirty_) rebuild();
+  const double t0 = now();
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    fx[i] = mass[i] * gx;
+    fy[i] = mass[i] * gy;
+    fz[i] = mass[i] * gz;
+    tx[i] = ty[i] = tz[i] = 0;
+    ncontact[i] = 0;
+  }
+  pair_forces();
+  const double t1 = now();
+  times_.pair += t1 - t0;
+  if (p_.walls) wall_forces();
+  times_.wall += now() - t1;
+  forces_valid_ = true;
+}
+
+void Engine::finish_step() {
+  const double t0 = now();
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  const double h = 0.5 * p_.dt;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double im = inv_mass[i], ii = inv_inertia[i];
+    g_.vx[i] += h * fx[i] * im;
+    g_.vy[i] += h * fy[i] * im;
+    g_.vz[i] += h * fz[i] * im;
+    g_.wx[i] += h * tx[i] * ii;
+    g_.wy[i] += h * ty[i] * ii;
+    g_.wz[i] += h * tz[i] * ii;
+  }
+  time_ += p_.dt;
+  ++steps_;
+  times_.integrate += now() - t0;
+}
+
+void Engine::step() {
+  begin_step();
+  compute_forces();
+  finish_step();
+}
+
+Thermo Engine::thermo() const {
+  Thermo t;
+  const std::size_t n = g_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = mass[i], I = 1.0 / inv_inertia[i];
+    const double v2 = g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i];
+    const double w2 = g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i] + g_.wz[i] * g_.wz[i];
+    t.kinetic += 0.5 * m * v2 + 0.5 * I * w2;
+    t.rotational += 0.5 * I * w2;
+    t.potential -=
+        m * (p_.gravity[0] * g_.x[i] + p_.gravity[1] * g_.y[i] + p_.gravity[2] * g_.z[i]);
+    t.max_speed = std::max(t.max_speed, std::sqrt(v2));
+    const double p[3] = {m * g_.vx[i], m * g_.vy[i], m * g_.vz[i]};
+    const double x[3] = {g_.x[i], g_.y[i], g_.z[i]};
+    for (int d = 0; d < 3; ++d) t.momentum[d] += p[d];
+    t.angular_momentum[0] += x[1] * p[2] - x[2] * p[1] + I * g_.wx[i];
+    t.angular_momentum[1] += x[2] * p[0] - x[0] * p[2] + I * g_.wy[i];
+    t.angular_momentum[2] += x[0] * p[1] - x[1] * p[0] + I * g_.wz[i];
+  }
+  for (std::size_t s = 0; s < slab_elastic_.size(); ++s) {
+    t.elastic += slab_elastic_[s];
+    t.max_overlap = std::max(t.max_overlap, slab_overlap_[s]);
+    t.contacts += slab_contacts_[s];
+  }
+  t.elastic += wall_elastic_;
+  t.max_overlap = std::max(t.max_overlap, wall_overlap_);
+  t.wall_contacts = wall_contacts_;
+  return t;
+}
+
+}  // namespace sandfish::dem

@@ -1,0 +1,132 @@
+#pragma once
+// The DEM engine: Hertzian soft spheres with regularised Coulomb friction in
+// an open-top box, integrated with velocity Verlet (the same scheme as
+// LAMMPS's fix nve/sphere).
+//
+// Neighbours: a cell grid plus a Verlet skin. The list is rebuilt only when a
+// grain has moved more than half the skin since the last build; at every
+// rebuild grains are counting-sorted by cell (x-major), so cells and x-slabs
+// are contiguous index ranges. Each pair is stored once (half list: the
+// grain's own cell after it, plus the 13 forward cells).
+//
+// Parallel forces without atomics: a pair (i, j) of the half list has j in
+// the same x-slab as i or in the next one. Slabs are processed in two
+// colours, even then odd; within one colour no two slabs write to the same
+// grain, so threads never share a write. Every grain receives its pair
+// contributions in a fixed order whatever the thread count, so results are
+// bit-identical run to run and across thread counts (tests/dem/test_engine).
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "sandfish/contact/hertz.hpp"
+#include "sandfish/dem/grains.hpp"
+
+namespace sandfish::dem {
+
+struct EngineParams {
+  double density = 2470;                        // kg/m^3
+  double k = 2e6;                               // kg s^-2 m^-1/2
+  double G_n = 15;                              // kg m^-1/2 s^-1
+  double mu_pp = 0.10;                          // grain-grain friction
+  double mu_pw = 0.10;                          // grain-wall friction
+  double kappa = 0.1;                           // friction regularisation (see contact/hertz.hpp)
+  double dt = 2e-6;                             // s
+  std::array<double, 3> gravity{0, 0, -9.81};   // m/s^2
+  std::array<double, 3> box{0.35, 0.15, 0.10};  // container inner size, m
+  bool walls = true;                            // floor and side walls; false: free space (tests)
+  double skin = 3e-4;                           // Verlet skin, m
+};
+
+// Wall-clock seconds spent in each phase of the step loop.
+struct PhaseTimes {
+  double neighbor = 0, pair = 0, wall = 0, integrate = 0, external = 0, output = 0;
+  double total() const { return neighbor + pair + wall + integrate + external + output; }
+};
+
+// Whole-bed quantities, computed on demand (not every step).
+struct Thermo {
+  double kinetic = 0;             // J, translational + rotational
+  double rotational = 0;          // J
+  double potential = 0;           // J, gravitational, relative to z = 0
+  double elastic = 0;             // J, (2/5) k d^{5/2} summed over contacts (last force pass)
+  double max_speed = 0;           // m/s
+  double max_overlap = 0;         // overlap over pair mean diameter, largest contact
+  std::size_t contacts = 0;       // grain-grain contacts
+  std::size_t wall_contacts = 0;  // grain-wall contacts
+  std::array<double, 3> momentum{0, 0, 0};          // kg m/s
+  std::array<double, 3> angular_momentum{0, 0, 0};  // kg m^2/s about the origin
+};
+
+class Engine {
+ public:
+  Engine(const EngineParams& params, Grains grains);
+
+  // One velocity-Verlet step: begin_step(), compute_forces(), finish_step().
+  void step();
+  // First half-kick and drift; rebuilds neighbours if needed.
+  void begin_step();
+  // Grain-grain, grain-wall and gravity forces into fx..tz (overwrites).
+  void compute_forces();
+  // Second half-kick; advances time.
+  void finish_step();
+
+  const Grains& grains() const { return g_; }
+  Grains& grains_mutable() { return g_; }
+  const EngineParams& params() const { return p_; }
+  double time() const { return time_; }
+  std::uint64_t steps() const { return steps_; }
+  void set_clock(double time, std::uint64_t steps) {
+    time_ = time;
+    steps_ = steps;
+  }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+  const PhaseTimes& times() const { return times_; }
+  PhaseTimes& times_mutable() { return times_; }
+  Thermo thermo() const;
+  // Call fn(i, j, f, l) for every grain-grain contact of the current state:
+  // f is the force on i, l = x_i - x_j (serial; for measurements).
+  template <typename F>
+  void for_each_contact(F&& fn) {
+    for_each_contact_impl(fn);
+  }
+  // Grains changed from outside (added, removed, moved): rebuild before next force pass.
+  void invalidate();
+
+  // Per-grain force and torque of the last force pass; other contact layers
+  // add theirs between compute_forces() and finish_step().
+  std::vector<double> fx, fy, fz, tx, ty, tz;
+  // Per-grain mass and inverse moment of inertia (kept in grain order).
+  std::vector<double> mass, inv_mass, inv_inertia;
+  // Number of contacts of each grain in the last force pass (grains and walls).
+  std::vector<std::uint16_t> ncontact;
+
+ private:
+  void rebuild();
+  void for_each_contact_impl(
+      const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);
+  void refresh_mass();
+  void pair_forces();
+  void wall_forces();
+
+  EngineParams p_;
+  Grains g_;
+  double time_ = 0;
+  std::uint64_t steps_ = 0, rebuilds_ = 0;
+  bool dirty_ = true;          // neighbour list out of date
+  bool forces_valid_ = false;  // fx..tz hold F(t) of the current state
+  PhaseTimes times_;
+  // Neighbour data.
+  std::vector<double> x0_, y0_, z0_;            // positions at last build
+  std::vector<std::uint32_t> nbr_start_, nbr_;  // CSR half list
+  std::vector<std::uint32_t> slab_start_;       // grain index range of each x-slab
+  double r_max_ = 0;
+  // Per-slab sums from the last force pass (summed in slab order: deterministic).
+  std::vector<double> slab_elastic_, slab_overlap_;
+  std::vector<std::size_t> slab_contacts_;
+  double wall_elastic_ = 0, wall_overlap_ = 0;
+  std::size_t wall_contacts_ = 0;
+};
+
+}  // namespace sandfish::dem

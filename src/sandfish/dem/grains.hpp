@@ -1,0 +1,30 @@
+#pragma once
+// Structure-of-arrays grain state: everything about the grains that changes
+// during a run, and so everything a checkpoint must hold. Arrays are permuted
+// together when the engine re-sorts grains in space; `id` keeps each grain's
+// identity across sorts.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace sandfish::dem {
+
+struct Grains {
+  std::vector<double> x, y, z;     // position of the centre, m
+  std::vector<double> vx, vy, vz;  // velocity, m/s
+  std::vector<double> wx, wy, wz;  // angular velocity, rad/s
+  std::vector<double> r;           // radius, m
+  std::vector<std::uint32_t> id;   // stable identity, 0..N-1 at creation
+
+  std::size_t size() const { return x.size(); }
+  void reserve(std::size_t n);
+  void resize(std::size_t n);
+  // Append a grain at rest.
+  void add(double px, double py, double pz, double radius);
+  // Keep only grains for which keep[i] is true; ids are kept (not renumbered).
+  void filter(const std::vector<char>& keep);
+  // Reorder by `perm`: new grain i is old grain perm[i].
+  void permute(const std::vector<std::uint32_t>& perm);
+};
+
+}  // namespace sandfish::dem

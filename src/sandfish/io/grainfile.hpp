@@ -1,0 +1,29 @@
+#pragma once
+// Grain-state files: bed files (written by a `bed` scene, read by any scene
+// through `bed: {file: ...}`) and checkpoints share one layout:
+//   /grains/{position, velocity, angular_velocity} (N x 3), radius, id (N)
+//   root attributes: format, time, step, phase, container (x, y, z), density
+//   /scene: the resolved scene that wrote it
+// Written to <path>.partial and renamed, so a file is whole or absent.
+#include <array>
+#include <string>
+
+#include "sandfish/dem/grains.hpp"
+
+namespace sandfish::io {
+
+struct GrainFile {
+  dem::Grains grains;
+  double time = 0;
+  std::uint64_t step = 0;
+  std::string phase;   // checkpoints: where the run was; bed files: "bed"
+  std::string format;  // "sandfish-bed-1" or "sandfish-checkpoint-1"
+  std::array<double, 3> container{0, 0, 0};
+  double density = 0;
+  std::string scene_yaml;
+};
+
+void write_grain_file(const std::string& path, const GrainFile& f);
+GrainFile read_grain_file(const std::string& path);
+
+}  // namespace sandfish::io

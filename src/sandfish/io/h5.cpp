@@ -1,0 +1,308 @@
+#include "sandfish/io/h5.hpp"
+
+#include <numeric>
+#include <sstream>
+
+#include "sandfish/errors.hpp"
+
+namespace sandfish::io {
+
+namespace {
+
+std::string file_of(hid_t obj) {
+  ssize_t n = H5Fget_name(obj, nullptr, 0);
+  if (n <= 0) return "(hdf5)";
+  std::string s(static_cast<size_t>(n), '\0');
+  H5Fget_name(obj, s.data(), s.size() + 1);
+  return s;
+}
+
+[[noreturn]] void fail(hid_t obj, const std::string& what) {
+  throw IoError(file_of(obj) + ": HDF5: " + what);
+}
+
+hid_t check(hid_t id, hid_t obj, const std::string& what) {
+  if (id < 0) fail(obj, what);
+  return id;
+}
+
+// Chunk shape: whole samples along the first dimension, about 256 KiB.
+std::vector<hsize_t> chunk_for(const std::vector<hsize_t>& dims, size_t elem) {
+  std::vector<hsize_t> c = dims;
+  hsize_t per = elem;
+  for (size_t i = 1; i < dims.size(); ++i) per *= std::max<hsize_t>(1, dims[i]);
+  c[0] = std::max<hsize_t>(1, std::min<hsize_t>(std::max<hsize_t>(dims[0], 1), (1 << 18) / per));
+  for (auto& x : c) x = std::max<hsize_t>(1, x);
+  return c;
+}
+
+Handle compressed_plist(const std::vector<hsize_t>& chunk) {
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+  H5Pset_shuffle(dcpl);
+  H5Pset_deflate(dcpl, 4);
+  return dcpl;
+}
+
+struct Silence {
+  H5E_auto2_t func;
+  void* data;
+  Silence() {
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~Silence() { H5Eset_auto2(H5E_DEFAULT, func, data); }
+};
+
+}  // namespace
+
+Handle create_file(const std::string& path) {
+  Silence quiet;
+  hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0)
+    throw IoError(path + ": cannot create HDF5 file (does the folder exist and is it writable?)");
+  return Handle(f, H5Fclose);
+}
+
+Handle open_file(const std::string& path, bool write) {
+  Silence quiet;
+  hid_t f = H5Fopen(path.c_str(), write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw IoError(path + ": cannot open as an HDF5 file");
+  return Handle(f, H5Fclose);
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  Silence quiet;
+  std::stringstream ss(path);
+  std::string part, sofar;
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    sofar += "/" + part;
+    if (H5Lexists(loc, sofar.c_str(), H5P_DEFAULT) <= 0) return false;
+  }
+  return true;
+}
+
+Handle require_group(hid_t file, const std::string& path) {
+  std::stringstream ss(path);
+  std::string part, sofar;
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    sofar += "/" + part;
+    if (!exists(file, sofar)) {
+      hid_t g = check(H5Gcreate2(file, sofar.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), file,
+                      "cannot create group " + sofar);
+      H5Gclose(g);
+    }
+  }
+  return Handle(check(H5Gopen2(file, path.c_str(), H5P_DEFAULT), file, "cannot open " + path),
+                H5Gclose);
+}
+
+Handle open_group(hid_t file, const std::string& path) {
+  Silence quiet;
+  hid_t g = H5Gopen2(file, path.c_str(), H5P_DEFAULT);
+  if (g < 0) fail(file, "missing group " + path);
+  return Handle(g, H5Gclose);
+}
+
+void attr_string(hid_t obj, const std::string& name, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, std::max<size_t>(1, value.size()));
+  H5Tset_strpad(type, H5T_STR_NULLPAD);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
+                 "attribute " + name),
+           H5Aclose);
+  H5Awrite(a, type, value.empty() ? "\0" : value.c_str());
+}
+
+void attr_strings(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
+  size_t len = 1;
+  for (const auto& v : values) len = std::max(len, v.size());
+  std::vector<char> buf(len * values.size(), '\0');
+  for (size_t i = 0; i < values.size(); ++i) values[i].copy(&buf[i * len], len);
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, len);
+  H5Tset_strpad(type, H5T_STR_NULLPAD);
+  hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
+                 "attribute " + name),
+           H5Aclose);
+  H5Awrite(a, type, buf.data());
+}
+
+namespace {
+template <typename T>
+void attr_num(hid_t obj, const std::string& name, hid_t type, const T* v, hsize_t n, bool scalar) {
+  Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
+                 "attribute " + name),
+           H5Aclose);
+  H5Awrite(a, type, v);
+}
+}  // namespace
+
+void attr_double(hid_t obj, const std::string& name, double value) {
+  attr_num(obj, name, H5T_NATIVE_DOUBLE, &value, 1, true);
+}
+void attr_int(hid_t obj, const std::string& name, std::int64_t value) {
+  attr_num(obj, name, H5T_NATIVE_INT64, &value, 1, true);
+}
+void attr_ints(hid_t obj, const std::string& name, const std::vector<int>& values) {
+  attr_num(obj, name, H5T_NATIVE_INT, values.data(), values.size(), false);
+}
+
+std::string read_attr_string(hid_t obj, const std::string& name) {
+  Silence quiet;
+  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!a.valid()) fail(obj, "missing attribute " + name);
+  Handle ftype(H5Aget_type(a), H5Tclose);
+  size_t n = H5Tget_size(ftype);
+  Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mtype, n);
+  std::string s(n, '\0');
+  H5Aread(a, mtype, s.data());
+  s.resize(s.find('\0') == std::string::npos ? n : s.find('\0'));
+  return s;
+}
+
+double read_attr_double(hid_t obj, const std::string& name) {
+  Silence quiet;
+  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!a.valid()) fail(obj, "missing attribute " + name);
+  double v = 0;
+  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+  return v;
+}
+
+std::int64_t read_attr_int(hid_t obj, const std::string& name) {
+  Silence quiet;
+  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!a.valid()) fail(obj, "missing attribute " + name);
+  std::int64_t v = 0;
+  H5Aread(a, H5T_NATIVE_INT64, &v);
+  return v;
+}
+
+namespace {
+void write_array(hid_t loc, const std::string& name, hid_t type, const void* data,
+                 std::vector<hsize_t> dims, size_t elem) {
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+  const hsize_t total =
+      std::accumulate(dims.begin(), dims.end(), hsize_t{1}, std::multiplies<hsize_t>());
+  Handle dcpl = (total * elem > 4096 && dims[0] > 0)
+                    ? compressed_plist(chunk_for(dims, elem))
+                    : Handle(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  Handle ds(check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), loc,
+                  "cannot create dataset " + name),
+            H5Dclose);
+  if (total > 0 && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    fail(loc, "cannot write " + name);
+}
+}  // namespace
+
+void write_doubles(hid_t loc, const std::string& name, const std::vector<double>& data,
+                   const std::vector<hsize_t>& dims, const std::string& unit) {
+  write_array(loc, name, H5T_NATIVE_DOUBLE, data.data(), dims, sizeof(double));
+  if (!unit.empty()) {
+    Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
+    attr_string(ds, "unit", unit);
+  }
+}
+
+void write_ints(hid_t loc, const std::string& name, const std::vector<std::int64_t>& data,
+                const std::vector<hsize_t>& dims) {
+  write_array(loc, name, H5T_NATIVE_INT64, data.data(), dims, sizeof(std::int64_t));
+}
+
+void write_string(hid_t loc, const std::string& name, const std::string& text) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, std::max<size_t>(1, text.size()));
+  H5Tset_strpad(type, H5T_STR_NULLPAD);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle ds(check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                  loc, "cannot create dataset " + name),
+            H5Dclose);
+  H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.empty() ? "\0" : text.c_str());
+}
+
+std::vector<double> read_doubles(hid_t loc, const std::string& name, std::vector<hsize_t>* dims) {
+  Silence quiet;
+  Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) fail(loc, "missing dataset " + name);
+  Handle space(H5Dget_space(ds), H5Sclose);
+  int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> d(std::max(rank, 0));
+  H5Sget_simple_extent_dims(space, d.data(), nullptr);
+  hsize_t total = 1;
+  for (auto x : d) total *= x;
+  std::vector<double> out(total);
+  if (total > 0) H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  if (dims) *dims = d;
+  return out;
+}
+
+std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name) {
+  Silence quiet;
+  Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) fail(loc, "missing dataset " + name);
+  Handle space(H5Dget_space(ds), H5Sclose);
+  hssize_t total = H5Sget_simple_extent_npoints(space);
+  std::vector<std::int64_t> out(static_cast<size_t>(total));
+  if (total > 0) H5Dread(ds, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  return out;
+}
+
+std::string read_string(hid_t loc, const std::string& name) {
+  Silence quiet;
+  Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) fail(loc, "missing dataset " + name);
+  Handle ftype(H5Dget_type(ds), H5Tclose);
+  size_t n = H5Tget_size(ftype);
+  Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mtype, n);
+  std::string s(n, '\0');
+  H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
+  s.resize(s.find('\0') == std::string::npos ? n : s.find('\0'));
+  return s;
+}
+
+Extendable::Extendable(hid_t loc, const std::string& name, hid_t type,
+                       const std::vector<hsize_t>& sample)
+    : type_(type), sample_(sample) {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED};
+  for (auto s : sample) {
+    dims.push_back(s);
+    maxdims.push_back(s);
+  }
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()),
+               H5Sclose);
+  std::vector<hsize_t> full = dims;
+  full[0] = 1 << 20;
+  Handle dcpl = compressed_plist(chunk_for(full, H5Tget_size(type)));
+  ds_ = Handle(check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                     loc, "cannot create dataset " + name),
+               H5Dclose);
+}
+
+void Extendable::append(const void* data) {
+  std::vector<hsize_t> dims{n_ + 1}, start{n_}, count{1};
+  for (auto s : sample_) {
+    dims.push_back(s);
+    start.push_back(0);
+    count.push_back(s);
+  }
+  if (H5Dset_extent(ds_, dims.data()) < 0) fail(ds_, "cannot extend dataset");
+  Handle fspace(H5Dget_space(ds_), H5Sclose);
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  Handle mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
+  if (H5Dwrite(ds_, type_, mspace, fspace, H5P_DEFAULT, data) < 0) fail(ds_, "cannot append");
+  ++n_;
+}
+
+}  // namespace sandfish::io

@@ -1,0 +1,76 @@
+#include "sandfish/io/h5md.hpp"
+
+#include <filesystem>
+
+#include "sandfish/errors.hpp"
+#include "sandfish/version.hpp"
+
+namespace sandfish::io {
+
+H5mdFile::H5mdFile(const std::string& final_path, const RunInfo& info)
+    : final_(final_path), partial_(final_path + ".partial") {
+  std::filesystem::remove(final_);  // an old complete file must not survive a new run
+  file_ = create_file(partial_);
+  attr_string(file_, "sandfish_status", "partial: running");
+  Handle h5md = require_group(file_, "/h5md");
+  attr_ints(h5md, "version", {1, 1});
+  {
+    Handle author = require_group(file_, "/h5md/author");
+    attr_string(author, "name", "sandfish user");
+    Handle creator = require_group(file_, "/h5md/creator");
+    attr_string(creator, "name", "sandfish");
+    attr_string(creator, "version", std::string(kVersion) + " (" + kGitVersion + ")");
+    Handle units = require_group(file_, "/h5md/modules/units");
+    attr_ints(units, "version", {1, 0});
+    attr_string(units, "system", "SI");
+  }
+  Handle params = require_group(file_, "/parameters");
+  write_string(params, "scene", info.scene_yaml);
+  write_string(params, "command_line", info.command_line);
+  attr_int(params, "seed", static_cast<std::int64_t>(info.seed));
+}
+
+H5mdFile::~H5mdFile() {
+  if (file_.valid()) abandon("not finished (the run stopped before writing its results)");
+}
+
+void H5mdFile::append(const std::string& path, std::int64_t step, double time, const double* value,
+                      const std::vector<hsize_t>& shape, const std::string& unit) {
+  auto it = elements_.find(path);
+  if (it == elements_.end()) {
+    Handle g = require_group(file_, path);
+    Element e{Extendable(g, "step", H5T_NATIVE_INT64, {}),
+              Extendable(g, "time", H5T_NATIVE_DOUBLE, {}),
+              Extendable(g, "value", H5T_NATIVE_DOUBLE, shape)};
+    attr_string(e.time.id(), "unit", "s");
+    if (!unit.empty()) attr_string(e.value.id(), "unit", unit);
+    it = elements_.emplace(path, std::move(e)).first;
+  }
+  it->second.step.append(&step);
+  it->second.time.append(&time);
+  it->second.value.append(value);
+}
+
+hsize_t H5mdFile::samples(const std::string& path) const {
+  auto it = elements_.find(path);
+  return it == elements_.end() ? 0 : it->second.value.size();
+}
+
+void H5mdFile::finish() {
+  attr_string(file_, "sandfish_status", "complete");
+  elements_.clear();
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+  file_.reset();
+  std::error_code ec;
+  std::filesystem::rename(partial_, final_, ec);
+  if (ec) throw IoError(partial_ + ": cannot rename to " + final_ + ": " + ec.message());
+}
+
+void H5mdFile::abandon(const std::string& reason) {
+  if (!file_.valid()) return;
+  attr_string(file_, "sandfish_status", "partial: " + reason);
+  elements_.clear();
+  file_.reset();
+}
+
+}  // namespace sandfish::io

@@ -1,0 +1,101 @@
+#include "sandfish/run/model.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sandfish/contact/hertz.hpp"
+#include "sandfish/dem/bed.hpp"
+#include "sandfish/io/grainfile.hpp"
+
+namespace sandfish::run {
+
+TimeStep choose_time_step(const scene::Scene& s, double r) {
+  TimeStep ts;
+  const double m = s.material.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  ts.contact_time = contact::hertz_contact_time(0.5 * m, s.material.k, s.time.impact_speed);
+  if (s.time.dt) {
+    ts.automatic = false;
+    ts.dt = *s.time.dt;
+    ts.steps_per_contact = ts.contact_time / ts.dt;
+    if (ts.steps_per_contact < s.time.min_steps_per_contact) {
+      const double safe = ts.contact_time / s.time.min_steps_per_contact;
+      throw SceneError(
+          s.time.dt_mark, "time.dt",
+          fmt::format("dt = {:.3g} s resolves the shortest contact ({:.3g} s: two {:.3g} mm grains "
+                      "at {:g} m/s, k = {:g}) with only {:.2g} steps, fewer than "
+                      "min_steps_per_contact = {:g}; use dt <= {:.3g} s, or dt: auto ({:.3g} s)",
+                      ts.dt, ts.contact_time, 2e3 * r, s.time.impact_speed, s.material.k,
+                      ts.steps_per_contact, s.time.min_steps_per_contact, safe,
+                      ts.contact_time / s.time.steps_per_contact));
+    }
+  } else {
+    ts.dt = ts.contact_time / s.time.steps_per_contact;
+    ts.steps_per_contact = s.time.steps_per_contact;
+  }
+  return ts;
+}
+
+dem::EngineParams engine_params(const scene::Scene& s, double dt) {
+  dem::EngineParams p;
+  p.density = s.material.density;
+  p.k = s.material.k;
+  p.G_n = s.material.G_n;
+  p.mu_pp = s.material.mu_pp;
+  p.mu_pw = s.material.mu_pw;
+  p.kappa = s.material.slip_kappa;
+  p.dt = dt;
+  p.gravity = s.gravity;
+  p.box = s.container;
+  return p;
+}
+
+dem::Grains initial_grains(const scene::Scene& s, std::array<double, 3>& container) {
+  container = s.container;
+  if (s.grains) {
+    const auto& c = *s.grains;
+    dem::Grains g;
+    for (size_t i = 0; i < c.positions.size(); ++i) {
+      const double d = c.diameter.size() == 1 ? c.diameter[0] : c.diameter[i];
+      g.add(c.positions[i][0], c.positions[i][1], c.positions[i][2], 0.5 * d);
+      if (!c.velocities.empty()) {
+        g.vx[i] = c.velocities[i][0];
+        g.vy[i] = c.velocities[i][1];
+        g.vz[i] = c.velocities[i][2];
+      }
+      if (!c.angular_velocities.empty()) {
+        g.wx[i] = c.angular_velocities[i][0];
+        g.wy[i] = c.angular_velocities[i][1];
+        g.wz[i] = c.angular_velocities[i][2];
+      }
+    }
+    return g;
+  }
+  if (s.pour) {
+    const auto& c = *s.pour;
+    dem::PourSpec spec;
+    spec.diameters = c.diameters;
+    spec.fractions = c.fractions;
+    spec.spacing = c.spacing;
+    spec.jitter = c.jitter;
+    spec.drop_speed = c.drop_speed;
+    spec.seed = s.seed;
+    spec.count = c.count > 0
+                     ? c.count
+                     : dem::grains_for(spec, s.container[0] * s.container[1],
+                                       c.target_height.value_or(s.container[2]), c.volume_fraction);
+    return dem::pour_lattice(spec, s.container);
+  }
+  if (s.bed) {
+    io::GrainFile f = io::read_grain_file(s.bed->file);
+    container = f.container;
+    dem::Grains g = std::move(f.grains);
+    for (size_t i = 0; i < g.size(); ++i) g.id[i] = static_cast<std::uint32_t>(i);
+    return g;
+  }
+  return {};
+}
+
+}  // namespace sandfish::run

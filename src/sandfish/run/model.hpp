@@ -1,0 +1,29 @@
+#pragma once
+// From a Scene to what the engine needs: the time step (with its refusal
+// rule), engine parameters and the initial grains.
+#include <string>
+
+#include "sandfish/dem/engine.hpp"
+#include "sandfish/scene/scene.hpp"
+
+namespace sandfish::run {
+
+struct TimeStep {
+  double dt = 0;                 // s
+  double contact_time = 0;       // s, shortest expected contact (two smallest grains)
+  double steps_per_contact = 0;  // contact_time / dt
+  bool automatic = true;
+};
+
+// dt: auto gives contact_time / steps_per_contact; an explicit dt with fewer
+// than min_steps_per_contact steps is refused with a SceneError naming the
+// safe value.
+TimeStep choose_time_step(const scene::Scene& s, double smallest_radius);
+
+dem::EngineParams engine_params(const scene::Scene& s, double dt);
+
+// Initial grains from the scene's grains, pour or bed section. For a bed
+// file, `container` is set to the file's container.
+dem::Grains initial_grains(const scene::Scene& s, std::array<double, 3>& container);
+
+}  // namespace sandfish::run

@@ -1,0 +1,463 @@
+#include "sandfish/run/runner.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+
+#include "sandfish/dem/bed.hpp"
+#include "sandfish/errors.hpp"
+#include "sandfish/io/atomic.hpp"
+#include "sandfish/io/grainfile.hpp"
+#include "sandfish/io/h5md.hpp"
+#include "sandfish/io/xdmf.hpp"
+#include "sandfish/run/console.hpp"
+#include "sandfish/run/model.hpp"
+#include "sandfish/version.hpp"
+
+namespace sandfish::run {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::int64_t every(double interval, double dt) {
+  return std::max<std::int64_t>(1, std::llround(interval / dt));
+}
+
+// Records observables, snapshots, thermo lines, checkpoints; watches for
+// interrupts and non-finite states. One per run.
+class Recorder {
+ public:
+  Recorder(const scene::Scene& s, Console& con, io::H5mdFile& h5, dem::Engine& e,
+           const std::string& dir, double end_time)
+      : s_(s), con_(con), h5_(h5), e_(e), dir_(dir), end_(end_time) {
+    const double dt = e.params().dt;
+    n_obs_ = every(s.output.observables_interval, dt);
+    n_thermo_ = every(s.output.thermo_interval, dt);
+    n_snap_ = s.output.snapshot_interval > 0 ? every(s.output.snapshot_interval, dt) : 0;
+    last_checkpoint_ = wall_now();
+  }
+
+  void set_end(double t) { end_ = t; }
+  void set_phase(const std::string& p) { phase_ = p; }
+  void enable_snapshots(bool on) { snapshots_ = on; }
+
+  void header() {
+    con_.line(fmt::format("{:>10} {:>11} {:>12} {:>12} {:>12} {:>10} {:>10} {:>9}", "Step", "Time",
+                          "KinEng", "PotEng", "ElastEng", "MaxSpeed", "MaxOvl/d", "Contacts"));
+  }
+
+  // After every step.
+  void after_step() {
+    const auto step = static_cast<std::int64_t>(e_.steps());
+    const double t0 = wall_now();
+    if (step % n_obs_ == 0) observe();
+    if (step % n_thermo_ == 0) thermo_line();
+    if (snapshots_ && n_snap_ > 0 && step % n_snap_ == 0) snapshot();
+    if (s_.output.checkpoint_interval > 0 &&
+        t0 - last_checkpoint_ > s_.output.checkpoint_interval) {
+      checkpoint();
+      last_checkpoint_ = wall_now();
+    }
+    e_.times_mutable().output += wall_now() - t0;
+    con_.progress(e_.time(), end_, e_.steps());
+    if (interrupted()) stop_interrupted();
+  }
+
+  void observe() {
+    const dem::Thermo th = e_.thermo();
+    check(th);
+    max_overlap_ = std::max(max_overlap_, th.max_overlap);
+    const auto step = static_cast<std::int64_t>(e_.steps());
+    const double t = e_.time();
+    auto put = [&](const char* name, double v, const char* unit) {
+      h5_.append(std::string("/observables/") + name, step, t, v, unit);
+    };
+    put("kinetic_energy", th.kinetic, "J");
+    put("rotational_energy", th.rotational, "J");
+    put("potential_energy", th.potential, "J");
+    put("elastic_energy", th.elastic, "J");
+    put("total_energy", th.kinetic + th.potential + th.elastic, "J");
+    put("max_speed", th.max_speed, "m s-1");
+    put("max_overlap_over_diameter", th.max_overlap, "");
+    put("contacts", static_cast<double>(th.contacts), "");
+    put("wall_contacts", static_cast<double>(th.wall_contacts), "");
+    h5_.append("/observables/momentum", step, t, th.momentum.data(), {3}, "kg m s-1");
+    h5_.append("/observables/angular_momentum", step, t, th.angular_momentum.data(), {3},
+               "kg m2 s-1");
+  }
+
+  void thermo_line() {
+    const dem::Thermo th = e_.thermo();
+    check(th);
+    max_overlap_ = std::max(max_overlap_, th.max_overlap);
+    con_.line(
+        fmt::format("{:>10} {:>11.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>10.4g} {:>10.3g} {:>9}",
+                    e_.steps(), e_.time(), th.kinetic, th.potential, th.elastic, th.max_speed,
+                    th.max_overlap, th.contacts));
+  }
+
+  void snapshot() {
+    const auto& g = e_.grains();
+    const size_t n = g.size();
+    if (snap_n_ == 0) {
+      snap_n_ = n;
+      std::vector<double> radius(n);
+      for (size_t i = 0; i < n; ++i) radius[g.id[i]] = g.r[i];
+      io::Handle grp = io::require_group(h5_.file(), "/particles/grains");
+      io::write_doubles(grp, "radius", radius, {n}, "m");
+      io::Handle box = io::require_group(h5_.file(), "/particles/grains/box");
+      io::attr_int(box, "dimension", 3);
+      io::attr_strings(box, "boundary", {"none", "none", "none"});
+      io::write_doubles(box, "edges", {e_.params().box[0], e_.params().box[1], e_.params().box[2]},
+                        {3}, "m");
+    }
+    if (n != snap_n_) return;  // grain count changed (a trimmed bed): snapshots stop
+    std::vector<double> pos(3 * n), vel(3 * n);
+    for (size_t i = 0; i < n; ++i) {
+      const size_t k = 3 * g.id[i];
+      pos[k] = g.x[i];
+      pos[k + 1] = g.y[i];
+      pos[k + 2] = g.z[i];
+      vel[k] = g.vx[i];
+      vel[k + 1] = g.vy[i];
+      vel[k + 2] = g.vz[i];
+    }
+    const auto step = static_cast<std::int64_t>(e_.steps());
+    h5_.append("/particles/grains/position", step, e_.time(), pos.data(), {n, 3}, "m");
+    h5_.append("/particles/grains/velocity", step, e_.time(), vel.data(), {n, 3}, "m s-1");
+    snap_times_.push_back(e_.time());
+  }
+
+  void checkpoint() {
+    io::GrainFile f;
+    f.grains = e_.grains();
+    f.time = e_.time();
+    f.step = e_.steps();
+    f.phase = phase_;
+    f.format = "sandfish-checkpoint-1";
+    f.container = e_.params().box;
+    f.density = e_.params().density;
+    f.scene_yaml = s_.resolved_yaml;
+    io::write_grain_file(dir_ + "/checkpoint.h5", f);
+    ++checkpoints_;
+  }
+
+  [[noreturn]] void stop_interrupted() {
+    con_.clear_progress();
+    checkpoint();
+    const std::string why =
+        fmt::format("interrupted at step {} (t = {:.6g} s)", e_.steps(), e_.time());
+    h5_.abandon(why);
+    con_.line("Interrupted: " + why + "; checkpoint written to " + dir_ +
+              "/checkpoint.h5 (continue with --resume); results left as " + h5_.partial_path());
+    throw Interrupted(why);
+  }
+
+  void check(const dem::Thermo& th) {
+    if (!std::isfinite(th.kinetic) || !std::isfinite(th.potential)) {
+      h5_.abandon("unstable: non-finite energy");
+      throw InstabilityError(fmt::format(
+          "non-finite kinetic or potential energy at step {} (t = {:.6g} s): the time step "
+          "is too large for the contact stiffness or a grain was given an extreme speed; "
+          "lower time.dt or raise time.steps_per_contact",
+          e_.steps(), e_.time()));
+    }
+    if (th.max_overlap > kMaxOverlap) {
+      h5_.abandon("unstable: overlap");
+      throw InstabilityError(fmt::format(
+          "a contact overlaps by {:.1f}% of the grains' mean diameter at step {} (t = {:.6g} "
+          "s), beyond the {:.0f}% the Hertz law is meant for: impacts are faster than "
+          "time.impact_speed = {:g} m/s or the stiffness is too low; raise impact_speed "
+          "(smaller dt) or k",
+          100 * th.max_overlap, e_.steps(), e_.time(), 100 * kMaxOverlap, s_.time.impact_speed));
+    }
+  }
+
+  double max_overlap() const { return max_overlap_; }
+  const std::vector<double>& snapshot_times() const { return snap_times_; }
+  size_t snapshot_grains() const { return snap_n_; }
+  int checkpoints() const { return checkpoints_; }
+
+  static constexpr double kMaxOverlap = 0.10;
+
+ private:
+  const scene::Scene& s_;
+  Console& con_;
+  io::H5mdFile& h5_;
+  dem::Engine& e_;
+  std::string dir_;
+  double end_;
+  std::string phase_ = "run";
+  std::int64_t n_obs_, n_thermo_, n_snap_;
+  double last_checkpoint_;
+  bool snapshots_ = true;
+  double max_overlap_ = 0;
+  std::vector<double> snap_times_;
+  size_t snap_n_ = 0;
+  int checkpoints_ = 0;
+};
+
+void advance_until(dem::Engine& e, Recorder& rec, double t_end) {
+  const double dt = e.params().dt;
+  while (e.time() < t_end - 0.5 * dt) {
+    e.step();
+    rec.after_step();
+  }
+}
+
+json phase_json(const dem::PhaseTimes& t) {
+  return {{"neighbor", t.neighbor},   {"pair", t.pair},         {"wall", t.wall},
+          {"integrate", t.integrate}, {"external", t.external}, {"output", t.output}};
+}
+
+void closing_summary(Console& con, const dem::Engine& e, double loop, int threads,
+                     std::uint64_t steps) {
+  const double n = static_cast<double>(e.grains().size());
+  const double ps = loop > 0 ? n * steps / loop : 0;
+  con.line(fmt::format("Loop time of {:.4g} s on {} threads for {} steps with {} grains", loop,
+                       threads, steps, e.grains().size()));
+  con.line(
+      fmt::format("Performance: {:.4g} steps/s, {:.4g} grain-steps/s, {:.4g} ns/grain-step, "
+                  "{} neighbour rebuilds",
+                  loop > 0 ? steps / loop : 0.0, ps, ps > 0 ? 1e9 / ps : 0.0, e.rebuilds()));
+  const auto& t = e.times();
+  const double total = std::max(1e-12, t.total());
+  con.line("Phase       time (s)   %total");
+  auto row = [&](const char* name, double v) {
+    con.line(fmt::format("{:<10} {:>9.4g}  {:>6.2f}", name, v, 100 * v / total));
+  };
+  row("Neighbour", t.neighbor);
+  row("Pair", t.pair);
+  row("Wall", t.wall);
+  row("Integrate", t.integrate);
+  row("External", t.external);
+  row("Output", t.output);
+}
+
+}  // namespace
+
+RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
+  const double wall0 = wall_now();
+  const std::string dir = opt.out_dir.empty() ? s.output.dir : opt.out_dir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(dir + ": cannot create the run folder: " + ec.message());
+  const int threads = opt.threads > 0 ? opt.threads : s.threads;
+  if (threads > 0) omp_set_num_threads(threads);
+  const int nthreads = omp_get_max_threads();
+
+  Console con(opt.quiet);
+  if (!opt.resume) fs::remove(dir + "/log.txt", ec);
+  con.open_log(dir + "/log.txt");
+  con.line(fmt::format("sandfish {} ({}), scene '{}' ({}), kind {}, {} threads", kVersion,
+                       kGitVersion, s.name, s.source.empty() ? "inline" : s.source, s.kind,
+                       nthreads));
+
+  // Grains and time step.
+  std::array<double, 3> box{};
+  dem::Grains grains = initial_grains(s, box);
+  double rmin = 1e300;
+  for (double r : grains.r) rmin = std::min(rmin, r);
+  if (grains.size() == 0) rmin = 1.5e-3;
+  const TimeStep ts = choose_time_step(s, rmin);
+  dem::EngineParams params = engine_params(s, ts.dt);
+  params.box = box;
+  con.line(
+      fmt::format("{} grains; dt = {:.4g} s ({}), {:.1f} steps per shortest contact "
+                  "({:.4g} s at {:g} m/s)",
+                  grains.size(), ts.dt, ts.automatic ? "auto" : "set", ts.steps_per_contact,
+                  ts.contact_time, s.time.impact_speed));
+
+  // Resume from a checkpoint of the same scene.
+  std::string resume_phase;
+  double resume_time = 0;
+  std::uint64_t resume_step = 0;
+  const std::string ckpt = dir + "/checkpoint.h5";
+  if (opt.resume && fs::exists(ckpt)) {
+    io::GrainFile f = io::read_grain_file(ckpt);
+    if (f.scene_yaml != s.resolved_yaml)
+      throw UsageError(ckpt +
+                       " was written by a different scene; remove it or run without "
+                       "--resume");
+    grains = std::move(f.grains);
+    resume_phase = f.phase;
+    resume_time = f.time;
+    resume_step = f.step;
+    con.line(fmt::format("Resuming from {} at step {} (t = {:.6g} s, phase {})", ckpt, f.step,
+                         f.time, f.phase));
+    const std::string old = dir + "/run.h5.partial";
+    if (fs::exists(old))
+      fs::rename(old, fmt::format("{}/run.before-step-{}.h5.partial", dir, f.step), ec);
+  }
+
+  dem::Engine engine(params, std::move(grains));
+  engine.set_clock(resume_time, resume_step);
+  io::RunInfo info{s.resolved_yaml, opt.command_line, s.seed};
+  io::H5mdFile h5(dir + "/run.h5", info);
+  const double end = s.kind == "bed" ? s.pour->settle_time_max : s.time.duration;
+  Recorder rec(s, con, h5, engine, dir, end);
+  rec.header();
+  if (resume_phase.empty()) {
+    rec.observe();
+    rec.thermo_line();
+    if (s.kind != "bed") rec.snapshot();  // a bed's snapshot is the finished bed
+  }
+  if (s.kind == "bed") rec.enable_snapshots(false);
+
+  json summary;
+  summary["scene"] = s.name;
+  summary["kind"] = s.kind;
+  summary["sandfish_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  const double loop0 = wall_now();
+  const std::uint64_t step0 = engine.steps();
+
+  if (s.kind == "grains") {
+    advance_until(engine, rec, s.time.duration);
+  } else if (s.kind == "bed") {
+    const auto& p = *s.pour;
+    // Phase 1: pour and settle. Grains start at rest on the lattice, so
+    // "settled" is only tested after they could have fallen to the floor.
+    double ztop = 0;
+    for (double z : engine.grains().z) ztop = std::max(ztop, z);
+    const double g = std::sqrt(s.gravity[0] * s.gravity[0] + s.gravity[1] * s.gravity[1] +
+                               s.gravity[2] * s.gravity[2]);
+    const double t_fall = g > 0 ? std::sqrt(2 * ztop / g) : 0;
+    const double check_dt = 1e-3;
+    if (resume_phase.empty() || resume_phase == "pour") {
+      rec.set_phase("pour");
+      bool settled = false;
+      while (!settled) {
+        if (engine.time() >= p.settle_time_max) {
+          h5.abandon("bed did not settle");
+          throw InstabilityError(fmt::format(
+              "the bed did not settle within pour.settle_time_max = {:g} s (fastest grain "
+              "{:.3g} m/s, threshold pour.settle_speed = {:g} m/s); raise settle_time_max or "
+              "settle_speed. A checkpoint is in {}",
+              p.settle_time_max, engine.thermo().max_speed, p.settle_speed, dir));
+        }
+        advance_until(engine, rec, engine.time() + check_dt);
+        settled = engine.time() > t_fall + 0.02 && engine.thermo().max_speed < p.settle_speed;
+      }
+      con.line(fmt::format("Settled at t = {:.4g} s (fastest grain below {:g} m/s)", engine.time(),
+                           p.settle_speed));
+      summary["bed"]["settle_time_s"] = engine.time();
+      // Phase 2: trim to the target height and settle again.
+      if (p.target_height) {
+        const auto& gr = engine.grains();
+        std::vector<char> keep(gr.size());
+        size_t removed = 0;
+        for (size_t i = 0; i < gr.size(); ++i) {
+          keep[i] = gr.z[i] <= *p.target_height;
+          removed += keep[i] ? 0 : 1;
+        }
+        engine.grains_mutable().filter(keep);
+        engine.invalidate();
+        con.line(fmt::format("Removed {} grains above {:g} m", removed, *p.target_height));
+        summary["bed"]["removed_grains"] = removed;
+      }
+    }
+    rec.set_phase("relax");
+    advance_until(engine, rec, engine.time() + p.relax_time);
+    // Creep: mean vertical velocity of the top layer (one mean diameter).
+    const dem::BedStats st = dem::measure_bed(engine, 2 * rmin);
+    const auto& gr = engine.grains();
+    double creep = 0;
+    size_t ntop = 0;
+    for (size_t i = 0; i < gr.size(); ++i)
+      if (gr.z[i] > st.surface_height - 4 * rmin) {
+        creep += gr.vz[i];
+        ++ntop;
+      }
+    creep = ntop ? creep / ntop : 0;
+    const dem::Thermo th = engine.thermo();
+    json& b = summary["bed"];
+    b["grains"] = gr.size();
+    b["surface_height_m"] = st.surface_height;
+    b["volume_fraction_interior"] = st.volume_fraction;
+    b["coordination"] = st.coordination;
+    b["coordination_nonrattler"] = st.coordination_nonrattler;
+    b["max_speed_m_s"] = th.max_speed;
+    b["surface_creep_m_s"] = creep;
+    b["depth_m"] = st.depth;
+    b["pressure_pa"] = st.pressure;
+    b["sigma_zz_pa"] = st.sigma_zz;
+    b["volume_fraction_profile"] = st.phi_profile;
+    con.line(
+        fmt::format("Bed: {} grains, surface at {:.4g} m, interior volume fraction {:.4f}, "
+                    "coordination {:.3f} ({:.3f} without rattlers), surface creep {:.3g} m/s",
+                    gr.size(), st.surface_height, st.volume_fraction, st.coordination,
+                    st.coordination_nonrattler, creep));
+    for (size_t k = 0; k < st.depth.size(); k += std::max<size_t>(1, st.depth.size() / 8))
+      con.line(
+          fmt::format("  depth {:7.4f} m  pressure {:8.2f} Pa  sigma_zz {:8.2f} Pa  phi {:.3f}",
+                      st.depth[k], st.pressure[k], st.sigma_zz[k], st.phi_profile[k]));
+    io::GrainFile f;
+    f.grains = gr;
+    f.time = engine.time();
+    f.step = engine.steps();
+    f.phase = "bed";
+    f.format = "sandfish-bed-1";
+    f.container = engine.params().box;
+    f.density = engine.params().density;
+    f.scene_yaml = s.resolved_yaml;
+    io::write_grain_file(dir + "/bed.h5", f);
+    con.line("Bed file written to " + dir + "/bed.h5");
+  }
+  const double loop = wall_now() - loop0;
+  const std::uint64_t steps = engine.steps() - step0;
+
+  // Final state.
+  rec.observe();
+  if (rec.snapshot_times().empty() || rec.snapshot_times().back() < engine.time()) {
+    rec.enable_snapshots(true);
+    rec.snapshot();
+  }
+  closing_summary(con, engine, loop, nthreads, steps);
+
+  const dem::Thermo th = engine.thermo();
+  const double n = static_cast<double>(engine.grains().size());
+  summary["grains"] = engine.grains().size();
+  summary["time"] = {{"dt_s", ts.dt},
+                     {"dt_auto", ts.automatic},
+                     {"shortest_contact_s", ts.contact_time},
+                     {"steps", engine.steps()},
+                     {"simulated_s", engine.time()}};
+  summary["performance"] = {
+      {"wall_s", wall_now() - wall0},
+      {"loop_s", loop},
+      {"threads", nthreads},
+      {"steps_per_s", loop > 0 ? steps / loop : 0},
+      {"grain_steps_per_s", loop > 0 ? n * steps / loop : 0},
+      {"ns_per_grain_step", steps > 0 && n > 0 ? 1e9 * loop / (n * steps) : 0},
+      {"neighbor_rebuilds", engine.rebuilds()},
+      {"phases_s", phase_json(engine.times())}};
+  summary["error"] = {{"max_overlap_over_diameter", rec.max_overlap()},
+                      {"steps_per_contact", ts.steps_per_contact},
+                      {"guards_fired", json::array()}};
+  summary["final"] = {{"kinetic_energy_J", th.kinetic},
+                      {"potential_energy_J", th.potential},
+                      {"elastic_energy_J", th.elastic},
+                      {"max_speed_m_s", th.max_speed},
+                      {"contacts", th.contacts}};
+
+  // Results: summary and sidecar first, then the HDF5 file is renamed complete.
+  h5.finish();
+  if (!rec.snapshot_times().empty())
+    io::write_text_atomic(dir + "/run.xmf",
+                          io::xdmf_text("run.h5", rec.snapshot_grains(), rec.snapshot_times()));
+  io::write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+  fs::remove(ckpt, ec);
+  con.line("Results in " + dir + "/ (run.h5, run.xmf, summary.json, log.txt)");
+  return {dir, summary};
+}
+
+}  // namespace sandfish::run

@@ -1,0 +1,29 @@
+#pragma once
+// Runs a scene: builds only the parts it names, steps them in a timed loop,
+// records outputs and writes the run folder:
+//   run.h5 (H5MD), run.xmf (ParaView), summary.json, log.txt
+//   bed.h5 (kind bed), checkpoint.h5 (long or interrupted runs)
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "sandfish/scene/scene.hpp"
+
+namespace sandfish::run {
+
+struct RunOptions {
+  std::string out_dir;       // overrides output.dir when non-empty
+  int threads = 0;           // overrides the scene's threads when > 0
+  bool resume = false;       // continue from <dir>/checkpoint.h5 if present
+  bool quiet = false;        // no console output (tests)
+  std::string command_line;  // stored in the outputs
+};
+
+struct RunResult {
+  std::string out_dir;
+  nlohmann::json summary;
+};
+
+// Throws SceneError, InstabilityError, IoError or Interrupted.
+RunResult run_scene(const scene::Scene& scene, const RunOptions& options);
+
+}  // namespace sandfish::run

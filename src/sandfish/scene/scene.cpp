@@ -1,0 +1,156 @@
+#include "sandfish/scene/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "sandfish/scene/schema.hpp"
+
+namespace sandfish::scene {
+
+namespace {
+
+const Value& need(const Value& v, const std::string& path) {
+  const Value* x = v.at_path(path);
+  if (!x) throw SceneError(v.mark, path, "internal: resolved scene lacks this key");
+  return *x;
+}
+double num(const Value& v, const std::string& path) { return std::stod(need(v, path).scalar); }
+Vec3 vec3(const Value& v) {
+  return {std::stod(v.seq[0].scalar), std::stod(v.seq[1].scalar), std::stod(v.seq[2].scalar)};
+}
+std::vector<double> floats(const Value& v) {
+  std::vector<double> out;
+  for (const auto& c : v.seq) out.push_back(std::stod(c.scalar));
+  return out;
+}
+std::vector<Vec3> vec3s(const Value& v) {
+  std::vector<Vec3> out;
+  for (const auto& c : v.seq) out.push_back(vec3(c));
+  return out;
+}
+std::optional<double> auto_or(const Value& v) {
+  if (v.scalar == "auto") return std::nullopt;
+  return std::stod(v.scalar);
+}
+
+}  // namespace
+
+Scene build_scene(const Value& merged, const std::string& source) {
+  Scene s;
+  s.source = source;
+  s.resolved = resolve(scene_schema(), merged);
+  s.resolved_yaml = to_yaml(s.resolved);
+  const Value& r = s.resolved;
+  s.kind = need(r, "kind").scalar;
+  s.name = need(r, "name").scalar;
+  if (s.name.empty())
+    s.name = source.empty() ? "scene" : std::filesystem::path(source).stem().string();
+  s.seed = static_cast<std::uint64_t>(std::stoll(need(r, "seed").scalar));
+  s.threads = std::stoi(need(r, "threads").scalar);
+
+  s.time.duration = num(r, "time.duration");
+  s.time.dt = auto_or(need(r, "time.dt"));
+  s.time.dt_mark = need(r, "time.dt").mark;
+  s.time.steps_per_contact = num(r, "time.steps_per_contact");
+  s.time.min_steps_per_contact = num(r, "time.min_steps_per_contact");
+  s.time.impact_speed = num(r, "time.impact_speed");
+
+  auto& m = s.material;
+  m.density = num(r, "material.density");
+  m.k = num(r, "material.k");
+  m.G_n = num(r, "material.G_n");
+  m.mu_pp = num(r, "material.mu_pp");
+  m.mu_pw = num(r, "material.mu_pw");
+  m.mu_bp = num(r, "material.mu_bp");
+  m.slip_kappa = num(r, "material.slip_kappa");
+  s.gravity = vec3(need(r, "gravity"));
+  s.container = vec3(need(r, "container.size"));
+  for (int d = 0; d < 3; ++d)
+    if (!(s.container[d] > 0))
+      throw SceneError(need(r, "container.size").mark, "container.size", "every side must be > 0");
+
+  if (const Value* g = r.find("grains")) {
+    GrainsCfg c;
+    c.diameter = floats(need(*g, "diameter"));
+    c.positions = vec3s(need(*g, "positions"));
+    c.velocities = vec3s(need(*g, "velocities"));
+    c.angular_velocities = vec3s(need(*g, "angular_velocities"));
+    const size_t n = c.positions.size();
+    auto count_ok = [&](size_t k, const char* key) {
+      if (k != 0 && k != n)
+        throw SceneError(need(*g, key).mark, std::string("grains.") + key,
+                         "expected " + std::to_string(n) +
+                             " entries (one per grain) or none, got " + std::to_string(k));
+    };
+    if (c.diameter.size() != 1 && c.diameter.size() != n)
+      throw SceneError(need(*g, "diameter").mark, "grains.diameter",
+                       "expected one diameter or one per grain (" + std::to_string(n) + ")");
+    for (double d : c.diameter)
+      if (!(d > 0)) throw SceneError(need(*g, "diameter").mark, "grains.diameter", "must be > 0");
+    count_ok(c.velocities.size(), "velocities");
+    count_ok(c.angular_velocities.size(), "angular_velocities");
+    s.grains = c;
+  }
+  if (const Value* p = r.find("pour")) {
+    PourCfg c;
+    c.diameters = floats(need(*p, "diameters"));
+    c.fractions = floats(need(*p, "fractions"));
+    c.count = std::stoll(need(*p, "count").scalar);
+    c.volume_fraction = num(*p, "volume_fraction");
+    c.spacing = num(*p, "spacing");
+    c.jitter = num(*p, "jitter");
+    c.drop_speed = num(*p, "drop_speed");
+    c.target_height = auto_or(need(*p, "target_height"));
+    c.settle_speed = num(*p, "settle_speed");
+    c.settle_time_max = num(*p, "settle_time_max");
+    c.relax_time = num(*p, "relax_time");
+    if (c.diameters.empty() || c.diameters.size() != c.fractions.size())
+      throw SceneError(
+          need(*p, "fractions").mark, "pour.fractions",
+          "expected one fraction per diameter (" + std::to_string(c.diameters.size()) + ")");
+    double sum = 0;
+    for (double f : c.fractions) sum += f;
+    if (std::abs(sum - 1.0) > 1e-9)
+      throw SceneError(need(*p, "fractions").mark, "pour.fractions",
+                       "fractions must sum to 1, they sum to " + std::to_string(sum));
+    for (double d : c.diameters)
+      if (!(d > 0)) throw SceneError(need(*p, "diameters").mark, "pour.diameters", "must be > 0");
+    s.pour = c;
+  }
+  if (const Value* b = r.find("bed")) s.bed = BedCfg{need(*b, "file").scalar};
+
+  s.output.dir = r.at_path("output.dir") ? need(r, "output.dir").scalar : "";
+  if (s.output.dir.empty()) s.output.dir = "runs/" + s.name;
+  s.output.thermo_interval = num(r, "output.thermo_interval");
+  s.output.observables_interval = num(r, "output.observables_interval");
+  s.output.snapshot_interval = num(r, "output.snapshot_interval");
+  s.output.checkpoint_interval = num(r, "output.checkpoint_interval");
+
+  // What each kind needs.
+  const SourceMark kind_mark = need(r, "kind").mark;
+  const int sources = (s.grains ? 1 : 0) + (s.pour ? 1 : 0) + (s.bed ? 1 : 0);
+  if (s.kind == "grains" && sources != 1)
+    throw SceneError(kind_mark, "kind",
+                     "kind 'grains' needs exactly one grain source: a 'grains', 'pour' or "
+                     "'bed' section (this scene has " +
+                         std::to_string(sources) + ")");
+  if (s.kind == "bed" && (!s.pour || s.grains || s.bed))
+    throw SceneError(kind_mark, "kind",
+                     "kind 'bed' needs a 'pour' section and no 'grains' or 'bed' section");
+  return s;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  Value tree = load_scene_tree(path);
+  for (const auto& o : overrides) apply_override(tree, o);
+  return build_scene(tree, path);
+}
+
+Scene scene_from_text(const std::string& text, const std::string& origin,
+                      const std::vector<std::string>& overrides) {
+  Value tree = parse_yaml(text, origin);
+  for (const auto& o : overrides) apply_override(tree, o);
+  return build_scene(tree, "");
+}
+
+}  // namespace sandfish::scene

@@ -1,0 +1,79 @@
+#pragma once
+// The typed, validated, immutable scene: what the run builds and measures.
+// Built from a resolved scene tree (schema.hpp); every value is SI.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sandfish/scene/value.hpp"
+
+namespace sandfish::scene {
+
+using Vec3 = std::array<double, 3>;
+
+struct TimeCfg {
+  double duration = 0.1;          // s
+  std::optional<double> dt;       // s; empty = auto
+  double steps_per_contact = 50;  // used by dt: auto
+  double min_steps_per_contact = 10;
+  double impact_speed = 1.0;  // m/s
+  SourceMark dt_mark;         // where dt was set (for refusals)
+};
+
+struct MaterialCfg {
+  double density = 2470, k = 2e6, G_n = 15, mu_pp = 0.10, mu_pw = 0.10, mu_bp = 0.27;
+  double slip_kappa = 0.1;
+};
+
+struct GrainsCfg {
+  std::vector<double> diameter;  // 1 or N
+  std::vector<Vec3> positions, velocities, angular_velocities;
+};
+
+struct PourCfg {
+  std::vector<double> diameters, fractions;
+  std::int64_t count = 0;
+  double volume_fraction = 0.6, spacing = 1.15, jitter = 0.05, drop_speed = 0;
+  std::optional<double> target_height;
+  double settle_speed = 0.01, settle_time_max = 3.0, relax_time = 0.05;
+};
+
+struct BedCfg {
+  std::string file;
+};
+
+struct OutputCfg {
+  std::string dir;
+  double thermo_interval = 0.01, observables_interval = 0.001, snapshot_interval = 0;
+  double checkpoint_interval = 600;
+};
+
+struct Scene {
+  std::string source;  // scene file path ("" for inline text)
+  std::string kind;
+  std::string name;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  TimeCfg time;
+  MaterialCfg material;
+  Vec3 gravity{0, 0, -9.81};
+  Vec3 container{0.35, 0.15, 0.10};
+  std::optional<GrainsCfg> grains;
+  std::optional<PourCfg> pour;
+  std::optional<BedCfg> bed;
+  OutputCfg output;
+  Value resolved;             // the resolved tree (defaults filled in)
+  std::string resolved_yaml;  // the same as YAML text, stored in every output
+};
+
+// Load, merge `base:` chain, apply overrides, validate, and build a Scene.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from text (tests); `origin` names the text in errors.
+Scene scene_from_text(const std::string& text, const std::string& origin,
+                      const std::vector<std::string>& overrides = {});
+// Build from an already merged tree.
+Scene build_scene(const Value& merged, const std::string& source);
+
+}  // namespace sandfish::scene

@@ -1,0 +1,480 @@
+#include "sandfish/scene/schema.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace sandfish::scene {
+namespace fs = std::filesystem;
+
+namespace {
+
+Field sec(std::string key, std::string doc, std::vector<Field> fields, bool optional = true) {
+  Field f;
+  f.key = std::move(key);
+  f.type = Type::Map;
+  f.doc = std::move(doc);
+  f.fields = std::move(fields);
+  f.section = optional;
+  return f;
+}
+Field val(std::string key, Type type, std::string def, std::string unit, std::string doc) {
+  Field f;
+  f.key = std::move(key);
+  f.type = type;
+  f.def = std::move(def);
+  f.unit = std::move(unit);
+  f.doc = std::move(doc);
+  f.required = f.def.empty() && type != Type::Path && type != Type::OutPath;
+  return f;
+}
+Field num(std::string key, std::string def, std::string unit, std::string doc) {
+  return val(std::move(key), Type::Float, std::move(def), std::move(unit), std::move(doc));
+}
+Field choice(std::string key, std::vector<std::string> choices, std::string def, std::string doc) {
+  Field f = val(std::move(key), Type::Enum, std::move(def), "", std::move(doc));
+  f.choices = std::move(choices);
+  return f;
+}
+
+Field build_schema() {
+  Field root = sec("", "", {}, false);
+  root.fields = {
+      choice("kind", {"grains", "bed"}, "",
+             "What to simulate. `grains`: grains in the container (given explicitly, "
+             "poured, or loaded from a bed file) evolve for `time.duration`. `bed`: pour "
+             "grains into the container, settle them and write a bed file."),
+      val("name", Type::String, "\"\"", "",
+          "Run name; empty means the scene file's stem. Used in the default output folder."),
+      [] {
+        Field f = val("seed", Type::Int, "1", "", "Random seed (grain sizes, pour jitter).");
+        f.range(0, 4294967295.0);
+        return f;
+      }(),
+      [] {
+        Field f = val("threads", Type::Int, "0", "",
+                      "Worker threads; 0 uses OMP_NUM_THREADS or all cores. `--threads` "
+                      "overrides.");
+        f.range(0, 1024);
+        return f;
+      }(),
+      sec("time", "Time integration.",
+          {
+              num("duration", "0.1", "s", "Simulated time (kind `grains`).").positive(),
+              val("dt", Type::FloatOrAuto, "auto", "s",
+                  "Time step. `auto` resolves the shortest expected contact (at "
+                  "`impact_speed`) with `steps_per_contact` steps. An explicit dt that gives "
+                  "fewer than `min_steps_per_contact` steps is refused."),
+              num("steps_per_contact", "50", "", "Steps per shortest contact used by `dt: auto`.")
+                  .range(4, 1e6),
+              num("min_steps_per_contact", "10", "",
+                  "Refuse a time step that resolves the shortest contact with fewer steps.")
+                  .range(2, 1e6),
+              num("impact_speed", "1.0", "m/s",
+                  "Fastest relative speed expected at a contact; sets the shortest contact "
+                  "duration.")
+                  .positive(),
+          },
+          false),
+      sec("material", "Contact law (paper eq. 2, Table 1 'Simulation').",
+          {
+              num("density", "2470", "kg/m^3", "Grain density.").positive(),
+              num("k", "2e6", "kg s^-2 m^-1/2",
+                  "Hertz stiffness k in F_n = k d^1.5 - G_n v_n d^0.5.")
+                  .positive(),
+              num("G_n", "15", "kg m^-1/2 s^-1", "Viscoelastic damping G_n.").nonnegative(),
+              num("mu_pp", "0.10", "", "Grain-grain sliding friction coefficient.").range(0, 10),
+              num("mu_pw", "0.10", "",
+                  "Grain-wall friction coefficient (the paper gives none; we use mu_pp).")
+                  .range(0, 10),
+              num("mu_bp", "0.27", "", "Grain-body friction coefficient.").range(0, 10),
+              num("slip_kappa", "0.1", "",
+                  "Friction regularisation: below the slip speed at which Coulomb friction "
+                  "would reverse the slip within one step, friction acts as a viscous damper "
+                  "of rate slip_kappa*m_t/dt (docs/physics.md).")
+                  .range(0, 1, true),
+          },
+          false),
+      val("gravity", Type::Vec3, "[0, 0, -9.81]", "m/s^2", "Gravitational acceleration."),
+      sec("container", "The box holding the grains: floor and four side walls, open top.",
+          {
+              val("size", Type::Vec3, "[0.35, 0.15, 0.10]", "m",
+                  "Inner size (x, y, z); the floor is z = 0, walls at x = 0, Lx and y = 0, "
+                  "Ly. z is the height of the side walls, which extend upward without limit."),
+          },
+          false),
+      sec("grains", "Explicit grains (small scenes and tests).",
+          {
+              val("diameter", Type::FloatList, "[3.0e-3]", "m",
+                  "One diameter for all grains, or one per grain."),
+              val("positions", Type::Vec3List, "", "m", "Centre of each grain."),
+              val("velocities", Type::Vec3List, "[]", "m/s",
+                  "Initial velocity of each grain; empty means at rest."),
+              val("angular_velocities", Type::Vec3List, "[]", "rad/s",
+                  "Initial angular velocity of each grain; empty means zero."),
+          }),
+      sec("pour", "Pour a bidisperse mix into the container from a loose lattice.",
+          {
+              val("diameters", Type::FloatList, "[3.0e-3, 3.4e-3]", "m", "Grain diameters."),
+              val("fractions", Type::FloatList, "[0.5, 0.5]", "",
+                  "Number fraction of each diameter; must sum to 1."),
+              [] {
+                Field f = val("count", Type::Int, "0", "",
+                              "Number of grains; 0 derives it from `volume_fraction` and the "
+                              "container volume up to `target_height`.");
+                f.range(0, 1e8);
+                return f;
+              }(),
+              num("volume_fraction", "0.60", "",
+                  "Volume fraction used to derive `count` (paper: 0.60).")
+                  .range(0.05, 0.74, true),
+              num("spacing", "1.15", "", "Lattice spacing of the pour, in largest diameters.")
+                  .range(1.0, 3.0, true),
+              num("jitter", "0.05", "", "Random offset of lattice sites, in largest diameters.")
+                  .range(0, 0.5),
+              num("drop_speed", "0.0", "m/s", "Initial downward speed of poured grains.")
+                  .nonnegative(),
+              val("target_height", Type::FloatOrAuto, "auto", "m",
+                  "After settling, grains whose centre is above this height are removed; "
+                  "`auto` keeps them all."),
+              num("settle_speed", "0.01", "m/s",
+                  "The bed counts as settled when the fastest grain is slower than this.")
+                  .positive(),
+              num("settle_time_max", "3.0", "s",
+                  "Give up (with an error) if not settled after this much simulated time.")
+                  .positive(),
+              num("relax_time", "0.05", "s",
+                  "Simulated time to settle again after trimming to `target_height`.")
+                  .nonnegative(),
+          }),
+      sec("bed", "Start from a prepared bed file (written by a `bed` scene).",
+          {
+              val("file", Type::Path, "", "", "The bed file (HDF5)."),
+          }),
+      sec("output", "What to write and how often.",
+          {
+              val("dir", Type::OutPath, "", "",
+                  "Run folder; empty means runs/<name>. `-o DIR` overrides."),
+              num("thermo_interval", "0.01", "s", "Interval of the printed thermo table.")
+                  .positive(),
+              num("observables_interval", "0.001", "s", "Interval of time series in /observables.")
+                  .positive(),
+              num("snapshot_interval", "0", "s",
+                  "Interval of grain snapshots (position, velocity, radius) for ParaView; 0 "
+                  "writes the first and last state only.")
+                  .nonnegative(),
+              num("checkpoint_interval", "600", "s",
+                  "Wall-clock seconds between checkpoints of long runs; 0 disables.")
+                  .nonnegative(),
+          },
+          false),
+  };
+  return root;
+}
+
+std::string join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::string fmt_num(double x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return fmt::format("{:g}", x);
+}
+
+std::string range_text(const Field& f) {
+  const bool lo = std::isfinite(f.min), hi = std::isfinite(f.max);
+  if (lo && hi)
+    return fmt::format("{} {} and <= {}", f.min_exclusive ? ">" : ">=", fmt_num(f.min),
+                       fmt_num(f.max));
+  if (lo) return fmt::format("{} {}", f.min_exclusive ? ">" : ">=", fmt_num(f.min));
+  if (hi) return fmt::format("<= {}", fmt_num(f.max));
+  return "";
+}
+
+std::string expected_text(const Field& f) {
+  std::string unit = f.unit.empty() ? "" : " in " + f.unit;
+  switch (f.type) {
+    case Type::Map:
+      return "a section of keys";
+    case Type::Float:
+      return "a number" + unit;
+    case Type::Int:
+      return "an integer";
+    case Type::Bool:
+      return "true or false";
+    case Type::String:
+      return "a string";
+    case Type::Enum:
+      return "one of: " + join(f.choices, ", ");
+    case Type::Path:
+      return "the path of an existing file";
+    case Type::OutPath:
+      return "a path to write to";
+    case Type::Vec3:
+      return "a list of three numbers [x, y, z]" + unit;
+    case Type::FloatList:
+      return "a number or a list of numbers" + unit;
+    case Type::Vec3List:
+      return "a list of [x, y, z] triples" + unit;
+    case Type::FloatOrAuto:
+      return "a number" + unit + " or 'auto'";
+  }
+  return "";
+}
+
+bool parse_double(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  if (*b == '+') ++b;
+  auto r = std::from_chars(b, e, out);
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(out);
+}
+
+std::string path_of(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+void check_range(const Field& f, const std::string& path, const Value& v, double x) {
+  const bool below = f.min_exclusive ? !(x > f.min) : !(x >= f.min);
+  if (below || x > f.max)
+    throw SceneError(v.mark, path, fmt::format("must be {}, got {}", range_text(f), v.scalar));
+}
+
+Value scalar_like(const Value& v, std::string text) {
+  Value out;
+  out.kind = Value::Kind::Scalar;
+  out.scalar = std::move(text);
+  out.mark = v.mark;
+  return out;
+}
+
+double number(const Field& f, const std::string& path, const Value& v) {
+  double x;
+  if (!v.is_scalar() || !parse_double(v.scalar, x))
+    throw SceneError(v.mark, path,
+                     "expected " + expected_text(f) + ", got " +
+                         (v.is_scalar() ? "'" + v.scalar + "'"
+                                        : std::string("a ") + (v.is_map() ? "map" : "list")));
+  check_range(f, path, v, x);
+  return x;
+}
+
+Value resolve_value(const Field& f, const std::string& path, const Value& v);
+
+Value resolve_map(const Field& f, const std::string& path, const Value& v) {
+  if (!v.is_map())
+    throw SceneError(v.mark, path.empty() ? "(top level)" : path, "expected a section of keys");
+  std::vector<std::string> names;
+  for (const auto& c : f.fields) names.push_back(c.key);
+  for (size_t i = 0; i < v.map.size(); ++i) {
+    const std::string& key = v.map[i].first;
+    if (std::find(names.begin(), names.end(), key) != names.end()) continue;
+    const std::string near = nearest(key, names);
+    throw SceneError(v.key_marks[i], path_of(path, key),
+                     "unknown key" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                         " (valid keys" + (path.empty() ? "" : " in '" + path + "'") + ": " +
+                         join(names, ", ") + ")");
+  }
+  Value out;
+  out.kind = Value::Kind::Map;
+  out.mark = v.mark;
+  for (const auto& c : f.fields) {
+    const int i = v.index_of(c.key);
+    const std::string cp = path_of(path, c.key);
+    if (i >= 0) {
+      out.set(c.key, resolve_value(c, cp, v.map[i].second), v.key_marks[i]);
+      continue;
+    }
+    if (c.type == Type::Map) {
+      if (c.section) continue;  // absent section: not built
+      Value empty;
+      empty.kind = Value::Kind::Map;
+      empty.mark = v.mark;
+      out.set(c.key, resolve_map(c, cp, empty), v.mark);
+    } else if (c.required) {
+      throw SceneError(v.mark, cp, "required key is missing (expected " + expected_text(c) + ")");
+    } else if (!c.def.empty()) {
+      Value d = parse_yaml(c.def, "(default)");
+      d.mark = v.mark;
+      out.set(c.key, resolve_value(c, cp, d), v.mark);
+    }
+  }
+  return out;
+}
+
+Value resolve_value(const Field& f, const std::string& path, const Value& v) {
+  auto not_list = [&](const char* what) {
+    throw SceneError(v.mark, path,
+                     std::string("expected ") + what + ", got " +
+                         (v.is_scalar() ? "'" + v.scalar + "'" : "a map"));
+  };
+  switch (f.type) {
+    case Type::Map:
+      return resolve_map(f, path, v);
+    case Type::Float:
+      return scalar_like(v, fmt::format("{}", number(f, path, v)));
+    case Type::Int: {
+      double x = number(f, path, v);
+      if (x != std::floor(x))
+        throw SceneError(v.mark, path, "expected an integer, got '" + v.scalar + "'");
+      return scalar_like(v, fmt::format("{}", static_cast<long long>(x)));
+    }
+    case Type::Bool: {
+      static const std::vector<std::string> t{"true", "True", "yes", "on"},
+          fl{"false", "False", "no", "off"};
+      if (v.is_scalar() && std::count(t.begin(), t.end(), v.scalar)) return scalar_like(v, "true");
+      if (v.is_scalar() && std::count(fl.begin(), fl.end(), v.scalar))
+        return scalar_like(v, "false");
+      throw SceneError(v.mark, path, "expected true or false");
+    }
+    case Type::String:
+      if (!v.is_scalar()) throw SceneError(v.mark, path, "expected a string");
+      return v;
+    case Type::Enum: {
+      if (!v.is_scalar() ||
+          std::find(f.choices.begin(), f.choices.end(), v.scalar) == f.choices.end()) {
+        std::string got = v.is_scalar() ? v.scalar : "(not a word)";
+        std::string near = v.is_scalar() ? nearest(v.scalar, f.choices) : "";
+        throw SceneError(v.mark, path,
+                         "expected one of: " + join(f.choices, ", ") + "; got '" + got + "'" +
+                             (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+      }
+      return v;
+    }
+    case Type::Path: {
+      if (!v.is_scalar() || v.scalar.empty())
+        throw SceneError(v.mark, path, "expected the path of a file");
+      fs::path p(v.scalar);
+      if (p.is_relative() && v.mark.line > 0) p = fs::path(v.mark.file).parent_path() / p;
+      if (!fs::is_regular_file(p))
+        throw SceneError(v.mark, path,
+                         "file '" + v.scalar + "' not found (looked for " + p.string() + ")");
+      return scalar_like(v, fs::absolute(p).lexically_normal().string());
+    }
+    case Type::OutPath:
+      if (!v.is_scalar()) throw SceneError(v.mark, path, "expected a path");
+      return v;
+    case Type::FloatOrAuto:
+      if (v.is_scalar() && v.scalar == "auto") return v;
+      return scalar_like(v, fmt::format("{}", number(f, path, v)));
+    case Type::Vec3: {
+      if (!v.is_seq() || v.seq.size() != 3) not_list("a list of three numbers [x, y, z]");
+      Value out = v;
+      Field elem = f;
+      elem.type = Type::Float;
+      for (size_t i = 0; i < 3; ++i)
+        out.seq[i] = resolve_value(elem, fmt::format("{}[{}]", path, i), v.seq[i]);
+      return out;
+    }
+    case Type::FloatList: {
+      Field elem = f;
+      elem.type = Type::Float;
+      Value out;
+      out.kind = Value::Kind::Seq;
+      out.mark = v.mark;
+      if (v.is_scalar()) {
+        out.seq.push_back(resolve_value(elem, path, v));
+        return out;
+      }
+      if (!v.is_seq()) not_list("a number or a list of numbers");
+      for (size_t i = 0; i < v.seq.size(); ++i)
+        out.seq.push_back(resolve_value(elem, fmt::format("{}[{}]", path, i), v.seq[i]));
+      return out;
+    }
+    case Type::Vec3List: {
+      if (!v.is_seq()) not_list("a list of [x, y, z] triples");
+      Field elem = f;
+      elem.type = Type::Vec3;
+      Value out = v;
+      for (size_t i = 0; i < v.seq.size(); ++i)
+        out.seq[i] = resolve_value(elem, fmt::format("{}[{}]", path, i), v.seq[i]);
+      return out;
+    }
+  }
+  return v;
+}
+
+// The table of a section's plain (non-section) keys.
+void markdown_table(const Field& f, std::ostringstream& md) {
+  md << "| key | type | default | unit | range | meaning |\n|---|---|---|---|---|---|\n";
+  for (const auto& g : f.fields) {
+    if (g.type == Type::Map) continue;
+    md << "| `" << g.key << "` | " << expected_text(g) << " | "
+       << (g.required      ? "**required**"
+           : g.def.empty() ? "—"
+                           : "`" + g.def + "`")
+       << " | " << (g.unit.empty() ? "—" : g.unit) << " | "
+       << (range_text(g).empty() ? "—" : range_text(g)) << " | " << g.doc << " |\n";
+  }
+}
+
+void markdown_fields(const Field& f, const std::string& path, std::ostringstream& md) {
+  for (const auto& c : f.fields) {
+    const std::string cp = path_of(path, c.key);
+    if (c.type == Type::Map) {
+      md << "\n## `" << cp << "`" << (c.section ? " (optional section)" : "") << "\n\n"
+         << c.doc << "\n\n";
+      markdown_table(c, md);
+      markdown_fields(c, cp, md);
+    }
+  }
+}
+
+}  // namespace
+
+const Field& scene_schema() {
+  static const Field schema = build_schema();
+  return schema;
+}
+
+Value resolve(const Field& schema, const Value& in) { return resolve_value(schema, "", in); }
+
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  auto dist = [](const std::string& a, const std::string& b) {
+    std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+      cur[0] = i;
+      for (size_t j = 1; j <= b.size(); ++j)
+        cur[j] =
+            std::min({prev[j] + 1, cur[j - 1] + 1,
+                      prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1)});
+      std::swap(prev, cur);
+    }
+    return prev[b.size()];
+  };
+  std::string best;
+  size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    size_t d = dist(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+std::string schema_markdown(const Field& schema) {
+  std::ostringstream md;
+  md << "# Scene file reference\n\n"
+     << "Generated from the schema in `src/sandfish/scene/schema.cpp` by "
+        "`sandfish schema`; a test fails when this page and the schema disagree.\n"
+     << "All values are SI. A key holding degrees ends in `_deg`. A scene may start with "
+        "`base: parent.yaml` to deep-merge a parent scene (the child wins; a child value of "
+        "`null` removes the parent's entry). `sandfish run --set key.path=value` overrides "
+        "any key and passes the same validation.\n\n";
+  md << "## Top level\n\n";
+  markdown_table(schema, md);
+  markdown_fields(schema, "", md);
+  return md.str();
+}
+
+}  // namespace sandfish::scene
