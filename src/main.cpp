@@ -7,6 +7,7 @@
 
 #include "sandfish/errors.hpp"
 #include "sandfish/run/console.hpp"
+#include "sandfish/run/model.hpp"
 #include "sandfish/run/runner.hpp"
 #include "sandfish/scene/scene.hpp"
 #include "sandfish/scene/schema.hpp"
@@ -68,8 +69,10 @@ int main(int argc, char** argv) {
     }
     const sandfish::scene::Scene scene = sandfish::scene::load_scene(scene_path, sets);
     if (*check) {
-      std::printf("# %s: valid (kind %s)\n%s", scene_path.c_str(), scene.kind.c_str(),
-                  scene.resolved_yaml.c_str());
+      const auto ts = sandfish::run::choose_time_step(scene, sandfish::run::smallest_radius(scene));
+      std::printf("# %s: valid (kind %s)\n# dt = %.4g s (%s), %.1f steps per shortest contact\n%s",
+                  scene_path.c_str(), scene.kind.c_str(), ts.dt, ts.automatic ? "auto" : "set",
+                  ts.steps_per_contact, scene.resolved_yaml.c_str());
       return kOk;
     }
     sandfish::run::install_signal_handlers();

@@ -1,2 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+set(SANDFISH_TEST_SOURCES
+  scene/test_scene.cpp
+  io/test_h5md.cpp
+  contact/test_hertz.cpp
+  dem/test_engine.cpp
+  dem/test_bed.cpp
+)
+add_executable(sandfish_tests ${SANDFISH_TEST_SOURCES})
+target_link_libraries(sandfish_tests PRIVATE sandfish_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(sandfish_tests PRIVATE
+  SANDFISH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SANDFISH_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
+gtest_discover_tests(sandfish_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# Command-line behaviour: exit codes, the default scene, and h5py reading the output.
+add_test(NAME cli.exit_codes
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_cli.py $<TARGET_FILE:sandfish>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/cli)

@@ -9,6 +9,9 @@
 namespace sandfish::dem {
 
 namespace {
+// Below this many grains the threads cost more than they save.
+constexpr std::int64_t kParallelMin = 2000;
+
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -118,7 +121,7 @@ void Engine::rebuild() {
   };
   nbr_start_.assign(n + 1, 0);
   const std::int64_t sn = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
   for (std::int64_t i = 0; i < sn; ++i) {
     std::uint32_t k = 0;
     visit(static_cast<std::uint32_t>(i), [&k](std::uint32_t) { ++k; });
@@ -126,7 +129,7 @@ void Engine::rebuild() {
   }
   for (std::size_t i = 0; i < n; ++i) nbr_start_[i + 1] += nbr_start_[i];
   nbr_.resize(nbr_start_[n]);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
   for (std::int64_t i = 0; i < sn; ++i) {
     std::uint32_t k = nbr_start_[i];
     visit(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { nbr_[k++] = j; });
@@ -214,7 +217,8 @@ void Engine::pair_forces() {
   const contact::LawParams base{p_.k, p_.G_n, p_.mu_pp, 0};
   const int nslab = static_cast<int>(slab_start_.size()) - 1;
   for (int colour = 0; colour < 2; ++colour) {
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, \
+                                  1) if (static_cast <std::int64_t>(g_.size()) >= kParallelMin)
     for (int s = colour; s < nslab; s += 2) {
       contact::LawParams law = base;
       double elastic = 0, overlap = 0;
@@ -269,7 +273,7 @@ void Engine::wall_forces() {
   const contact::LawParams base{p_.k, p_.G_n, p_.mu_pw, 0};
   double elastic = 0, overlap = 0;
   std::size_t contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : elastic, contacts) reduction(max : overlap)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(+ : elastic, contacts) reduction(max : overlap)
   for (std::int64_t i = 0; i < n; ++i) {
     const double pos[3] = {g_.x[i], g_.y[i], g_.z[i]};
     const double r = g_.r[i];
@@ -316,7 +320,7 @@ void Engine::begin_step() {
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt, dt = p_.dt;
   double maxd2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : maxd2)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : maxd2)
   for (std::int64_t i = 0; i < n; ++i) {
     const double im = inv_mass[i], ii = inv_inertia[i];
     g_.vx[i] += h * fx[i] * im;
@@ -346,7 +350,7 @@ void Engine::compute_forces() {
   const double t0 = now();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     fx[i] = mass[i] * gx;
     fy[i] = mass[i] * gy;
@@ -366,7 +370,7 @@ void Engine::finish_step() {
   const double t0 = now();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     const double im = inv_mass[i], ii = inv_inertia[i];
     g_.vx[i] += h * fx[i] * im;

@@ -164,10 +164,10 @@ std::string read_attr_string(hid_t obj, const std::string& name) {
   Handle ftype(H5Aget_type(a), H5Tclose);
   size_t n = H5Tget_size(ftype);
   Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mtype, n);
-  std::string s(n, '\0');
+  H5Tset_size(mtype, n + 1);  // room for the terminator of a NULLTERM memory string
+  std::string s(n + 1, '\0');
   H5Aread(a, mtype, s.data());
-  s.resize(s.find('\0') == std::string::npos ? n : s.find('\0'));
+  s.resize(s.find('\0'));
   return s;
 }
 
@@ -265,10 +265,10 @@ std::string read_string(hid_t loc, const std::string& name) {
   Handle ftype(H5Dget_type(ds), H5Tclose);
   size_t n = H5Tget_size(ftype);
   Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mtype, n);
-  std::string s(n, '\0');
+  H5Tset_size(mtype, n + 1);  // room for the terminator of a NULLTERM memory string
+  std::string s(n + 1, '\0');
   H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
-  s.resize(s.find('\0') == std::string::npos ? n : s.find('\0'));
+  s.resize(s.find('\0'));
   return s;
 }
 

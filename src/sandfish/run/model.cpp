@@ -9,6 +9,7 @@
 #include "sandfish/contact/hertz.hpp"
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/io/grainfile.hpp"
+#include "sandfish/io/h5.hpp"
 
 namespace sandfish::run {
 
@@ -36,6 +37,19 @@ TimeStep choose_time_step(const scene::Scene& s, double r) {
     ts.steps_per_contact = s.time.steps_per_contact;
   }
   return ts;
+}
+
+double smallest_radius(const scene::Scene& s) {
+  std::vector<double> d;
+  if (s.grains) d = s.grains->diameter;
+  if (s.pour) d = s.pour->diameters;
+  if (s.bed) {
+    io::Handle f = io::open_file(s.bed->file);
+    io::Handle g = io::open_group(f, "/grains");
+    for (double r : io::read_doubles(g, "radius")) d.push_back(2 * r);
+  }
+  if (d.empty()) return 1.5e-3;
+  return 0.5 * *std::min_element(d.begin(), d.end());
 }
 
 dem::EngineParams engine_params(const scene::Scene& s, double dt) {

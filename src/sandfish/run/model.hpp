@@ -20,6 +20,9 @@ struct TimeStep {
 // safe value.
 TimeStep choose_time_step(const scene::Scene& s, double smallest_radius);
 
+// Radius of the smallest grain the scene will hold (reads a bed file's radii).
+double smallest_radius(const scene::Scene& s);
+
 dem::EngineParams engine_params(const scene::Scene& s, double dt);
 
 // Initial grains from the scene's grains, pour or bed section. For a bed

@@ -265,9 +265,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   // Grains and time step.
   std::array<double, 3> box{};
   dem::Grains grains = initial_grains(s, box);
-  double rmin = 1e300;
-  for (double r : grains.r) rmin = std::min(rmin, r);
-  if (grains.size() == 0) rmin = 1.5e-3;
+  const double rmin = smallest_radius(s);
   const TimeStep ts = choose_time_step(s, rmin);
   dem::EngineParams params = engine_params(s, ts.dt);
   params.box = box;
@@ -337,11 +335,12 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
       bool settled = false;
       while (!settled) {
         if (engine.time() >= p.settle_time_max) {
+          rec.checkpoint();
           h5.abandon("bed did not settle");
           throw InstabilityError(fmt::format(
               "the bed did not settle within pour.settle_time_max = {:g} s (fastest grain "
               "{:.3g} m/s, threshold pour.settle_speed = {:g} m/s); raise settle_time_max or "
-              "settle_speed. A checkpoint is in {}",
+              "settle_speed, then continue from {}/checkpoint.h5 with --resume",
               p.settle_time_max, engine.thermo().max_speed, p.settle_speed, dir));
         }
         advance_until(engine, rec, engine.time() + check_dt);

@@ -1,5 +1,7 @@
 #include "sandfish/scene/scene.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
 
@@ -112,7 +114,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
     for (double f : c.fractions) sum += f;
     if (std::abs(sum - 1.0) > 1e-9)
       throw SceneError(need(*p, "fractions").mark, "pour.fractions",
-                       "fractions must sum to 1, they sum to " + std::to_string(sum));
+                       fmt::format("fractions must sum to 1, they sum to {:g}", sum));
     for (double d : c.diameters)
       if (!(d > 0)) throw SceneError(need(*p, "diameters").mark, "pour.diameters", "must be > 0");
     s.pour = c;
@@ -131,12 +133,12 @@ Scene build_scene(const Value& merged, const std::string& source) {
   const int sources = (s.grains ? 1 : 0) + (s.pour ? 1 : 0) + (s.bed ? 1 : 0);
   if (s.kind == "grains" && sources != 1)
     throw SceneError(kind_mark, "kind",
-                     "kind 'grains' needs exactly one grain source: a 'grains', 'pour' or "
+                     "a 'grains' scene needs exactly one grain source: a 'grains', 'pour' or "
                      "'bed' section (this scene has " +
                          std::to_string(sources) + ")");
   if (s.kind == "bed" && (!s.pour || s.grains || s.bed))
     throw SceneError(kind_mark, "kind",
-                     "kind 'bed' needs a 'pour' section and no 'grains' or 'bed' section");
+                     "a 'bed' scene needs a 'pour' section and no 'grains' or 'bed' section");
   return s;
 }
 

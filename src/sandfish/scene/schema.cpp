@@ -311,9 +311,10 @@ Value resolve_map(const Field& f, const std::string& path, const Value& v) {
 
 Value resolve_value(const Field& f, const std::string& path, const Value& v) {
   auto not_list = [&](const char* what) {
-    throw SceneError(v.mark, path,
-                     std::string("expected ") + what + ", got " +
-                         (v.is_scalar() ? "'" + v.scalar + "'" : "a map"));
+    const std::string got = v.is_scalar() ? "'" + v.scalar + "'"
+                            : v.is_seq()  ? fmt::format("a list of {}", v.seq.size())
+                                          : std::string("a map");
+    throw SceneError(v.mark, path, std::string("expected ") + what + ", got " + got);
   };
   switch (f.type) {
     case Type::Map:

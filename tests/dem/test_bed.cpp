@@ -1,0 +1,63 @@
+// A small poured and settled bed: interior volume fraction near the paper's
+// 0.60, pressure increasing with depth close to the hydrostatic weight of the
+// grains above, and a bed file that another scene loads back.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "sandfish/dem/bed.hpp"
+#include "sandfish/io/grainfile.hpp"
+#include "sandfish/run/runner.hpp"
+#include "sandfish/scene/scene.hpp"
+
+using namespace sandfish;
+namespace fs = std::filesystem;
+
+TEST(SphereSlab, CapVolumesAddUp) {
+  const double r = 1e-3, v = 4.0 / 3.0 * M_PI * r * r * r;
+  EXPECT_NEAR(dem::sphere_slab_volume(0, r, -1, 1), v, 1e-18);
+  EXPECT_NEAR(dem::sphere_slab_volume(0, r, -1, 0), 0.5 * v, 1e-18);
+  EXPECT_NEAR(dem::sphere_slab_volume(0, r, -0.3e-3, 0.2e-3) +
+                  dem::sphere_slab_volume(0, r, 0.2e-3, 2e-3) +
+                  dem::sphere_slab_volume(0, r, -2e-3, -0.3e-3),
+              v, 1e-18);
+}
+
+TEST(Bed, SmallPouredBedSettlesToPaperPacking) {
+  const auto s = scene::scene_from_text(R"(
+kind: bed
+seed: 4
+time: {impact_speed: 0.5, steps_per_contact: 25}
+container: {size: [0.04, 0.04, 0.03]}
+pour: {settle_speed: 0.02, relax_time: 0.01}
+output: {thermo_interval: 0.05}
+)",
+                                        "inline");
+  run::RunOptions opt;
+  opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/small_bed";
+  fs::remove_all(opt.out_dir);
+  opt.quiet = true;
+  const auto res = run::run_scene(s, opt);
+  const auto& b = res.summary["bed"];
+  const double phi = b["volume_fraction_interior"];
+  std::cout << "small bed: " << b["grains"] << " grains, interior phi " << phi << ", coordination "
+            << b["coordination"] << ", settled at " << b["settle_time_s"] << " s\n";
+  // Poured frictional spheres (mu = 0.1) pack near 0.60-0.62 (the paper's 0.60).
+  EXPECT_GT(phi, 0.57);
+  EXPECT_LT(phi, 0.64);
+  // Pressure grows with depth, and sigma_zz is close to the weight of the grains above
+  // (phi rho g depth; walls carry part of it, so it may be lower, never much higher).
+  const auto depth = b["depth_m"].get<std::vector<double>>();
+  const auto szz = b["sigma_zz_pa"].get<std::vector<double>>();
+  ASSERT_GE(depth.size(), 4u);
+  for (std::size_t k = 2; k + 1 < depth.size(); ++k) {
+    const double hydro = phi * 2470 * 9.81 * depth[k];
+    EXPECT_GT(szz[k], 0.5 * hydro) << depth[k];
+    EXPECT_LT(szz[k], 1.2 * hydro) << depth[k];
+  }
+  EXPECT_GT(szz[depth.size() - 2], szz[1]);
+  // The bed file loads back with the same grains.
+  const auto f = io::read_grain_file(opt.out_dir + "/bed.h5");
+  EXPECT_EQ(f.grains.size(), b["grains"].get<std::size_t>());
+  EXPECT_EQ(f.format, "sandfish-bed-1");
+}

@@ -1,0 +1,263 @@
+// The DEM engine against closed forms and conservation laws: a sphere
+// sliding into rolling, oblique impacts (Chung & Ooi 2011), energy with an
+// elastic frictionless law, momentum in a free cloud, forces against a
+// brute-force O(N^2) evaluation, and bit-identical results across threads.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <random>
+
+#include "../support.hpp"
+#include "sandfish/dem/bed.hpp"
+#include "sandfish/dem/engine.hpp"
+
+using namespace sandfish;
+
+namespace {
+
+// A 3.0 mm grain resting on the floor at its equilibrium overlap.
+dem::Engine grain_on_floor(double vx, double mu, double dt) {
+  dem::EngineParams p;
+  p.box = {0.1, 0.02, 0.02};
+  p.mu_pw = mu;
+  p.dt = dt;
+  const double r = 1.5e-3, m = test::grain_mass(r);
+  const double d_eq = std::pow(m * 9.81 / p.k, 2.0 / 3.0);
+  dem::Grains g;
+  g.add(0.01, 0.01, r - d_eq, r);
+  g.vx = {vx};
+  return dem::Engine(p, g);
+}
+
+// An oblique impact on the floor, no gravity: returns the grain after rebound.
+dem::Grains oblique_impact(double vn, double vt, double mu) {
+  const double r = 1.5e-3, m = test::grain_mass(r);
+  dem::EngineParams p;
+  p.gravity = {0, 0, 0};
+  p.box = {0.1, 0.02, 0.02};
+  p.mu_pw = mu;
+  p.dt = contact::hertz_contact_time(m, p.k, vn) / 200;
+  dem::Grains g;
+  g.add(0.01, 0.01, r + 2 * vn * p.dt, r);
+  g.vx = {vt};
+  g.vz = {-vn};
+  dem::Engine e(p, g);
+  while (e.grains().vz[0] < 0 || e.grains().z[0] < r) e.step();
+  return e.grains();
+}
+
+std::uint64_t state_hash(const dem::Grains& g) {
+  // FNV-1a over the bits of positions and velocities, in grain-id order.
+  std::vector<std::size_t> order(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) order[g.id[i]] = i;
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](double x) {
+    std::uint64_t b;
+    std::memcpy(&b, &x, 8);
+    for (int k = 0; k < 8; ++k) h = (h ^ ((b >> (8 * k)) & 0xff)) * 1099511628211ull;
+  };
+  for (std::size_t i : order)
+    for (double x : {g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i], g.wx[i], g.wy[i], g.wz[i]})
+      mix(x);
+  return h;
+}
+
+// A small poured bed, stepped `steps` times on `threads` threads.
+std::uint64_t poured_hash(int threads, int steps) {
+  omp_set_num_threads(threads);
+  dem::PourSpec spec;
+  spec.count = 4000;  // above the engine's threshold for going parallel
+  spec.seed = 11;
+  dem::EngineParams p;
+  p.box = {0.06, 0.04, 0.05};
+  p.dt = 5e-6;
+  dem::Engine e(p, dem::pour_lattice(spec, p.box));
+  for (int s = 0; s < steps; ++s) e.step();
+  omp_set_num_threads(2);
+  return state_hash(e.grains());
+}
+
+}  // namespace
+
+TEST(Friction, SlidingSphereDeceleratesAtMuGThenRollsAtFiveSevenths) {
+  const double v0 = 0.1, mu = 0.1, g = 9.81, dt = 2e-6;
+  dem::Engine e = grain_on_floor(v0, mu, dt);
+  const double t_slip = 2 * v0 / (7 * mu * g);  // slip ends: v0 - mu g t = (5/2) mu g t
+  double v_a = 0, t_a = 0.2 * t_slip, v_b = 0, t_b = 0.8 * t_slip;
+  while (e.time() < 2 * t_slip) {
+    e.step();
+    if (v_a == 0 && e.time() >= t_a) v_a = e.grains().vx[0], t_a = e.time();
+    if (v_b == 0 && e.time() >= t_b) v_b = e.grains().vx[0], t_b = e.time();
+  }
+  const double decel = (v_a - v_b) / (t_b - t_a);
+  EXPECT_NEAR(decel / (mu * g), 1.0, 0.005) << "deceleration " << decel;
+  EXPECT_NEAR(e.grains().vx[0] / (5.0 / 7.0 * v0), 1.0, 0.002);
+  // Rolling without slip: the contact point (-r z) is at rest, so v_x = w_y r.
+  EXPECT_NEAR(e.grains().wy[0] * 1.5e-3 / e.grains().vx[0], 1.0, 0.005);
+}
+
+TEST(Friction, RegularisationLimitIsExactCoulomb) {
+  // Halving dt halves the regularisation speed; the rolling speed converges to 5/7 v0.
+  double prev_err = 1;
+  for (double dt : {8e-6, 4e-6, 2e-6}) {
+    dem::Engine e = grain_on_floor(0.1, 0.1, dt);
+    while (e.time() < 0.06) e.step();
+    const double err = std::abs(e.grains().vx[0] / (5.0 / 7.0 * 0.1) - 1);
+    EXPECT_LE(err, prev_err * 1.01 + 1e-6) << dt;
+    EXPECT_LT(err, 0.005) << dt;
+    prev_err = err;
+  }
+}
+
+TEST(ObliqueImpact, GrossSlidingFollowsCoulombImpulse) {
+  // Chung & Ooi (2011) test 6 regime of sliding throughout the impact:
+  // v_t' = v_t - mu (1 + e) v_n and w' r = (5/2) mu (1 + e) v_n.
+  const double vn = 0.2, vt = 1.0, mu = 0.1, r = 1.5e-3;
+  const auto g = oblique_impact(vn, vt, mu);
+  const double e = g.vz[0] / vn;
+  EXPECT_GT(e, 0.8);
+  EXPECT_NEAR(g.vx[0], vt - mu * (1 + e) * vn, 1e-3 * vt);
+  EXPECT_NEAR(g.wy[0] * r, 2.5 * mu * (1 + e) * vn, 1e-2 * 2.5 * mu * (1 + e) * vn);
+}
+
+TEST(ObliqueImpact, SmallAnglesEndRolling) {
+  // Below v_t / v_n = (7/2) mu (1 + e) slip stops during the impact: the grain
+  // leaves rolling, v_t' = (5/7) v_t and w' r = v_t'.
+  const double vn = 0.2, vt = 0.05, mu = 0.27, r = 1.5e-3;
+  const auto g = oblique_impact(vn, vt, mu);
+  EXPECT_NEAR(g.vx[0] / (5.0 / 7.0 * vt), 1.0, 0.01);
+  EXPECT_NEAR(g.wy[0] * r / g.vx[0], 1.0, 0.01);
+}
+
+TEST(Conservation, ElasticFrictionlessGasConservesEnergy) {
+  // G_n = 0, mu = 0: total energy (kinetic + gravitational + elastic) is a
+  // constant of motion. Velocity Verlet keeps the error bounded, O(dt^2).
+  dem::EngineParams p;
+  p.G_n = 0;
+  p.mu_pp = p.mu_pw = 0;
+  p.box = {0.02, 0.02, 0.02};
+  const double m = test::grain_mass(1.5e-3);
+  p.dt = contact::hertz_contact_time(0.5 * m, p.k, 1.0) / 50;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  dem::PourSpec spec;
+  spec.count = 60;
+  spec.spacing = 1.4;
+  spec.seed = 3;
+  dem::Grains g = dem::pour_lattice(spec, p.box);
+  for (std::size_t i = 0; i < g.size(); ++i) g.vx[i] = u(rng), g.vy[i] = u(rng), g.vz[i] = u(rng);
+  dem::Engine e(p, g);
+  e.compute_forces();
+  auto energy = [&] {
+    const auto t = e.thermo();
+    return t.kinetic + t.potential + t.elastic;
+  };
+  const double e0 = energy();
+  double worst = 0;
+  std::size_t collisions = 0;
+  while (e.time() < 0.3) {
+    e.step();
+    collisions += e.thermo().contacts;
+    worst = std::max(worst, std::abs(energy() - e0) / e0);
+  }
+  std::cout << "largest relative energy error " << worst << " over " << e.steps() << " steps\n";
+  EXPECT_GT(collisions, 1000u);  // steps spent in grain-grain contact: many collisions
+  // Measured 3.7e-5 at 50 steps per contact; the bound leaves a factor ~5 for other seeds.
+  EXPECT_LT(worst, 2e-4) << "largest relative energy error " << worst;
+}
+
+TEST(Conservation, FreeCloudConservesMomentumAndAngularMomentum) {
+  dem::EngineParams p = test::free_space(2e-6);
+  p.mu_pp = 0.3;
+  std::mt19937_64 rng(9);  // grains start 0.2-0.4 mm apart, converging
+  std::uniform_real_distribution<double> u(-1, 1);
+  dem::Grains g;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 4; ++k)
+        g.add(3.6e-3 * i, 3.6e-3 * j, 3.6e-3 * k, i % 2 ? 1.5e-3 : 1.7e-3);
+  double scale_p = 0, scale_l = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    // Converging velocities plus spin: many frictional, damped collisions.
+    g.vx[i] = -20 * (g.x[i] - 7.2e-3) + 0.2 * u(rng);
+    g.vy[i] = -20 * (g.y[i] - 7.2e-3) + 0.2 * u(rng);
+    g.vz[i] = -20 * (g.z[i] - 5.4e-3) + 0.2 * u(rng);
+    g.wx[i] = 100 * u(rng);
+    g.wz[i] = 100 * u(rng);
+    const double m = test::grain_mass(g.r[i]);
+    scale_p += m * 0.3;
+    scale_l += m * 0.3 * 0.02;
+  }
+  dem::Engine e(p, g);
+  const auto t0 = e.thermo();
+  for (int s = 0; s < 20000; ++s) e.step();
+  const auto t1 = e.thermo();
+  EXPECT_LT(t1.kinetic, 0.99 * t0.kinetic);  // collisions happened and dissipated
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_NEAR(t1.momentum[d], t0.momentum[d], 1e-13 * scale_p) << d;
+    EXPECT_NEAR(t1.angular_momentum[d], t0.angular_momentum[d], 1e-12 * scale_l) << d;
+  }
+}
+
+TEST(Neighbours, ForcesMatchBruteForce) {
+  // A compressed random packing: the engine's cell/Verlet/slab forces equal a
+  // direct O(N^2) sum of the same contact law over all pairs.
+  dem::EngineParams p = test::free_space(2e-6);
+  p.skin = 2e-4;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0, 1);
+  dem::Grains g;
+  for (int i = 0; i < 800; ++i) {
+    const double r = u(rng) < 0.5 ? 1.5e-3 : 1.7e-3;
+    g.add(0.03 * u(rng), 0.02 * u(rng), 0.02 * u(rng), r);
+    g.vx.back() = u(rng) - 0.5, g.wz.back() = 100 * (u(rng) - 0.5);
+  }
+  dem::Engine e(p, g);
+  for (int s = 0; s < 50; ++s) e.step();  // let the list age through rebuilds
+  ASSERT_GT(e.rebuilds(), 1u);
+  e.compute_forces();
+  const auto& s = e.grains();
+  const std::size_t n = s.size();
+  std::vector<double> f(3 * n, 0.0);
+  contact::LawParams law{p.k, p.G_n, p.mu_pp, 0};
+  std::size_t contacts = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double d[3] = {s.x[i] - s.x[j], s.y[i] - s.y[j], s.z[i] - s.z[j]};
+      const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double delta = s.r[i] + s.r[j] - dist;
+      if (delta <= 0) continue;
+      ++contacts;
+      const double nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
+      const double ai = s.r[i] - delta / 2, aj = s.r[j] - delta / 2;
+      const double w[3] = {ai * s.wx[i] + aj * s.wx[j], ai * s.wy[i] + aj * s.wy[j],
+                           ai * s.wz[i] + aj * s.wz[j]};
+      const double v[3] = {s.vx[i] - s.vx[j] - (w[1] * nn[2] - w[2] * nn[1]),
+                           s.vy[i] - s.vy[j] - (w[2] * nn[0] - w[0] * nn[2]),
+                           s.vz[i] - s.vz[j] - (w[0] * nn[1] - w[1] * nn[0])};
+      const double mi = e.mass[i], mj = e.mass[j];
+      law.c_max = p.kappa / p.dt * (2.0 / 7.0) * mi * mj / (mi + mj);
+      double fij[3];
+      contact::contact_force(law, delta, nn, v, fij);
+      for (int k = 0; k < 3; ++k) {
+        f[3 * i + k] += fij[k];
+        f[3 * j + k] -= fij[k];
+      }
+    }
+  EXPECT_GT(contacts, 100u);
+  EXPECT_EQ(e.thermo().contacts, contacts);
+  double fmax = 0;
+  for (double x : f) fmax = std::max(fmax, std::abs(x));
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(e.fx[i], f[3 * i], 1e-12 * fmax) << i;
+    EXPECT_NEAR(e.fy[i], f[3 * i + 1], 1e-12 * fmax) << i;
+    EXPECT_NEAR(e.fz[i], f[3 * i + 2], 1e-12 * fmax) << i;
+  }
+}
+
+TEST(Determinism, BitIdenticalRunToRunAndAcrossThreadCounts) {
+  const auto a = poured_hash(1, 1500);
+  EXPECT_EQ(a, poured_hash(1, 1500));
+  EXPECT_EQ(a, poured_hash(2, 1500));
+}

@@ -1,0 +1,148 @@
+// Scene files: every bad scene gets its precise error; good scenes, `base:`
+// and `--set` resolve to the expected values; the reference page matches
+// the schema.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "sandfish/errors.hpp"
+#include "sandfish/run/model.hpp"
+#include "sandfish/scene/scene.hpp"
+#include "sandfish/scene/schema.hpp"
+
+namespace fs = std::filesystem;
+using namespace sandfish;
+
+namespace {
+const std::string kSrc = SANDFISH_SOURCE_DIR;
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
+    s.replace(p, from.size(), to);
+  return s;
+}
+
+// The error a scene produces when loaded and checked as `sandfish check` does.
+std::string error_of(const std::string& path, const std::vector<std::string>& sets = {}) {
+  try {
+    scene::Scene s = scene::load_scene(path, sets);
+    run::choose_time_step(s, run::smallest_radius(s));
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST(BadScenes, EachGetsItsExactError) {
+  const fs::path dir = fs::path(kSrc) / "tests/scenes/bad";
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string path = entry.path().string();
+    std::ifstream in(path);
+    std::string first;
+    std::getline(in, first);
+    ASSERT_EQ(first.rfind("# expect: ", 0), 0u) << path << " lacks an '# expect:' first line";
+    std::string want = replace_all(first.substr(10), "{file}", path);
+    want = replace_all(want, "{dir}", dir.string());
+    EXPECT_EQ(error_of(path), want) << path;
+    ++n;
+  }
+  EXPECT_GE(n, 15);
+}
+
+TEST(GoodScenes, BaseMergesParentAndChildWins) {
+  const auto s = scene::load_scene(kSrc + "/tests/scenes/good/base_child.yaml");
+  EXPECT_EQ(s.seed, 9u);                       // child
+  EXPECT_DOUBLE_EQ(s.time.duration, 0.02);     // child
+  EXPECT_DOUBLE_EQ(s.time.impact_speed, 0.5);  // parent
+  EXPECT_DOUBLE_EQ(s.container[0], 0.02);      // parent
+  EXPECT_DOUBLE_EQ(s.material.density, 2470);  // default
+  EXPECT_DOUBLE_EQ(s.material.k, 2e6);
+  EXPECT_DOUBLE_EQ(s.material.G_n, 15);
+  EXPECT_DOUBLE_EQ(s.material.mu_pp, 0.10);
+  EXPECT_DOUBLE_EQ(s.material.mu_bp, 0.27);
+  EXPECT_EQ(s.name, "base_child");
+  ASSERT_TRUE(s.grains);
+  EXPECT_EQ(s.grains->positions.size(), 1u);
+  EXPECT_FALSE(s.pour);
+  EXPECT_FALSE(s.time.dt);  // auto
+}
+
+TEST(GoodScenes, SetOverridesPassValidation) {
+  const std::string p = kSrc + "/tests/scenes/good/base_child.yaml";
+  const auto s = scene::load_scene(p, {"material.k=5e6", "gravity=[0, 0, -1]", "time.dt=1e-6"});
+  EXPECT_DOUBLE_EQ(s.material.k, 5e6);
+  EXPECT_DOUBLE_EQ(s.gravity[2], -1);
+  ASSERT_TRUE(s.time.dt);
+  EXPECT_DOUBLE_EQ(*s.time.dt, 1e-6);
+  EXPECT_EQ(error_of(p, {"material.kk=1"}),
+            "--set material.kk=1: material.kk: unknown key; did you mean 'k'? (valid keys in "
+            "'material': density, k, G_n, mu_pp, mu_pw, mu_bp, slip_kappa)");
+  EXPECT_EQ(error_of(p, {"material.k=-1"}), "--set material.k=-1: material.k: must be > 0, got -1");
+  EXPECT_EQ(error_of(p, {"material.k"}), "--set material.k: expected --set key.path=value");
+  // A null override removes a section: the grains go, so the scene has no source.
+  EXPECT_NE(error_of(p, {"grains="}).find("needs exactly one grain source"), std::string::npos);
+}
+
+TEST(GoodScenes, BaseCycleIsRefused) {
+  const fs::path dir = fs::path(SANDFISH_TEST_OUT) / "cycle";
+  fs::create_directories(dir);
+  std::ofstream(dir / "a.yaml") << "base: b.yaml\nkind: grains\n";
+  std::ofstream(dir / "b.yaml") << "base: a.yaml\n";
+  const std::string e = error_of((dir / "a.yaml").string());
+  EXPECT_NE(e.find("'base:' chain loops back"), std::string::npos) << e;
+}
+
+TEST(GoodScenes, ResolvedSceneRoundTrips) {
+  // The resolved YAML stored in outputs loads back to the same scene.
+  const auto s = scene::load_scene(kSrc + "/tests/scenes/good/base_child.yaml");
+  const auto again = scene::scene_from_text(s.resolved_yaml, "resolved");
+  EXPECT_EQ(again.resolved_yaml, s.resolved_yaml);
+}
+
+TEST(GoodScenes, ShippedScenesAreValid) {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(kSrc) / "scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_EQ(error_of(entry.path().string()), "(no error)") << entry.path();
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+}
+
+TEST(Schema, ReferencePageMatchesSchema) {
+  std::ifstream in(kSrc + "/docs/scene-reference.md");
+  ASSERT_TRUE(in) << "docs/scene-reference.md is missing; run `sandfish schema > "
+                     "docs/scene-reference.md`";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), scene::schema_markdown(scene::scene_schema()))
+      << "docs/scene-reference.md is out of date: run `build/sandfish schema > "
+         "docs/scene-reference.md`";
+}
+
+TEST(Schema, EveryFieldIsDocumentedWithDefaultOrRequired) {
+  std::function<void(const scene::Field&, const std::string&)> walk = [&](const scene::Field& f,
+                                                                          const std::string& p) {
+    for (const auto& c : f.fields) {
+      const std::string cp = p.empty() ? c.key : p + "." + c.key;
+      EXPECT_FALSE(c.doc.empty()) << cp << " has no documentation";
+      if (c.type == scene::Type::Map)
+        walk(c, cp);
+      else
+        EXPECT_TRUE(c.required || !c.def.empty() || c.type == scene::Type::Path ||
+                    c.type == scene::Type::OutPath)
+            << cp;
+    }
+  };
+  walk(scene::scene_schema(), "");
+}
+
+TEST(Schema, NearestSuggestsCloseWordsOnly) {
+  EXPECT_EQ(scene::nearest("swimer", {"swimmer", "seed"}), "swimmer");
+  EXPECT_EQ(scene::nearest("xyzzy", {"swimmer", "seed"}), "");
+}

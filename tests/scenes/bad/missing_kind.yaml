@@ -1,0 +1,3 @@
+# expect: {file}:2:1: kind: required key is missing (expected one of: grains, bed)
+grains:
+  positions: [[0.01, 0.01, 0.01]]
