@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SANDFISH_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SANDFISH_NATIVE "Compile with -march=native" OFF)
+option(SANDFISH_NATIVE "Compile for this machine's CPU (-march=native): the contact kernel vectorises; turn off for portable binaries" ON)
 option(SANDFISH_OPENMP "Thread-parallel kernels with OpenMP" ON)
 
 find_package(PkgConfig REQUIRED)

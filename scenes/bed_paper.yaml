@@ -2,7 +2,7 @@
 # glass beads, as many grains as fill the container at volume fraction 0.60
 # (about 181,400). Poured from a loose lattice, settled until the fastest
 # grain is below 1 cm/s, measured, and written to runs/bed_paper/bed.h5 for
-# the swimming and drag scenes. Checkpoints every 10 minutes; an interrupted
+# the swimming and drag scenes. Checkpoints every 5 minutes; an interrupted
 # preparation continues with `sandfish run scenes/bed_paper.yaml --resume`.
 kind: bed
 seed: 1
@@ -15,4 +15,4 @@ pour:
 output:
   dir: runs/bed_paper
   thermo_interval: 0.01
-  checkpoint_interval: 600
+  checkpoint_interval: 300

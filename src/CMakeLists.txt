@@ -22,7 +22,8 @@ target_link_libraries(sandfish_lib PUBLIC
 if(SANDFISH_OPENMP)
   target_link_libraries(sandfish_lib PUBLIC OpenMP::OpenMP_CXX)
 endif()
-target_compile_options(sandfish_lib PRIVATE -Wall -Wextra)
+# sqrt without errno lets the contact kernels vectorise; results are unchanged.
+target_compile_options(sandfish_lib PRIVATE -Wall -Wextra -fno-math-errno)
 if(SANDFISH_NATIVE)
   target_compile_options(sandfish_lib PUBLIC -march=native)
 endif()

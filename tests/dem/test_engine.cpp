@@ -250,9 +250,9 @@ TEST(Neighbours, ForcesMatchBruteForce) {
   double fmax = 0;
   for (double x : f) fmax = std::max(fmax, std::abs(x));
   for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_NEAR(e.fx[i], f[3 * i], 1e-12 * fmax) << i;
-    EXPECT_NEAR(e.fy[i], f[3 * i + 1], 1e-12 * fmax) << i;
-    EXPECT_NEAR(e.fz[i], f[3 * i + 2], 1e-12 * fmax) << i;
+    EXPECT_NEAR(e.wrench[i].f[0], f[3 * i], 1e-12 * fmax) << i;
+    EXPECT_NEAR(e.wrench[i].f[1], f[3 * i + 1], 1e-12 * fmax) << i;
+    EXPECT_NEAR(e.wrench[i].f[2], f[3 * i + 2], 1e-12 * fmax) << i;
   }
 }
 

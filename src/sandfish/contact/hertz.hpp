@@ -35,22 +35,30 @@ inline double normal_force(double k, double G_n, double d, double v_n) {
   return std::max(0.0, (k * d - G_n * v_n) * sd);
 }
 
-// Force on body A from a contact with overlap d > 0.
+// Force on body A from a contact with overlap d (d <= 0 gives zero force).
 //   n   : unit normal pointing from B towards A (the direction A is pushed)
 //   v   : velocity of A's contact point minus B's
-// Writes the force on A into f and returns F_n.
-inline double contact_force(const LawParams& p, double d, const double n[3], const double v[3],
-                            double f[3]) {
-  const double v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
-  const double fn = normal_force(p.k, p.G_n, d, v_n);
-  const double vt0 = v[0] - v_n * n[0], vt1 = v[1] - v_n * n[1], vt2 = v[2] - v_n * n[2];
+// Writes the force on A into f and returns F_n. Scalar arguments so that the
+// DEM kernel can call it inside a vectorised loop.
+inline double contact_force(double k, double G_n, double mu, double c_max, double d, double nx,
+                            double ny, double nz, double vx, double vy, double vz, double& fx,
+                            double& fy, double& fz) {
+  const double v_n = vx * nx + vy * ny + vz * nz;
+  const double fn = normal_force(k, G_n, std::max(d, 0.0), v_n);
+  const double vt0 = vx - v_n * nx, vt1 = vy - v_n * ny, vt2 = vz - v_n * nz;
   const double vt = std::sqrt(vt0 * vt0 + vt1 * vt1 + vt2 * vt2);
   // Damping rate of the tangential force: exact Coulomb above v*, capped below.
-  const double c = (vt * p.c_max > p.mu * fn) ? p.mu * fn / vt : p.c_max;
-  f[0] = fn * n[0] - c * vt0;
-  f[1] = fn * n[1] - c * vt1;
-  f[2] = fn * n[2] - c * vt2;
+  const double c = (vt * c_max > mu * fn) ? mu * fn / vt : c_max;
+  fx = fn * nx - c * vt0;
+  fy = fn * ny - c * vt1;
+  fz = fn * nz - c * vt2;
   return fn;
+}
+
+inline double contact_force(const LawParams& p, double d, const double n[3], const double v[3],
+                            double f[3]) {
+  return contact_force(p.k, p.G_n, p.mu, p.c_max, d, n[0], n[1], n[2], v[0], v[1], v[2], f[0], f[1],
+                       f[2]);
 }
 
 // Hertz contact duration for F = k d^{3/2} (G_n = 0) at impact speed v and

@@ -25,7 +25,7 @@ void Engine::invalidate() {
   dirty_ = true;
   forces_valid_ = false;
   const std::size_t n = g_.size();
-  for (auto* a : {&fx, &fy, &fz, &tx, &ty, &tz}) a->assign(n, 0.0);
+  wrench.assign(n, Wrench{});
   ncontact.assign(n, 0);
   refresh_mass();
 }
@@ -134,6 +134,11 @@ void Engine::rebuild() {
     std::uint32_t k = nbr_start_[i];
     visit(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { nbr_[k++] = j; });
   }
+  owner_.resize(nbr_.size());
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
+  for (std::int64_t i = 0; i < sn; ++i)
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
+      owner_[k] = static_cast<std::uint32_t>(i);
   x0_ = g_.x;
   y0_ = g_.y;
   z0_ = g_.z;
@@ -144,20 +149,18 @@ void Engine::rebuild() {
 }
 
 namespace {
-// Read-only grain arrays for the pair kernel.
-struct PairView {
-  const double *X, *Y, *Z, *VX, *VY, *VZ, *WX, *WY, *WZ, *R, *M;
-};
-
 // Contact between grains i and j, if they overlap: the force on i (f), the
 // unit normal n from j to i, the lever arms a_i, a_j and the overlap. The
 // lever arms a = r - delta/2 put both grains' contact point at one place, so
 // angular momentum is conserved exactly.
-inline bool pair_contact(const PairView& g, contact::LawParams& law, double kc, std::uint32_t i,
-                         std::uint32_t j, double f[3], double n[3], double& ai, double& aj,
-                         double& delta) {
-  const double dx = g.X[i] - g.X[j], dy = g.Y[i] - g.Y[j], dz = g.Z[i] - g.Z[j];
-  const double rs = g.R[i] + g.R[j];
+template <typename S, typename M>
+inline bool pair_contact(const S* sph, const M* mot, contact::LawParams& law, double kc,
+                         std::uint32_t i, std::uint32_t j, double f[3], double n[3], double& ai,
+                         double& aj, double& delta) {
+  const S& a = sph[i];
+  const S& b = sph[j];
+  const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+  const double rs = a.r + b.r;
   const double d2 = dx * dx + dy * dy + dz * dz;
   if (d2 >= rs * rs) return false;
   const double dist = std::sqrt(d2);
@@ -166,98 +169,127 @@ inline bool pair_contact(const PairView& g, contact::LawParams& law, double kc, 
   n[0] = dx * inv;
   n[1] = dy * inv;
   n[2] = dz * inv;
-  ai = g.R[i] - 0.5 * delta;
-  aj = g.R[j] - 0.5 * delta;
+  ai = a.r - 0.5 * delta;
+  aj = b.r - 0.5 * delta;
+  const M& u = mot[i];
+  const M& w = mot[j];
   // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
-  const double sx = ai * g.WX[i] + aj * g.WX[j], sy = ai * g.WY[i] + aj * g.WY[j],
-               sz = ai * g.WZ[i] + aj * g.WZ[j];
-  const double v[3] = {g.VX[i] - g.VX[j] - (sy * n[2] - sz * n[1]),
-                       g.VY[i] - g.VY[j] - (sz * n[0] - sx * n[2]),
-                       g.VZ[i] - g.VZ[j] - (sx * n[1] - sy * n[0])};
-  const double mi = g.M[i], mj = g.M[j];
-  law.c_max = kc * mi * mj / (mi + mj);
+  const double sx = ai * u.wx + aj * w.wx, sy = ai * u.wy + aj * w.wy, sz = ai * u.wz + aj * w.wz;
+  const double v[3] = {u.vx - w.vx - (sy * n[2] - sz * n[1]), u.vy - w.vy - (sz * n[0] - sx * n[2]),
+                       u.vz - w.vz - (sx * n[1] - sy * n[0])};
+  law.c_max = kc * u.m * w.m / (u.m + w.m);
   contact::contact_force(law, delta, n, v, f);
   return true;
 }
 }  // namespace
 
+void Engine::pack() {
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  sph_.resize(n);
+  mot_.resize(n);
+  const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::int64_t i = 0; i < n; ++i) {
+    sph_[i] = {g_.x[i], g_.y[i], g_.z[i], g_.r[i]};
+    mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], mass[i], g_.wx[i], g_.wy[i], g_.wz[i]};
+    wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
+    ncontact[i] = 0;
+  }
+}
+
 void Engine::for_each_contact_impl(
     const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn) {
   if (dirty_) rebuild();
-  const PairView view{g_.x.data(),  g_.y.data(),  g_.z.data(),  g_.vx.data(),
-                      g_.vy.data(), g_.vz.data(), g_.wx.data(), g_.wy.data(),
-                      g_.wz.data(), g_.r.data(),  mass.data()};
+  pack();
   contact::LawParams law{p_.k, p_.G_n, p_.mu_pp, 0};
   const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
   for (std::uint32_t i = 0; i + 1 < nbr_start_.size(); ++i)
     for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
       const std::uint32_t j = nbr_[k];
       double f[3], n[3], ai, aj, delta;
-      if (!pair_contact(view, law, kc, i, j, f, n, ai, aj, delta)) continue;
+      if (!pair_contact(sph_.data(), mot_.data(), law, kc, i, j, f, n, ai, aj, delta)) continue;
       const double l[3] = {g_.x[i] - g_.x[j], g_.y[i] - g_.y[j], g_.z[i] - g_.z[j]};
       fn(i, j, f, l);
     }
+  compute_forces();  // restore the force pass of the current state
 }
 
 void Engine::pair_forces() {
-  const PairView view{g_.x.data(),  g_.y.data(),  g_.z.data(),  g_.vx.data(),
-                      g_.vy.data(), g_.vz.data(), g_.wx.data(), g_.wy.data(),
-                      g_.wz.data(), g_.r.data(),  mass.data()};
-  double* FX = fx.data();
-  double* FY = fy.data();
-  double* FZ = fz.data();
-  double* TX = tx.data();
-  double* TY = ty.data();
-  double* TZ = tz.data();
+  const Sphere* sph = sph_.data();
+  const Motion* mot = mot_.data();
+  Wrench* W = wrench.data();
   std::uint16_t* NC = ncontact.data();
   const std::uint32_t* start = nbr_start_.data();
   const std::uint32_t* nbr = nbr_.data();
+  const std::uint32_t* own = owner_.data();
   const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
-  const double k = p_.k;
-  const contact::LawParams base{p_.k, p_.G_n, p_.mu_pp, 0};
+  const double k = p_.k, G_n = p_.G_n, mu = p_.mu_pp;
   const int nslab = static_cast<int>(slab_start_.size()) - 1;
+  // A slab's pairs are processed in chunks: first the contact law for every
+  // pair of the chunk (reads only, so it vectorises), then the forces are
+  // added to both grains in list order (so the sums do not depend on threads).
+  constexpr int kChunk = 256;
   for (int colour = 0; colour < 2; ++colour) {
 #pragma omp parallel for schedule(dynamic, \
                                   1) if (static_cast <std::int64_t>(g_.size()) >= kParallelMin)
     for (int s = colour; s < nslab; s += 2) {
-      contact::LawParams law = base;
       double elastic = 0, overlap = 0;
       std::size_t contacts = 0;
-      for (std::uint32_t i = slab_start_[s]; i < slab_start_[s + 1]; ++i) {
-        double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-        std::uint16_t nci = 0;
-        for (std::uint32_t kk = start[i]; kk < start[i + 1]; ++kk) {
-          const std::uint32_t j = nbr[kk];
-          double f[3], n[3], ai, aj, delta;
-          if (!pair_contact(view, law, kc, i, j, f, n, ai, aj, delta)) continue;
-          // Torque on i: (-a_i n) x f; on j: (a_j n) x (-f) = -a_j n x f.
-          const double cx = n[1] * f[2] - n[2] * f[1], cy = n[2] * f[0] - n[0] * f[2],
-                       cz = n[0] * f[1] - n[1] * f[0];
-          fxi += f[0];
-          fyi += f[1];
-          fzi += f[2];
-          txi -= ai * cx;
-          tyi -= ai * cy;
-          tzi -= ai * cz;
-          FX[j] -= f[0];
-          FY[j] -= f[1];
-          FZ[j] -= f[2];
-          TX[j] -= aj * cx;
-          TY[j] -= aj * cy;
-          TZ[j] -= aj * cz;
-          ++nci;
+      alignas(64) double bf[3][kChunk], bt[3][kChunk], bd[kChunk], bai[kChunk], baj[kChunk];
+      const std::uint32_t p0 = start[slab_start_[s]], p1 = start[slab_start_[s + 1]];
+      for (std::uint32_t c0 = p0; c0 < p1; c0 += kChunk) {
+        const int m = static_cast<int>(std::min<std::uint32_t>(kChunk, p1 - c0));
+#pragma omp simd
+        for (int q = 0; q < m; ++q) {
+          const std::uint32_t i = own[c0 + q], j = nbr[c0 + q];
+          const Sphere& a = sph[i];
+          const Sphere& b = sph[j];
+          const Motion& u = mot[i];
+          const Motion& w = mot[j];
+          const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+          const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+          const double delta = std::max(0.0, a.r + b.r - dist);  // 0: not touching
+          const double inv = 1.0 / dist;
+          const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+          const double ai = a.r - 0.5 * delta, aj = b.r - 0.5 * delta;
+          // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
+          const double sx = ai * u.wx + aj * w.wx, sy = ai * u.wy + aj * w.wy,
+                       sz = ai * u.wz + aj * w.wz;
+          const double vx = u.vx - w.vx - (sy * nz - sz * ny);
+          const double vy = u.vy - w.vy - (sz * nx - sx * nz);
+          const double vz = u.vz - w.vz - (sx * ny - sy * nx);
+          double fx, fy, fz;
+          contact::contact_force(k, G_n, mu, kc * u.m * w.m / (u.m + w.m), delta, nx, ny, nz, vx,
+                                 vy, vz, fx, fy, fz);
+          bf[0][q] = fx;
+          bf[1][q] = fy;
+          bf[2][q] = fz;
+          // n x f; the torque on i is -a_i n x f, on j -a_j n x f.
+          bt[0][q] = ny * fz - nz * fy;
+          bt[1][q] = nz * fx - nx * fz;
+          bt[2][q] = nx * fy - ny * fx;
+          bd[q] = delta;
+          bai[q] = ai;
+          baj[q] = aj;
+        }
+        for (int q = 0; q < m; ++q) {
+          const double delta = bd[q];
+          if (delta <= 0) continue;
+          const std::uint32_t i = own[c0 + q], j = nbr[c0 + q];
+          Wrench& wi = W[i];
+          Wrench& wj = W[j];
+          for (int d = 0; d < 3; ++d) {
+            wi.f[d] += bf[d][q];
+            wi.t[d] -= bai[q] * bt[d][q];
+            wj.f[d] -= bf[d][q];
+            wj.t[d] -= baj[q] * bt[d][q];
+          }
+          ++NC[i];
           ++NC[j];
           elastic += 0.4 * k * delta * delta * std::sqrt(delta);
-          overlap = std::max(overlap, delta / (view.R[i] + view.R[j]));
+          overlap = std::max(overlap, delta / (sph[i].r + sph[j].r));
           ++contacts;
         }
-        FX[i] += fxi;
-        FY[i] += fyi;
-        FZ[i] += fzi;
-        TX[i] += txi;
-        TY[i] += tyi;
-        TZ[i] += tzi;
-        NC[i] += nci;
       }
       slab_elastic_[s] = elastic;
       slab_overlap_[s] = overlap;
@@ -273,14 +305,17 @@ void Engine::wall_forces() {
   const contact::LawParams base{p_.k, p_.G_n, p_.mu_pw, 0};
   double elastic = 0, overlap = 0;
   std::size_t contacts = 0;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(+ : elastic, contacts) reduction(max : overlap)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(+ : elastic, contacts) \
+    reduction(max : overlap)
   for (std::int64_t i = 0; i < n; ++i) {
-    const double pos[3] = {g_.x[i], g_.y[i], g_.z[i]};
-    const double r = g_.r[i];
+    const Sphere& s = sph_[i];
+    const double r = s.r;
     // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).
-    const double gap[5] = {pos[2], pos[0], L[0] - pos[0], pos[1], L[1] - pos[1]};
+    const double gap[5] = {s.z, s.x, L[0] - s.x, s.y, L[1] - s.y};
+    if (std::min({gap[0], gap[1], gap[2], gap[3], gap[4]}) >= r) continue;
     static constexpr int axis[5] = {2, 0, 0, 1, 1};
     static constexpr double sign[5] = {1, 1, -1, 1, -1};
+    const Motion& m = mot_[i];
     for (int w = 0; w < 5; ++w) {
       const double delta = r - gap[w];
       if (delta <= 0) continue;
@@ -288,20 +323,19 @@ void Engine::wall_forces() {
       nrm[axis[w]] = sign[w];
       const double a = r - delta;  // centre to contact point on the wall plane
       // Contact point velocity: v + w x (-a n).
-      const double v[3] = {g_.vx[i] - a * (g_.wy[i] * nrm[2] - g_.wz[i] * nrm[1]),
-                           g_.vy[i] - a * (g_.wz[i] * nrm[0] - g_.wx[i] * nrm[2]),
-                           g_.vz[i] - a * (g_.wx[i] * nrm[1] - g_.wy[i] * nrm[0])};
+      const double v[3] = {m.vx - a * (m.wy * nrm[2] - m.wz * nrm[1]),
+                           m.vy - a * (m.wz * nrm[0] - m.wx * nrm[2]),
+                           m.vz - a * (m.wx * nrm[1] - m.wy * nrm[0])};
       contact::LawParams law = base;
-      law.c_max = kc * mass[i];
+      law.c_max = kc * m.m;
       double f[3];
       contact::contact_force(law, delta, nrm, v, f);
-      fx[i] += f[0];
-      fy[i] += f[1];
-      fz[i] += f[2];
+      Wrench& W = wrench[i];
+      for (int d = 0; d < 3; ++d) W.f[d] += f[d];
       // Torque (-a n) x f.
-      tx[i] -= a * (nrm[1] * f[2] - nrm[2] * f[1]);
-      ty[i] -= a * (nrm[2] * f[0] - nrm[0] * f[2]);
-      tz[i] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
+      W.t[0] -= a * (nrm[1] * f[2] - nrm[2] * f[1]);
+      W.t[1] -= a * (nrm[2] * f[0] - nrm[0] * f[2]);
+      W.t[2] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
       ++ncontact[i];
       elastic += 0.4 * p_.k * delta * delta * std::sqrt(delta);
       overlap = std::max(overlap, delta / (2 * r));
@@ -323,12 +357,13 @@ void Engine::begin_step() {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : maxd2)
   for (std::int64_t i = 0; i < n; ++i) {
     const double im = inv_mass[i], ii = inv_inertia[i];
-    g_.vx[i] += h * fx[i] * im;
-    g_.vy[i] += h * fy[i] * im;
-    g_.vz[i] += h * fz[i] * im;
-    g_.wx[i] += h * tx[i] * ii;
-    g_.wy[i] += h * ty[i] * ii;
-    g_.wz[i] += h * tz[i] * ii;
+    const Wrench& w = wrench[i];
+    g_.vx[i] += h * w.f[0] * im;
+    g_.vy[i] += h * w.f[1] * im;
+    g_.vz[i] += h * w.f[2] * im;
+    g_.wx[i] += h * w.t[0] * ii;
+    g_.wy[i] += h * w.t[1] * ii;
+    g_.wz[i] += h * w.t[2] * ii;
     g_.x[i] += dt * g_.vx[i];
     g_.y[i] += dt * g_.vy[i];
     g_.z[i] += dt * g_.vz[i];
@@ -348,16 +383,7 @@ void Engine::begin_step() {
 void Engine::compute_forces() {
   if (dirty_) rebuild();
   const double t0 = now();
-  const std::int64_t n = static_cast<std::int64_t>(g_.size());
-  const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) {
-    fx[i] = mass[i] * gx;
-    fy[i] = mass[i] * gy;
-    fz[i] = mass[i] * gz;
-    tx[i] = ty[i] = tz[i] = 0;
-    ncontact[i] = 0;
-  }
+  pack();  // also sets gravity and clears the contact counts
   pair_forces();
   const double t1 = now();
   times_.pair += t1 - t0;
@@ -373,12 +399,13 @@ void Engine::finish_step() {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     const double im = inv_mass[i], ii = inv_inertia[i];
-    g_.vx[i] += h * fx[i] * im;
-    g_.vy[i] += h * fy[i] * im;
-    g_.vz[i] += h * fz[i] * im;
-    g_.wx[i] += h * tx[i] * ii;
-    g_.wy[i] += h * ty[i] * ii;
-    g_.wz[i] += h * tz[i] * ii;
+    const Wrench& w = wrench[i];
+    g_.vx[i] += h * w.f[0] * im;
+    g_.vy[i] += h * w.f[1] * im;
+    g_.vz[i] += h * w.f[2] * im;
+    g_.wx[i] += h * w.t[0] * ii;
+    g_.wy[i] += h * w.t[1] * ii;
+    g_.wz[i] += h * w.t[2] * ii;
   }
   time_ += p_.dt;
   ++steps_;

@@ -59,6 +59,12 @@ struct Thermo {
   std::array<double, 3> angular_momentum{0, 0, 0};  // kg m^2/s about the origin
 };
 
+// Force and torque on one grain, one cache line.
+struct alignas(64) Wrench {
+  double f[3];  // N
+  double t[3];  // N m
+};
+
 class Engine {
  public:
   Engine(const EngineParams& params, Grains grains);
@@ -67,7 +73,7 @@ class Engine {
   void step();
   // First half-kick and drift; rebuilds neighbours if needed.
   void begin_step();
-  // Grain-grain, grain-wall and gravity forces into fx..tz (overwrites).
+  // Grain-grain, grain-wall and gravity forces into `wrench` (overwrites).
   void compute_forces();
   // Second half-kick; advances time.
   void finish_step();
@@ -96,7 +102,7 @@ class Engine {
 
   // Per-grain force and torque of the last force pass; other contact layers
   // add theirs between compute_forces() and finish_step().
-  std::vector<double> fx, fy, fz, tx, ty, tz;
+  std::vector<Wrench> wrench;
   // Per-grain mass and inverse moment of inertia (kept in grain order).
   std::vector<double> mass, inv_mass, inv_inertia;
   // Number of contacts of each grain in the last force pass (grains and walls).
@@ -107,6 +113,7 @@ class Engine {
   void for_each_contact_impl(
       const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);
   void refresh_mass();
+  void pack();
   void pair_forces();
   void wall_forces();
 
@@ -115,11 +122,22 @@ class Engine {
   double time_ = 0;
   std::uint64_t steps_ = 0, rebuilds_ = 0;
   bool dirty_ = true;          // neighbour list out of date
-  bool forces_valid_ = false;  // fx..tz hold F(t) of the current state
+  bool forces_valid_ = false;  // wrench holds F(t) of the current state
   PhaseTimes times_;
+  // Packed copies of the grain state read by the force kernels (one or two
+  // cache lines per grain instead of eleven arrays); refreshed every force pass.
+  struct alignas(32) Sphere {
+    double x, y, z, r;
+  };
+  struct alignas(64) Motion {
+    double vx, vy, vz, m, wx, wy, wz;
+  };
+  std::vector<Sphere> sph_;
+  std::vector<Motion> mot_;
   // Neighbour data.
   std::vector<double> x0_, y0_, z0_;            // positions at last build
   std::vector<std::uint32_t> nbr_start_, nbr_;  // CSR half list
+  std::vector<std::uint32_t> owner_;            // first grain of each list entry
   std::vector<std::uint32_t> slab_start_;       // grain index range of each x-slab
   double r_max_ = 0;
   // Per-slab sums from the last force pass (summed in slab order: deterministic).

@@ -162,7 +162,18 @@ std::string read_attr_string(hid_t obj, const std::string& name) {
   Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
   if (!a.valid()) fail(obj, "missing attribute " + name);
   Handle ftype(H5Aget_type(a), H5Tclose);
-  size_t n = H5Tget_size(ftype);
+  if (H5Tget_class(ftype) != H5T_STRING) fail(obj, "attribute " + name + " is not a string");
+  if (H5Tis_variable_str(ftype) > 0) {  // as h5py writes them
+    Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mtype, H5T_VARIABLE);
+    H5Tset_cset(mtype, H5Tget_cset(ftype));
+    char* p = nullptr;
+    H5Aread(a, mtype, &p);
+    std::string s = p ? p : "";
+    H5free_memory(p);
+    return s;
+  }
+  const size_t n = H5Tget_size(ftype);
   Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mtype, n + 1);  // room for the terminator of a NULLTERM memory string
   std::string s(n + 1, '\0');
@@ -263,9 +274,20 @@ std::string read_string(hid_t loc, const std::string& name) {
   Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
   if (!ds.valid()) fail(loc, "missing dataset " + name);
   Handle ftype(H5Dget_type(ds), H5Tclose);
-  size_t n = H5Tget_size(ftype);
+  if (H5Tget_class(ftype) != H5T_STRING) fail(loc, "dataset " + name + " is not a string");
+  if (H5Tis_variable_str(ftype) > 0) {
+    Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mtype, H5T_VARIABLE);
+    H5Tset_cset(mtype, H5Tget_cset(ftype));
+    char* p = nullptr;
+    H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
+    std::string s = p ? p : "";
+    H5free_memory(p);
+    return s;
+  }
+  const size_t n = H5Tget_size(ftype);
   Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mtype, n + 1);  // room for the terminator of a NULLTERM memory string
+  H5Tset_size(mtype, n + 1);
   std::string s(n + 1, '\0');
   H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
   s.resize(s.find('\0'));
