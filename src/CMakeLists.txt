@@ -13,6 +13,10 @@ add_library(sandfish_lib
   sandfish/run/console.cpp
   sandfish/run/model.cpp
   sandfish/run/runner.cpp
+  sandfish/body/mesh.cpp
+  sandfish/body/segments.cpp
+  sandfish/swimmer/gait.cpp
+  sandfish/swimmer/multibody.cpp
 )
 target_include_directories(sandfish_lib PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})

@@ -7,6 +7,9 @@ set(SANDFISH_TEST_SOURCES
   contact/test_hertz.cpp
   dem/test_engine.cpp
   dem/test_bed.cpp
+  body/test_mesh.cpp
+  swimmer/test_gait.cpp
+  swimmer/test_multibody.cpp
 )
 add_executable(sandfish_tests ${SANDFISH_TEST_SOURCES})
 target_link_libraries(sandfish_tests PRIVATE sandfish_lib GTest::gtest GTest::gtest_main)

@@ -3,7 +3,9 @@
 // grains above, and a bed file that another scene loads back.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/io/grainfile.hpp"
@@ -14,7 +16,7 @@ using namespace sandfish;
 namespace fs = std::filesystem;
 
 TEST(SphereSlab, CapVolumesAddUp) {
-  const double r = 1e-3, v = 4.0 / 3.0 * M_PI * r * r * r;
+  const double r = 1e-3, v = 4.0 / 3.0 * std::numbers::pi * r * r * r;
   EXPECT_NEAR(dem::sphere_slab_volume(0, r, -1, 1), v, 1e-18);
   EXPECT_NEAR(dem::sphere_slab_volume(0, r, -1, 0), 0.5 * v, 1e-18);
   EXPECT_NEAR(dem::sphere_slab_volume(0, r, -0.3e-3, 0.2e-3) +

@@ -1,0 +1,284 @@
+#include "sandfish/swimmer/multibody.hpp"
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sandfish/errors.hpp"
+
+namespace sandfish::swimmer {
+
+namespace {
+btVector3 bt(const V3& v) { return btVector3(v[0], v[1], v[2]); }
+V3 arr(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 cross(const V3& a, const V3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+}  // namespace
+
+struct Swimmer::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btDantzigSolver dantzig;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<btMultiBody> mb;
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;  // motors[k-1] drives joint k
+  // Bullet solves multibody constraints per simulation island, and islands
+  // come from colliders: every link gets one that collides with nothing.
+  btSphereShape marker{1e-3};
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  btQuaternion base_rot;
+};
+
+Swimmer::Swimmer(const SwimmerConfig& cfg)
+    : impl_(std::make_unique<Impl>()),
+      cfg_(cfg),
+      gait_(cfg.gait, cfg.body.length, static_cast<int>(cfg.body.segments.size())),
+      n_(static_cast<int>(cfg.body.segments.size())) {
+  if (n_ < 2) throw SceneError({}, "swimmer.segments", "a swimmer needs at least 2 segments");
+  auto& I = *impl_;
+  if (cfg.solver == "mlcp")
+    I.solver = std::make_unique<btMultiBodyMLCPConstraintSolver>(&I.dantzig);
+  else
+    I.solver = std::make_unique<btMultiBodyConstraintSolver>();
+  I.world = std::make_unique<btMultiBodyDynamicsWorld>(&I.dispatcher, &I.broadphase, I.solver.get(),
+                                                       &I.config);
+  I.world->setGravity(bt(cfg.gravity));
+  I.world->getSolverInfo().m_numIterations = cfg.solver_iterations;
+  I.world->getSolverInfo().m_globalCfm = 0;
+
+  // Plane frame: forward ex (down-slope for an incline), lateral ey, normal ez.
+  const double inc = cfg.incline_deg * std::numbers::pi / 180;
+  I.base_rot = btQuaternion(btVector3(0, 1, 0), inc);
+  const btMatrix3x3 R(I.base_rot);
+  const double hd = cfg.heading_deg * std::numbers::pi / 180;
+  ex_ = arr(R * btVector3(std::cos(hd), std::sin(hd), 0));
+  ey_ = arr(R * btVector3(-std::sin(hd), std::cos(hd), 0));
+  normal_ = arr(R * btVector3(0, 0, 1));
+
+  // Initial shape: the chain on the wave at gait time 0.
+  const auto P = gait_.vertices(0);
+  const auto theta = gait_.segment_angles(0);
+  const auto beta = gait_.joint_angles(0);
+  const auto& segs = cfg.body.segments;
+
+  // Bullet link 0 is the middle segment (the heaviest, slowest part: Bullet's
+  // first-order joint-space integration drifts least when the planar joint sits
+  // there); the chain branches from it to the snout and to the tail.
+  const int root = n_ / 2;
+  link_of_.assign(n_, 0);
+  int next = 1;
+  for (int k = root + 1; k < n_; ++k) link_of_[k] = next++;
+  for (int k = root - 1; k >= 0; --k) link_of_[k] = next++;
+  I.mb = std::make_unique<btMultiBody>(n_, 1.0, btVector3(1, 1, 1), true, false);
+  I.mb->setBasePos(bt(cfg.origin));
+  I.mb->setWorldToBaseRot(I.base_rot.inverse());
+  for (int k = 0; k < n_; ++k) {
+    const auto& s = segs[k];
+    mass_ += s.mass;
+    if (std::abs(s.Ixy) > 1e-9 * s.Izz || std::abs(s.Ixz) > 1e-9 * s.Izz ||
+        std::abs(s.Iyz) > 1e-9 * s.Izz)
+      throw IoError("segment " + std::to_string(k) +
+                    " has a non-diagonal inertia tensor in body axes; body meshes must be "
+                    "symmetric about the y = 0 and z = 0 planes");
+    const btVector3 inertia(s.Ixx, s.Iyy, s.Izz);
+    if (k == root) {
+      // COM of the root segment in the plane frame, rotated by heading.
+      const double ax = s.com[0] - s.x0, ay = s.com[1];
+      const double px = P[k][0] + ax * std::cos(theta[k]) - ay * std::sin(theta[k]);
+      const double py = P[k][1] + ax * std::sin(theta[k]) + ay * std::cos(theta[k]);
+      const btVector3 offset(px * std::cos(hd) - py * std::sin(hd),
+                             px * std::sin(hd) + py * std::cos(hd), s.com[2]);
+      I.mb->setupPlanar(0, s.mass, inertia, -1, btQuaternion(btVector3(0, 0, 1), -(hd + theta[k])),
+                        btVector3(0, 0, 1), offset, true);
+    } else {
+      // Towards the snout the parent is segment k-1 (pivot at x0); towards the tail, k+1 (pivot at
+      // x1).
+      const int parent = k > root ? k - 1 : k + 1;
+      const auto& p = segs[parent];
+      const double pivot = k > root ? s.x0 : s.x1;
+      const btVector3 parent_to_pivot(pivot - p.com[0], -p.com[1], -p.com[2]);
+      const btVector3 pivot_to_com(s.com[0] - pivot, s.com[1], s.com[2]);
+      I.mb->setupRevolute(link_of_[k], s.mass, inertia, link_of_[parent],
+                          btQuaternion::getIdentity(), btVector3(0, 0, 1), parent_to_pivot,
+                          pivot_to_com, true);
+    }
+  }
+  I.mb->finalizeMultiDof();
+  for (int j = 1; j < n_; ++j) I.mb->setJointPos(joint_link(j), joint_sign(j) * beta[j - 1]);
+  I.mb->setLinearDamping(0);
+  I.mb->setAngularDamping(0);
+  I.mb->setCanSleep(false);
+  I.mb->setMaxCoordinateVelocity(1e9);
+  I.mb->setMaxAppliedImpulse(1e9);
+  I.mb->setHasSelfCollision(false);
+  I.world->addMultiBody(I.mb.get());
+  for (int k = -1; k < n_; ++k) {
+    auto c = std::make_unique<btMultiBodyLinkCollider>(I.mb.get(), k);
+    c->setCollisionShape(&I.marker);
+    c->setActivationState(DISABLE_DEACTIVATION);
+    I.world->addCollisionObject(c.get(), 0, 0);  // group 0, mask 0: no contacts
+    if (k < 0)
+      I.mb->setBaseCollider(c.get());
+    else
+      I.mb->getLink(k).m_collider = c.get();
+    I.colliders.push_back(std::move(c));
+  }
+  for (int j = 1; j < n_; ++j) {
+    auto m = std::make_unique<btMultiBodyJointMotor>(I.mb.get(), joint_link(j), 0, 0.0, 1e9);
+    m->setErp(1);
+    m->setRhsClamp(SIMD_INFINITY);
+    I.world->addMultiBodyConstraint(m.get());
+    I.motors.push_back(std::move(m));
+  }
+  btAlignedObjectArray<btQuaternion> q;
+  btAlignedObjectArray<btVector3> v;
+  q.resize(n_ + 1);
+  v.resize(n_ + 1);
+  I.mb->forwardKinematics(q, v);
+  I.mb->updateCollisionObjectWorldTransforms(q, v);
+  oop_force_.assign(n_, V3{0, 0, 0});
+}
+
+Swimmer::~Swimmer() {
+  if (impl_) {
+    for (auto& m : impl_->motors) impl_->world->removeMultiBodyConstraint(m.get());
+    for (auto& c : impl_->colliders) impl_->world->removeCollisionObject(c.get());
+    impl_->world->removeMultiBody(impl_->mb.get());
+  }
+}
+
+void Swimmer::add_external(int k, const V3& f, const V3& t) {
+  // In-plane force and the torque about the normal go to Bullet.
+  const double fn = dot(f, normal_), tn = dot(t, normal_);
+  const V3 f_in{f[0] - fn * normal_[0], f[1] - fn * normal_[1], f[2] - fn * normal_[2]};
+  const V3 t_n{tn * normal_[0], tn * normal_[1], tn * normal_[2]};
+  impl_->mb->addLinkForce(link_of_[k], bt(f_in));
+  impl_->mb->addLinkTorque(link_of_[k], bt(t_n));
+  oop_force_[k] = {fn * normal_[0], fn * normal_[1], fn * normal_[2]};
+}
+
+void Swimmer::step() {
+  const double t_next = time_ + cfg_.dt;
+  const auto target = gait_.joint_angles(gait_time(t_next));
+  for (int j = 1; j < n_; ++j) {
+    impl_->motors[j - 1]->setPositionTarget(joint_sign(j) * target[j - 1], 1.0);
+    impl_->motors[j - 1]->setVelocityTarget(0.0, 1.0);
+  }
+  impl_->world->stepSimulation(cfg_.dt, 0, cfg_.dt);
+  time_ = t_next;
+}
+
+std::vector<LinkState> Swimmer::links_state() const {
+  const btMultiBody& mb = *impl_->mb;
+  btAlignedObjectArray<btVector3> w, v;
+  w.resize(n_ + 1);
+  v.resize(n_ + 1);
+  mb.compTreeLinkVelocities(&w[0], &v[0]);  // link-frame velocities, index = Bullet link + 1
+  std::vector<LinkState> out(n_);
+  for (int k = 0; k < n_; ++k) {
+    LinkState& s = out[k];
+    const int b = link_of_[k];
+    s.pos = arr(mb.localPosToWorld(b, btVector3(0, 0, 0)));
+    const btMatrix3x3 R = mb.localFrameToWorld(b, btMatrix3x3::getIdentity());
+    s.axis = arr(R.getColumn(0));
+    s.heading = std::atan2(dot(s.axis, ey_), dot(s.axis, ex_));
+    s.vel = arr(R * v[b + 1]);
+    s.omega = dot(arr(R * w[b + 1]), normal_);
+  }
+  return out;
+}
+
+LinkState Swimmer::link(int k) const { return links_state()[k]; }
+
+std::vector<double> Swimmer::joint_angles() const {
+  std::vector<double> b(n_ - 1);
+  for (int j = 1; j < n_; ++j) b[j - 1] = joint_sign(j) * impl_->mb->getJointPos(joint_link(j));
+  return b;
+}
+
+std::vector<double> Swimmer::joint_rates() const {
+  std::vector<double> b(n_ - 1);
+  for (int j = 1; j < n_; ++j) b[j - 1] = joint_sign(j) * impl_->mb->getJointVel(joint_link(j));
+  return b;
+}
+
+std::vector<double> Swimmer::prescribed_angles(double t) const {
+  return gait_.joint_angles(gait_time(t));
+}
+
+std::vector<double> Swimmer::joint_torques() const {
+  std::vector<double> tau(n_ - 1);
+  for (int j = 1; j < n_; ++j)
+    tau[j - 1] = joint_sign(j) * impl_->motors[j - 1]->getAppliedImpulse(0) / cfg_.dt;
+  return tau;
+}
+
+double Swimmer::tracking_error() const {
+  const auto a = joint_angles(), p = prescribed_angles(time_);
+  double e = 0;
+  for (size_t i = 0; i < a.size(); ++i) e = std::max(e, std::abs(a[i] - p[i]));
+  return e;
+}
+
+V3 Swimmer::com() const {
+  const auto L = links_state();
+  V3 c{0, 0, 0};
+  for (int k = 0; k < n_; ++k)
+    for (int d = 0; d < 3; ++d) c[d] += cfg_.body.segments[k].mass * L[k].pos[d];
+  for (double& x : c) x /= mass_;
+  return c;
+}
+
+V3 Swimmer::momentum() const {
+  const auto L = links_state();
+  V3 p{0, 0, 0};
+  for (int k = 0; k < n_; ++k)
+    for (int d = 0; d < 3; ++d) p[d] += cfg_.body.segments[k].mass * L[k].vel[d];
+  return p;
+}
+
+V3 Swimmer::com_velocity() const {
+  V3 p = momentum();
+  for (double& x : p) x /= mass_;
+  return p;
+}
+
+V3 Swimmer::angular_momentum() const {
+  const V3 c = com();
+  const auto links = links_state();
+  V3 L{0, 0, 0};
+  for (int k = 0; k < n_; ++k) {
+    const auto& s = links[k];
+    const auto& g = cfg_.body.segments[k];
+    const V3 r{s.pos[0] - c[0], s.pos[1] - c[1], s.pos[2] - c[2]};
+    const V3 mv{g.mass * s.vel[0], g.mass * s.vel[1], g.mass * s.vel[2]};
+    const V3 rxp = cross(r, mv);
+    for (int d = 0; d < 3; ++d) L[d] += rxp[d] + g.Izz * s.omega * normal_[d];
+  }
+  return L;
+}
+
+double Swimmer::kinetic_energy() const {
+  const auto links = links_state();
+  double e = 0;
+  for (int k = 0; k < n_; ++k) {
+    const auto& s = links[k];
+    const auto& g = cfg_.body.segments[k];
+    e += 0.5 * g.mass * dot(s.vel, s.vel) + 0.5 * g.Izz * s.omega * s.omega;
+  }
+  return e;
+}
+
+}  // namespace sandfish::swimmer
