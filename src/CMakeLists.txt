@@ -13,6 +13,7 @@ add_library(sandfish_lib
   sandfish/run/console.cpp
   sandfish/run/model.cpp
   sandfish/run/runner.cpp
+  sandfish/run/vacuum.cpp
   sandfish/body/mesh.cpp
   sandfish/body/segments.cpp
   sandfish/swimmer/gait.cpp
@@ -20,11 +21,13 @@ add_library(sandfish_lib
 )
 target_include_directories(sandfish_lib PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(sandfish_lib PRIVATE SANDFISH_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
 target_link_libraries(sandfish_lib PUBLIC
   PkgConfig::YAMLCPP PkgConfig::BULLET Eigen3::Eigen assimp::assimp ${HDF5_C_LIBRARIES}
   fmt::fmt nlohmann_json::nlohmann_json)
 if(SANDFISH_OPENMP)
-  target_link_libraries(sandfish_lib PUBLIC OpenMP::OpenMP_CXX)
+  target_compile_definitions(sandfish_lib PRIVATE SANDFISH_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
+target_link_libraries(sandfish_lib PUBLIC OpenMP::OpenMP_CXX)
 endif()
 # sqrt without errno lets the contact kernels vectorise; results are unchanged.
 target_compile_options(sandfish_lib PRIVATE -Wall -Wextra -fno-math-errno)

@@ -10,6 +10,7 @@ set(SANDFISH_TEST_SOURCES
   body/test_mesh.cpp
   swimmer/test_gait.cpp
   swimmer/test_multibody.cpp
+  run/test_vacuum.cpp
 )
 add_executable(sandfish_tests ${SANDFISH_TEST_SOURCES})
 target_link_libraries(sandfish_tests PRIVATE sandfish_lib GTest::gtest GTest::gtest_main)

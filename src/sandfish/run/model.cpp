@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sandfish/body/mesh.hpp"
 #include "sandfish/contact/hertz.hpp"
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/io/grainfile.hpp"
@@ -15,6 +16,11 @@ namespace sandfish::run {
 
 TimeStep choose_time_step(const scene::Scene& s, double r) {
   TimeStep ts;
+  if (s.kind == "vacuum") {  // no contacts: the gait sets the step
+    ts.automatic = !s.time.dt;
+    ts.dt = s.time.dt.value_or(1.0 / (s.swimmer->frequency * s.swimmer->steps_per_cycle));
+    return ts;
+  }
   const double m = s.material.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   ts.contact_time = contact::hertz_contact_time(0.5 * m, s.material.k, s.time.impact_speed);
   if (s.time.dt) {
@@ -37,6 +43,23 @@ TimeStep choose_time_step(const scene::Scene& s, double r) {
     ts.steps_per_contact = s.time.steps_per_contact;
   }
   return ts;
+}
+
+swimmer::SwimmerConfig swimmer_config(const scene::Scene& s, double dt) {
+  const auto& w = *s.swimmer;
+  swimmer::SwimmerConfig c;
+  const body::Mesh mesh = body::load_mesh(w.mesh, w.scale, 0.01, 1.0);
+  c.body = body::segment_body(mesh, w.segments, w.mass);
+  c.gait = {w.a_over_lambda, w.frequency, w.periods};
+  c.dt = dt;
+  c.gravity = s.gravity;
+  c.incline_deg = w.incline_deg;
+  c.heading_deg = w.heading_deg;
+  c.origin = w.position;
+  c.actuation_start = w.actuation_start;
+  c.solver = w.solver;
+  c.solver_iterations = w.solver_iterations;
+  return c;
 }
 
 double smallest_radius(const scene::Scene& s) {

@@ -5,6 +5,7 @@
 
 #include "sandfish/dem/engine.hpp"
 #include "sandfish/scene/scene.hpp"
+#include "sandfish/swimmer/multibody.hpp"
 
 namespace sandfish::run {
 
@@ -19,6 +20,9 @@ struct TimeStep {
 // than min_steps_per_contact steps is refused with a SceneError naming the
 // safe value.
 TimeStep choose_time_step(const scene::Scene& s, double smallest_radius);
+
+// The swimmer of a scene's `swimmer` section, stepping with dt.
+swimmer::SwimmerConfig swimmer_config(const scene::Scene& s, double dt);
 
 // Radius of the smallest grain the scene will hold (reads a bed file's radii).
 double smallest_radius(const scene::Scene& s);

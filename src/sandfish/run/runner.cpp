@@ -16,6 +16,7 @@
 #include "sandfish/io/xdmf.hpp"
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/model.hpp"
+#include "sandfish/run/vacuum.hpp"
 #include "sandfish/version.hpp"
 
 namespace sandfish::run {
@@ -261,6 +262,8 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   con.line(fmt::format("sandfish {} ({}), scene '{}' ({}), kind {}, {} threads", kVersion,
                        kGitVersion, s.name, s.source.empty() ? "inline" : s.source, s.kind,
                        nthreads));
+
+  if (s.kind == "vacuum") return run_vacuum(s, opt, con, dir);
 
   // Grains and time step.
   std::array<double, 3> box{};

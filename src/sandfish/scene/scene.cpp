@@ -120,6 +120,26 @@ Scene build_scene(const Value& merged, const std::string& source) {
     s.pour = c;
   }
   if (const Value* b = r.find("bed")) s.bed = BedCfg{need(*b, "file").scalar};
+  if (const Value* w = r.find("swimmer")) {
+    SwimmerCfg c;
+    c.body = need(*w, "body").scalar;
+    c.mesh = w->find("mesh") ? need(*w, "mesh").scalar
+                             : std::string(SANDFISH_ASSET_DIR) + "/" + c.body + "_body.obj";
+    c.scale = num(*w, "scale");
+    c.segments = std::stoi(need(*w, "segments").scalar);
+    c.mass = num(*w, "mass");
+    c.a_over_lambda = num(*w, "a_over_lambda");
+    c.frequency = num(*w, "frequency");
+    c.periods = num(*w, "periods");
+    c.incline_deg = num(*w, "incline_deg");
+    c.heading_deg = num(*w, "heading_deg");
+    c.position = vec3(need(*w, "position"));
+    c.actuation_start = num(*w, "actuation_start");
+    c.solver = need(*w, "solver").scalar;
+    c.solver_iterations = std::stoi(need(*w, "solver_iterations").scalar);
+    c.steps_per_cycle = std::stoi(need(*w, "steps_per_cycle").scalar);
+    s.swimmer = c;
+  }
 
   s.output.dir = r.at_path("output.dir") ? need(r, "output.dir").scalar : "";
   if (s.output.dir.empty()) s.output.dir = "runs/" + s.name;
@@ -136,6 +156,10 @@ Scene build_scene(const Value& merged, const std::string& source) {
                      "a 'grains' scene needs exactly one grain source: a 'grains', 'pour' or "
                      "'bed' section (this scene has " +
                          std::to_string(sources) + ")");
+  if (s.kind == "vacuum" && (!s.swimmer || sources != 0))
+    throw SceneError(kind_mark, "kind",
+                     "a 'vacuum' scene needs a 'swimmer' section and no grains ('grains', "
+                     "'pour' or 'bed')");
   if (s.kind == "bed" && (!s.pour || s.grains || s.bed))
     throw SceneError(kind_mark, "kind",
                      "a 'bed' scene needs a 'pour' section and no 'grains' or 'bed' section");

@@ -40,6 +40,19 @@ struct PourCfg {
   double settle_speed = 0.01, settle_time_max = 3.0, relax_time = 0.05;
 };
 
+struct SwimmerCfg {
+  std::string body = "tapered";
+  std::string mesh;  // resolved path of the mesh file
+  double scale = 0.001;
+  int segments = 60;
+  double mass = 0.014, a_over_lambda = 0.22, frequency = 4, periods = 1;
+  double incline_deg = 0, heading_deg = 0, actuation_start = 0;
+  Vec3 position{0, 0, 0};
+  std::string solver = "mlcp";
+  int solver_iterations = 100;
+  int steps_per_cycle = 2500;
+};
+
 struct BedCfg {
   std::string file;
 };
@@ -63,6 +76,7 @@ struct Scene {
   std::optional<GrainsCfg> grains;
   std::optional<PourCfg> pour;
   std::optional<BedCfg> bed;
+  std::optional<SwimmerCfg> swimmer;
   OutputCfg output;
   Value resolved;             // the resolved tree (defaults filled in)
   std::string resolved_yaml;  // the same as YAML text, stored in every output

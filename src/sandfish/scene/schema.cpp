@@ -44,10 +44,11 @@ Field choice(std::string key, std::vector<std::string> choices, std::string def,
 Field build_schema() {
   Field root = sec("", "", {}, false);
   root.fields = {
-      choice("kind", {"grains", "bed"}, "",
+      choice("kind", {"grains", "bed", "vacuum"}, "",
              "What to simulate. `grains`: grains in the container (given explicitly, "
              "poured, or loaded from a bed file) evolve for `time.duration`. `bed`: pour "
-             "grains into the container, settle them and write a bed file."),
+             "grains into the container, settle them and write a bed file. `vacuum`: the "
+             "swimmer alone, no medium (builds no grains)."),
       val("name", Type::String, "\"\"", "",
           "Run name; empty means the scene file's stem. Used in the default output folder."),
       [] {
@@ -150,6 +151,55 @@ Field build_schema() {
               num("relax_time", "0.05", "s",
                   "Simulated time to settle again after trimming to `target_height`.")
                   .nonnegative(),
+          }),
+      sec("swimmer",
+          "The 60-link sandfish (btMultiBody) driven by the travelling wave y = A sin(2 pi "
+          "(x / lambda + f t)); see docs/swimmer.md.",
+          {
+              choice("body", {"tapered", "uniform"}, "tapered",
+                     "Body outline: assets/tapered_body.obj or assets/uniform_body.obj."),
+              val("mesh", Type::Path, "", "",
+                  "A body mesh file to use instead of `body` (x: tail to snout, y lateral, z "
+                  "up; convex cross-sections, symmetric in y and z)."),
+              num("scale", "0.001", "", "Mesh units to metres (the shipped meshes are in mm).")
+                  .positive(),
+              [] {
+                Field f = val("segments", Type::Int, "60", "", "Number of segments.");
+                f.range(2, 1000);
+                return f;
+              }(),
+              num("mass", "0.014", "kg", "Total mass; segment masses scale as width cubed.")
+                  .positive(),
+              num("a_over_lambda", "0.22", "", "Wave amplitude over wavelength, A / lambda.")
+                  .range(0, 1, true),
+              num("frequency", "4.0", "Hz", "Undulation frequency f.").positive(),
+              num("periods", "1.0", "", "Wavelengths along the body.").positive(),
+              num("incline_deg", "0", "deg",
+                  "Tilt of the plane of motion about the world y axis; the forward direction "
+                  "points down-slope (the paper's entry angle is 22).")
+                  .range(-90, 90),
+              num("heading_deg", "0", "deg", "Direction of the wave axis within the plane."),
+              val("position", Type::Vec3, "[0, 0, 0]", "m",
+                  "World position of the tail tip at t = 0."),
+              num("actuation_start", "0", "s",
+                  "The body holds its t = 0 shape until this time, then undulates.")
+                  .nonnegative(),
+              choice("solver", {"mlcp", "sequential_impulse"}, "mlcp",
+                     "Bullet constraint solver for the 59 joint motors: `mlcp` (Dantzig, exact; "
+                     "tracking error ~1e-15 rad) or `sequential_impulse` (iterative)."),
+              [] {
+                Field f = val("solver_iterations", Type::Int, "100", "",
+                              "Iterations of the sequential-impulse solver.");
+                f.range(1, 100000);
+                return f;
+              }(),
+              [] {
+                Field f = val("steps_per_cycle", Type::Int, "2500", "",
+                              "Time steps per undulation cycle in a `vacuum` scene (dt = 1 / "
+                              "(f steps_per_cycle)) unless time.dt is set.");
+                f.range(10, 100000000);
+                return f;
+              }(),
           }),
       sec("bed", "Start from a prepared bed file (written by a `bed` scene).",
           {

@@ -178,6 +178,7 @@ void Swimmer::step() {
   }
   impl_->world->stepSimulation(cfg_.dt, 0, cfg_.dt);
   time_ = t_next;
+  stepped_ = true;
 }
 
 std::vector<LinkState> Swimmer::links_state() const {
@@ -219,7 +220,8 @@ std::vector<double> Swimmer::prescribed_angles(double t) const {
 }
 
 std::vector<double> Swimmer::joint_torques() const {
-  std::vector<double> tau(n_ - 1);
+  std::vector<double> tau(n_ - 1, 0.0);
+  if (!stepped_) return tau;  // no constraint rows before the first step
   for (int j = 1; j < n_; ++j)
     tau[j - 1] = joint_sign(j) * impl_->motors[j - 1]->getAppliedImpulse(0) / cfg_.dt;
   return tau;

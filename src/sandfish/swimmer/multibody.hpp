@@ -101,6 +101,7 @@ class Swimmer {
   Gait gait_;
   int n_;
   double time_ = 0, mass_ = 0;
+  bool stepped_ = false;
   V3 normal_{}, ex_{}, ey_{};
   std::vector<V3> oop_force_;
 };
