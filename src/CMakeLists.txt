@@ -14,10 +14,13 @@ add_library(sandfish_lib
   sandfish/run/model.cpp
   sandfish/run/runner.cpp
   sandfish/run/vacuum.cpp
+  sandfish/run/rft_run.cpp
   sandfish/body/mesh.cpp
   sandfish/body/segments.cpp
   sandfish/swimmer/gait.cpp
   sandfish/swimmer/multibody.cpp
+  sandfish/rft/rft.cpp
+  sandfish/rft/swim.cpp
 )
 target_include_directories(sandfish_lib PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})

@@ -16,6 +16,10 @@ namespace sandfish::run {
 
 TimeStep choose_time_step(const scene::Scene& s, double r) {
   TimeStep ts;
+  if (s.kind == "rft") {  // quasi-static: steps per cycle
+    ts.dt = 1.0 / (s.swimmer->frequency * s.rft->steps_per_cycle);
+    return ts;
+  }
   if (s.kind == "vacuum") {  // no contacts: the gait sets the step
     ts.automatic = !s.time.dt;
     ts.dt = s.time.dt.value_or(1.0 / (s.swimmer->frequency * s.swimmer->steps_per_cycle));

@@ -16,6 +16,7 @@
 #include "sandfish/io/xdmf.hpp"
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/model.hpp"
+#include "sandfish/run/rft_run.hpp"
 #include "sandfish/run/vacuum.hpp"
 #include "sandfish/version.hpp"
 
@@ -264,6 +265,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
                        nthreads));
 
   if (s.kind == "vacuum") return run_vacuum(s, opt, con, dir);
+  if (s.kind == "rft") return run_rft(s, opt, con, dir);
 
   // Grains and time step.
   std::array<double, 3> box{};

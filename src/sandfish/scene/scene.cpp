@@ -156,6 +156,23 @@ Scene build_scene(const Value& merged, const std::string& source) {
                      "a 'grains' scene needs exactly one grain source: a 'grains', 'pour' or "
                      "'bed' section (this scene has " +
                          std::to_string(sources) + ")");
+  if (const Value* f = r.find("rft")) {
+    RftCfg c;
+    c.model = need(*f, "model").scalar;
+    c.depth = num(*f, "depth");
+    c.cycles = std::stoi(need(*f, "cycles").scalar);
+    c.steps_per_cycle = std::stoi(need(*f, "steps_per_cycle").scalar);
+    for (int law = 0; law < 2; ++law) {
+      const std::string key = law ? "head_law" : "body_law";
+      auto& dst = law ? c.head_law : c.body_law;
+      dst = {num(*f, key + ".C_S"), num(*f, key + ".C_F"), num(*f, key + ".C_L"),
+             num(*f, key + ".gamma")};
+    }
+    s.rft = c;
+  }
+  if (s.kind == "rft" && (!s.swimmer || !s.rft || sources != 0))
+    throw SceneError(kind_mark, "kind",
+                     "an 'rft' scene needs 'swimmer' and 'rft' sections and no grains");
   if (s.kind == "vacuum" && (!s.swimmer || sources != 0))
     throw SceneError(kind_mark, "kind",
                      "a 'vacuum' scene needs a 'swimmer' section and no grains ('grains', "

@@ -53,6 +53,13 @@ struct SwimmerCfg {
   int steps_per_cycle = 2500;
 };
 
+struct RftCfg {
+  std::string model = "3dof";
+  double depth = 0.047;
+  int cycles = 3, steps_per_cycle = 200;
+  std::array<double, 4> body_law{5.57, 2.30, -1.74, 1.93}, head_law{19.52, 1.24, -0.99, 0.14};
+};
+
 struct BedCfg {
   std::string file;
 };
@@ -77,6 +84,7 @@ struct Scene {
   std::optional<PourCfg> pour;
   std::optional<BedCfg> bed;
   std::optional<SwimmerCfg> swimmer;
+  std::optional<RftCfg> rft;
   OutputCfg output;
   Value resolved;             // the resolved tree (defaults filled in)
   std::string resolved_yaml;  // the same as YAML text, stored in every output

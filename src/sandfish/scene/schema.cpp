@@ -44,11 +44,12 @@ Field choice(std::string key, std::vector<std::string> choices, std::string def,
 Field build_schema() {
   Field root = sec("", "", {}, false);
   root.fields = {
-      choice("kind", {"grains", "bed", "vacuum"}, "",
+      choice("kind", {"grains", "bed", "vacuum", "rft"}, "",
              "What to simulate. `grains`: grains in the container (given explicitly, "
              "poured, or loaded from a bed file) evolve for `time.duration`. `bed`: pour "
              "grains into the container, settle them and write a bed file. `vacuum`: the "
-             "swimmer alone, no medium (builds no grains)."),
+             "swimmer alone, no medium (builds no grains). `rft`: the swimmer in resistive "
+             "force theory (builds no grains and no multibody)."),
       val("name", Type::String, "\"\"", "",
           "Run name; empty means the scene file's stem. Used in the default output folder."),
       [] {
@@ -200,6 +201,35 @@ Field build_schema() {
                 f.range(10, 100000000);
                 return f;
               }(),
+          }),
+      sec("rft", "Resistive force theory (paper eq. 3, Table 2); see docs/rft.md.",
+          {
+              choice("model", {"3dof", "forward"}, "3dof",
+                     "`forward`: the paper's thrust-drag balance along the wave axis; `3dof`: "
+                     "forward force, lateral force and torque balanced at every instant "
+                     "(recoil and yaw)."),
+              num("depth", "0.047", "m",
+                  "Depth of the body axis below the surface at the body's centre (paper: top "
+                  "3.9 cm deep, 1.6 cm tall: 4.7 cm).")
+                  .positive(),
+              [] {
+                Field f = val("cycles", Type::Int, "3", "", "Undulation cycles (3dof).");
+                f.range(1, 1000);
+                return f;
+              }(),
+              [] {
+                Field f = val("steps_per_cycle", Type::Int, "200", "", "Time steps per cycle.");
+                f.range(8, 1000000);
+                return f;
+              }(),
+              sec("body_law", "Body (long-face) coefficients; default Table 2 'body'.",
+                  {num("C_S", "5.57", "N", "C_S."), num("C_F", "2.30", "N", "C_F."),
+                   num("C_L", "-1.74", "N", "C_L."), num("gamma", "1.93", "", "gamma.")},
+                  false),
+              sec("head_law", "Head (end-cap) coefficients; default Table 2 'head'.",
+                  {num("C_S", "19.52", "N", "C_S."), num("C_F", "1.24", "N", "C_F."),
+                   num("C_L", "-0.99", "N", "C_L."), num("gamma", "0.14", "", "gamma.")},
+                  false),
           }),
       sec("bed", "Start from a prepared bed file (written by a `bed` scene).",
           {

@@ -1,0 +1,114 @@
+// Resistive force theory: eq. 3 at chosen angles, exact area and depth
+// scaling, pure drag on a straight body, no lateral drift for a symmetric
+// gait, wave efficiency independent of frequency, and the optimum amplitude.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sandfish/body/mesh.hpp"
+#include "sandfish/body/segments.hpp"
+#include "sandfish/rft/rft.hpp"
+#include "sandfish/rft/swim.hpp"
+
+using namespace sandfish;
+using rft::V2;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+rft::SwimConfig paper_config(const std::string& model, double a, double f) {
+  rft::SwimConfig c;
+  c.body = body::segment_body(
+      body::load_mesh(std::string(SANDFISH_SOURCE_DIR) + "/assets/uniform_body.obj", 1e-3, 0.01, 1),
+      60, 0.014);
+  c.gait = {a, f, 1};
+  c.model = model;
+  return c;
+}
+}  // namespace
+
+TEST(RftLaw, EquationThreeAtChosenAngles) {
+  const auto& b = rft::kBodyLaw;
+  // Broadside (psi = 90 deg): F_perp = C_S sin(atan(gamma)), F_par = 0.
+  EXPECT_NEAR(rft::f_perp(b, kPi / 2), 5.57 * std::sin(std::atan(1.93)), 1e-12);
+  EXPECT_NEAR(rft::f_par(b, kPi / 2), 0, 1e-12);
+  // Axial (psi = 0): F_perp = 0, F_par = C_F + C_L.
+  EXPECT_NEAR(rft::f_perp(b, 0), 0, 1e-12);
+  EXPECT_NEAR(rft::f_par(b, 0), 2.30 - 1.74, 1e-12);
+  // 30 degrees.
+  EXPECT_NEAR(rft::f_perp(b, kPi / 6), 5.57 * std::sin(std::atan(1.93 * 0.5)), 1e-12);
+  EXPECT_NEAR(rft::f_par(b, kPi / 6), 2.30 * std::cos(kPi / 6) - 1.74 * 0.5, 1e-12);
+  // The element force opposes the motion's components, in the element's axes.
+  const V2 axis{std::cos(0.3), std::sin(0.3)};
+  const double psi = kPi / 6;
+  const V2 v{0.1 * std::cos(0.3 + psi), 0.1 * std::sin(0.3 + psi)};
+  const V2 f = rft::element_force(b, axis, v, 1.0);
+  const double fpar = f[0] * axis[0] + f[1] * axis[1], fperp = -f[0] * axis[1] + f[1] * axis[0];
+  EXPECT_NEAR(fpar, -rft::f_par(b, psi), 1e-12);
+  EXPECT_NEAR(fperp, -rft::f_perp(b, psi), 1e-12);
+  // Speed-independent.
+  const V2 f2 = rft::element_force(b, axis, {10 * v[0], 10 * v[1]}, 1.0);
+  EXPECT_NEAR(f2[0], f[0], 1e-12);
+}
+
+TEST(RftLaw, AreaAndDepthScalingIsExact) {
+  rft::Reference ref;
+  std::vector<rft::Element> e(1);
+  e[0] = {{0, 0}, {0, 0.1}, {1, 0}, ref.body_area, ref.depth, false};
+  const double f1 = rft::forces(e, ref, rft::kBodyLaw, rft::kHeadLaw, {0, 0}).total[1];
+  EXPECT_NEAR(f1, -5.57 * std::sin(std::atan(1.93)), 1e-12);  // the rod itself, broadside
+  e[0].area *= 2;
+  e[0].depth *= 3;
+  EXPECT_NEAR(rft::forces(e, ref, rft::kBodyLaw, rft::kHeadLaw, {0, 0}).total[1], 6 * f1, 1e-12);
+  // The head cap: the large C_S resists motion along the body axis.
+  e[0] = {{0, 0}, {0.1, 0}, {1, 0}, ref.head_area, ref.depth, true};
+  EXPECT_NEAR(rft::forces(e, ref, rft::kBodyLaw, rft::kHeadLaw, {0, 0}).total[0],
+              -19.52 * std::sin(std::atan(0.14)), 1e-12);
+}
+
+TEST(RftSwim, StraightBodyFeelsPureDrag) {
+  // 60 segments 1.6 x 0.2 cm in a line plus the 1.6 x 1.6 cm head, moving along the axis.
+  rft::Reference ref;
+  std::vector<rft::Element> els;
+  for (int k = 0; k < 60; ++k)
+    els.push_back({{0.002 * (k + 0.5), 0}, {0.05, 0}, {1, 0}, 0.016 * 0.002, 0.047, false});
+  els.push_back({{0.12, 0}, {0.05, 0}, {1, 0}, 0.016 * 0.016, 0.047, true});
+  const auto F = rft::forces(els, ref, rft::kBodyLaw, rft::kHeadLaw, {0.06, 0});
+  const double depth = 0.047 / 0.076;
+  const double body = 60 * (2.30 - 1.74) * (0.016 * 0.002) / ref.body_area * depth;
+  const double head = 19.52 * std::sin(std::atan(0.14)) * depth;
+  EXPECT_NEAR(F.total[0], -(body + head), 1e-12);
+  EXPECT_NEAR(F.total[1], 0, 1e-15);
+  EXPECT_NEAR(F.torque, 0, 1e-15);
+}
+
+TEST(RftSwim, SymmetricGaitHasNoMeanLateralDrift) {
+  const auto r = rft::swim(paper_config("3dof", 0.22, 4));
+  EXPECT_LT(r.max_residual, 1e-9);
+  EXPECT_GT(r.speed, 0.05);
+  // The mean heading stays on course after the start-up: lateral drift over
+  // the last cycle is a small fraction of the forward speed.
+  EXPECT_LT(std::abs(r.lateral_drift), 0.02 * r.speed) << r.lateral_drift;
+}
+
+TEST(RftSwim, EfficiencyDoesNotDependOnFrequency) {
+  for (const char* model : {"forward", "3dof"}) {
+    const auto a = rft::swim(paper_config(model, 0.22, 2));
+    const auto b = rft::swim(paper_config(model, 0.22, 8));
+    EXPECT_NEAR(a.efficiency, b.efficiency, 1e-9 * a.efficiency) << model;
+    EXPECT_NEAR(b.speed / a.speed, 4.0, 4e-9) << model;  // speed proportional to f
+  }
+}
+
+TEST(RftSwim, SpeedPeaksNearTheAnimalsAmplitude) {
+  // Paper: the RFT speed against A/lambda has its optimum near 0.2.
+  double best = 0, best_a = 0;
+  for (double a = 0.08; a <= 0.42; a += 0.02) {
+    const double v = rft::swim(paper_config("forward", a, 4)).speed;
+    if (v > best) best = v, best_a = a;
+  }
+  std::cout << "forward-model optimum A/lambda = " << best_a << " (" << best << " m/s)\n";
+  EXPECT_GE(best_a, 0.15);
+  EXPECT_LE(best_a, 0.30);
+}
