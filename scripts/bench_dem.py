@@ -86,8 +86,10 @@ def write_lammps(bed, dt, steps, path, mean_overlap):
             v, w = bed["vel"][i], bed["omega"][i]
             f.write(f"{i + 1} {v[0]:.17g} {v[1]:.17g} {v[2]:.17g} {w[0]:.17g} {w[1]:.17g} {w[2]:.17g}\n")
     mass = {r: RHO * 4 / 3 * math.pi * r ** 3 for r in radii}
+    # processors * 1 1: split along the long x axis (the default splits the
+    # shrink-wrapped z axis and leaves one rank nearly empty).
     lines = ["units si", "atom_style sphere", "boundary f f fm", "atom_modify map array",
-             f"read_data {os.path.basename(path)}.data", "pair_style granular"]
+             "processors * 1 1", f"read_data {os.path.basename(path)}.data", "pair_style granular"]
     for a in radii:
         for b in radii:
             if types[a] > types[b]:
@@ -110,6 +112,12 @@ def write_lammps(bed, dt, steps, path, mean_overlap):
     lines += [f"timestep {dt:.10g}", "thermo 100000", f"run {steps}"]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
+
+
+def best_of(n, fn):
+    """The fastest of n runs (the machine is shared: the minimum is the least disturbed)."""
+    runs = [fn() for _ in range(n)]
+    return min(runs, key=lambda r: r[0])
 
 
 def run_lammps(path, ranks):
@@ -165,6 +173,7 @@ def main():
     ap.add_argument("--work", default=os.path.join(ROOT, "bench", "work"))
     ap.add_argument("--table", default="")
     ap.add_argument("--no-lammps", action="store_true")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per configuration; the fastest counts")
     a = ap.parse_args()
     full = load_bed(a.bed)
     os.makedirs(a.work, exist_ok=True)
@@ -183,13 +192,13 @@ def main():
         write_sandfish_bed(bed, bpath)
         res = {"n": n}
         for t in (1, 2):
-            loop, steps, ph = run_sandfish(bpath, dt, a.steps, t, work)
+            loop, steps, ph = best_of(a.repeat, lambda: run_sandfish(bpath, dt, a.steps, t, work))
             res[f"sf{t}"] = 1e9 * loop / (n * steps)
             res[f"sf{t}_ph"] = {k: 1e9 * v / (n * steps) for k, v in ph.items()}
         if not a.no_lammps:
             write_lammps(bed, dt, a.steps, os.path.join(work, "in.bench"), 1e-6)
             for r in (1, 2):
-                loop, steps, atoms, ph = run_lammps(os.path.join(work, "in.bench"), r)
+                loop, steps, atoms, ph = best_of(a.repeat, lambda: run_lammps(os.path.join(work, "in.bench"), r))
                 res[f"lmp{r}"] = 1e9 * loop / (atoms * steps)
                 res[f"lmp{r}_ph"] = {k: 1e9 * v / (atoms * steps) for k, v in ph.items()}
         rows.append(res)
@@ -216,7 +225,8 @@ def main():
                 p = r[f"lmp{k}_ph"]
                 lphase += (f"| {r['n']} | {k} | {p.get('Pair', 0):.1f} | {p.get('Neigh', 0):.1f} | "
                            f"{p.get('Comm', 0):.1f} | {p.get('Modify', 0):.1f} | {p.get('Other', 0):.1f} |\n")
-    text = (f"ns per grain-step (lower is better), {a.steps} steps of a settled bed, dt = {dt:.4g} s.\n\n"
+    text = (f"ns per grain-step (lower is better), {a.steps} steps of a settled bed, dt = {dt:.4g} s, "
+            f"fastest of {a.repeat} runs.\n\n"
             + hdr + body + "\nsandfish phases (ns per grain-step):\n" + phase
             + ("\nLAMMPS phases (ns per grain-step):\n" + lphase if lphase else "")
             + f"\nCopy bandwidth (numpy, one core): {bw / 1e9:.1f} GB/s.\n")

@@ -74,8 +74,13 @@ TEST(Mesh, BadMeshesAreRefusedClearly) {
   EXPECT_EQ(load_error((dir / "nothing.obj").string()),
             (dir / "nothing.obj").string() + ": mesh file not found");
   std::ofstream(dir / "empty.obj") << "# nothing\n";
-  EXPECT_NE(load_error((dir / "empty.obj").string()).find("no triangles"), std::string::npos)
+  EXPECT_NE(load_error((dir / "empty.obj").string()).find("cannot read mesh"), std::string::npos)
       << load_error((dir / "empty.obj").string());
+  std::ofstream(dir / "points.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  const std::string pts = load_error((dir / "points.obj").string());
+  EXPECT_TRUE(pts.find("no triangles") != std::string::npos ||
+              pts.find("cannot read mesh") != std::string::npos)
+      << pts;
   // A box with its top missing.
   std::ofstream(dir / "open.obj")
       << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"

@@ -20,7 +20,9 @@ Mesh load_mesh(const std::string& path, double scale, double min_size, double ma
   const aiScene* sc =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                   aiProcess_PreTransformVertices);
-  if (!sc) throw IoError(path + ": cannot read mesh: " + importer.GetErrorString());
+  if (!sc)
+    throw IoError(path + ": cannot read mesh (empty, or not a mesh format assimp knows): " +
+                  importer.GetErrorString());
   Mesh m;
   for (unsigned k = 0; k < sc->mNumMeshes; ++k) {
     const aiMesh* am = sc->mMeshes[k];

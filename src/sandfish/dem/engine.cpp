@@ -134,6 +134,13 @@ void Engine::rebuild() {
     std::uint32_t k = nbr_start_[i];
     visit(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { nbr_[k++] = j; });
   }
+  near_wall_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double reach = g_.r[i] + p_.skin;
+    if (g_.z[i] < reach || g_.x[i] < reach || p_.box[0] - g_.x[i] < reach || g_.y[i] < reach ||
+        p_.box[1] - g_.y[i] < reach)
+      near_wall_.push_back(static_cast<std::uint32_t>(i));
+  }
   owner_.resize(nbr_.size());
 #pragma omp parallel for schedule(static) if (sn >= kParallelMin)
   for (std::int64_t i = 0; i < sn; ++i)
@@ -299,7 +306,8 @@ void Engine::pair_forces() {
 }
 
 void Engine::wall_forces() {
-  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  // Only grains that were within a skin of a wall at the last rebuild can touch one.
+  const std::int64_t n = static_cast<std::int64_t>(near_wall_.size());
   const double L[3] = {p_.box[0], p_.box[1], p_.box[2]};
   const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
   const contact::LawParams base{p_.k, p_.G_n, p_.mu_pw, 0};
@@ -307,7 +315,8 @@ void Engine::wall_forces() {
   std::size_t contacts = 0;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(+ : elastic, contacts) \
     reduction(max : overlap)
-  for (std::int64_t i = 0; i < n; ++i) {
+  for (std::int64_t q = 0; q < n; ++q) {
+    const std::uint32_t i = near_wall_[q];
     const Sphere& s = sph_[i];
     const double r = s.r;
     // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).

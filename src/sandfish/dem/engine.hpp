@@ -138,6 +138,7 @@ class Engine {
   std::vector<double> x0_, y0_, z0_;            // positions at last build
   std::vector<std::uint32_t> nbr_start_, nbr_;  // CSR half list
   std::vector<std::uint32_t> owner_;            // first grain of each list entry
+  std::vector<std::uint32_t> near_wall_;        // grains within a skin of a wall at the last build
   std::vector<std::uint32_t> slab_start_;       // grain index range of each x-slab
   double r_max_ = 0;
   // Per-slab sums from the last force pass (summed in slab order: deterministic).
