@@ -12,6 +12,7 @@ set(SANDFISH_TEST_SOURCES
   swimmer/test_multibody.cpp
   run/test_vacuum.cpp
   rft/test_rft.cpp
+  run/test_guards.cpp
 )
 add_executable(sandfish_tests ${SANDFISH_TEST_SOURCES})
 target_link_libraries(sandfish_tests PRIVATE sandfish_lib GTest::gtest GTest::gtest_main)

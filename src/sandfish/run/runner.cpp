@@ -164,24 +164,83 @@ class Recorder {
     throw Interrupted(why);
   }
 
+  // Guards (docs/stability.md): each stops the run with an InstabilityError
+  // naming the step, time and grain, the likely cause and the fix, after
+  // writing the last state that passed them to checkpoint.h5.
   void check(const dem::Thermo& th) {
+    const auto& g = e_.grains();
+    auto fail = [&](const std::string& what, const std::string& msg) {
+      write_last_good();
+      h5_.abandon("unstable: " + what);
+      throw InstabilityError(
+          fmt::format("step {}, t = {:.6g} s: {} (the last state that passed "
+                      "the checks is in {}/checkpoint.h5)",
+                      e_.steps(), e_.time(), msg, dir_));
+    };
     if (!std::isfinite(th.kinetic) || !std::isfinite(th.potential)) {
-      h5_.abandon("unstable: non-finite energy");
-      throw InstabilityError(fmt::format(
-          "non-finite kinetic or potential energy at step {} (t = {:.6g} s): the time step "
-          "is too large for the contact stiffness or a grain was given an extreme speed; "
-          "lower time.dt or raise time.steps_per_contact",
-          e_.steps(), e_.time()));
+      size_t bad = 0;
+      for (size_t i = 0; i < g.size(); ++i)
+        if (!std::isfinite(g.x[i] + g.y[i] + g.z[i] + g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] +
+                           g.vz[i] * g.vz[i])) {
+          bad = i;
+          break;
+        }
+      fail("non-finite state",
+           fmt::format("grain {} has a non-finite position, velocity or kinetic energy: a "
+                       "time step too large for the contact stiffness, or an extreme initial "
+                       "speed; lower time.dt or use dt: auto, and check the initial velocities",
+                       g.id[bad]));
     }
-    if (th.max_overlap > kMaxOverlap) {
-      h5_.abandon("unstable: overlap");
-      throw InstabilityError(fmt::format(
-          "a contact overlaps by {:.1f}% of the grains' mean diameter at step {} (t = {:.6g} "
-          "s), beyond the {:.0f}% the Hertz law is meant for: impacts are faster than "
-          "time.impact_speed = {:g} m/s or the stiffness is too low; raise impact_speed "
-          "(smaller dt) or k",
-          100 * th.max_overlap, e_.steps(), e_.time(), 100 * kMaxOverlap, s_.time.impact_speed));
-    }
+    const auto& L = e_.params().box;
+    if (e_.params().walls)
+      for (size_t i = 0; i < g.size(); ++i) {
+        const double r = g.r[i];
+        if (g.x[i] < -r || g.x[i] > L[0] + r || g.y[i] < -r || g.y[i] > L[1] + r || g.z[i] < -r)
+          fail(
+              "grain left the container",
+              fmt::format("grain {} left the container through a wall (at [{:.4g}, {:.4g}, {:.4g}] "
+                          "m, velocity [{:.3g}, {:.3g}, {:.3g}] m/s): it crossed the wall within a "
+                          "few steps, so the time step is far too large for its speed; raise "
+                          "time.impact_speed to at least its speed or lower time.dt",
+                          g.id[i], g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i]));
+      }
+    if (th.max_overlap > kMaxOverlap)
+      fail("overlap",
+           fmt::format("a contact overlaps by {:.1f}% of the grains' mean diameter, beyond the "
+                       "{:.0f}% the Hertz law is meant for: impacts are faster than "
+                       "time.impact_speed = {:g} m/s or the stiffness is too low; raise "
+                       "impact_speed (smaller dt) or k",
+                       100 * th.max_overlap, 100 * kMaxOverlap, s_.time.impact_speed));
+    // Energy: the law only dissipates, so with no work input the total energy
+    // may not rise by more than 1% of the largest kinetic + elastic energy seen.
+    const double E = th.kinetic + th.potential + th.elastic;
+    scale_ = std::max(scale_, th.kinetic + th.elastic);
+    e_min_ = std::min(e_min_, E);
+    if (E - e_min_ > 0.01 * scale_ + 1e-15)
+      fail("energy growth",
+           fmt::format(
+               "the total energy rose by {:.3g} J since its minimum ({:.1f}% of the motion's "
+               "energy scale {:.3g} J) with no work put in: the integration is unstable; "
+               "lower time.dt or raise time.steps_per_contact",
+               E - e_min_, 100 * (E - e_min_) / scale_, scale_));
+    last_good_ = g;
+    last_good_time_ = e_.time();
+    last_good_step_ = e_.steps();
+  }
+
+  void write_last_good() {
+    // Before any state passed, the current (failing) one is all there is.
+    const bool any = last_good_.size() > 0;
+    io::GrainFile f;
+    f.grains = any ? last_good_ : e_.grains();
+    f.time = any ? last_good_time_ : e_.time();
+    f.step = any ? last_good_step_ : e_.steps();
+    f.phase = phase_;
+    f.format = "sandfish-checkpoint-1";
+    f.container = e_.params().box;
+    f.density = e_.params().density;
+    f.scene_yaml = s_.resolved_yaml;
+    io::write_grain_file(dir_ + "/checkpoint.h5", f);
   }
 
   double max_overlap() const { return max_overlap_; }
@@ -205,6 +264,10 @@ class Recorder {
   double max_overlap_ = 0;
   std::vector<double> snap_times_;
   size_t snap_n_ = 0;
+  double scale_ = 0, e_min_ = 1e300;  // energy guard
+  dem::Grains last_good_;             // the last sampled state that passed the guards
+  double last_good_time_ = 0;
+  std::uint64_t last_good_step_ = 0;
   int checkpoints_ = 0;
 };
 

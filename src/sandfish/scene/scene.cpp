@@ -138,6 +138,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
     c.solver = need(*w, "solver").scalar;
     c.solver_iterations = std::stoi(need(*w, "solver_iterations").scalar);
     c.steps_per_cycle = std::stoi(need(*w, "steps_per_cycle").scalar);
+    c.max_tracking_error = num(*w, "max_tracking_error");
     s.swimmer = c;
   }
 

@@ -51,6 +51,7 @@ struct SwimmerCfg {
   std::string solver = "mlcp";
   int solver_iterations = 100;
   int steps_per_cycle = 2500;
+  double max_tracking_error = 0.01;  // rad
 };
 
 struct RftCfg {

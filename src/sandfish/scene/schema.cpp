@@ -194,6 +194,10 @@ Field build_schema() {
                 f.range(1, 100000);
                 return f;
               }(),
+              num("max_tracking_error", "0.01", "rad",
+                  "Guard: stop the run when a joint is further than this from its prescribed "
+                  "angle.")
+                  .positive(),
               [] {
                 Field f = val("steps_per_cycle", Type::Int, "2500", "",
                               "Time steps per undulation cycle in a `vacuum` scene (dt = 1 / "

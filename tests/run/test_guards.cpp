@@ -1,0 +1,150 @@
+// Stability guards and refusals (issue #7): each unstable set-up stops with an
+// InstabilityError that names the step, time and grain and the likely cause,
+// and leaves a checkpoint; the paper's experimental stiffness runs correctly.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "../support.hpp"
+#include "sandfish/contact/hertz.hpp"
+#include "sandfish/errors.hpp"
+#include "sandfish/run/runner.hpp"
+#include "sandfish/scene/scene.hpp"
+
+using namespace sandfish;
+namespace fs = std::filesystem;
+
+namespace {
+// Run an inline scene; return the instability message, or "" if it ran through.
+std::string instability(const std::string& yaml, const std::string& name) {
+  const auto s = scene::scene_from_text(yaml, name);
+  run::RunOptions opt;
+  opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/guard_" + name;
+  fs::remove_all(opt.out_dir);
+  opt.quiet = true;
+  try {
+    run::run_scene(s, opt);
+  } catch (const InstabilityError& e) {
+    EXPECT_TRUE(fs::exists(opt.out_dir + "/checkpoint.h5")) << name;
+    EXPECT_TRUE(fs::exists(opt.out_dir + "/run.h5.partial")) << name;
+    EXPECT_FALSE(fs::exists(opt.out_dir + "/run.h5")) << name;
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Guards, NonFiniteStateNamesTheGrain) {
+  const std::string e = instability(R"(
+kind: grains
+gravity: [0, 0, 0]
+time: {duration: 0.001}
+container: {size: [0.02, 0.02, 0.02]}
+grains:
+  positions: [[0.005, 0.01, 0.01], [0.015, 0.01, 0.01]]
+  velocities: [[0, 0, 0], [1e160, 0, 0]]
+output: {observables_interval: 1e-5}
+)",
+                                    "nonfinite");
+  EXPECT_NE(e.find("grain 1 has a non-finite"), std::string::npos) << e;
+  EXPECT_NE(e.find("step "), std::string::npos) << e;
+}
+
+TEST(Guards, OverlapBeyondTheHertzRangeIsStopped) {
+  // Two grains meeting at 16 m/s overlap by about 12% of a diameter.
+  const std::string e = instability(R"(
+kind: grains
+gravity: [0, 0, 0]
+time: {duration: 0.001}
+container: {size: [0.02, 0.02, 0.02]}
+grains:
+  positions: [[0.0084, 0.01, 0.01], [0.0116, 0.01, 0.01]]
+  velocities: [[8, 0, 0], [-8, 0, 0]]
+output: {observables_interval: 2.4e-6}
+)",
+                                    "overlap");
+  EXPECT_NE(e.find("overlaps by"), std::string::npos) << e;
+  EXPECT_NE(e.find("raise impact_speed"), std::string::npos) << e;
+}
+
+TEST(Guards, GrainCrossingAWallIsStopped) {
+  // A coarse explicit dt (allowed by a tiny impact_speed) lets a 10 m/s grain
+  // jump through the floor within one step.
+  const std::string e = instability(R"(
+kind: grains
+gravity: [0, 0, 0]
+time: {duration: 0.01, dt: 5e-4, impact_speed: 1e-6, min_steps_per_contact: 2}
+container: {size: [0.02, 0.02, 0.02]}
+grains:
+  positions: [[0.01, 0.01, 0.0016]]
+  velocities: [[0, 0, -10]]
+output: {observables_interval: 5e-4}
+)",
+                                    "wall");
+  EXPECT_NE(e.find("grain 0 left the container"), std::string::npos) << e;
+}
+
+TEST(Guards, EnergyGrowthWithoutWorkIsStopped) {
+  // Elastic, frictionless grains bouncing between floor and each other at a
+  // time step that resolves contacts with ~2.5 steps: Verlet gains energy.
+  const std::string e = instability(R"(
+kind: grains
+time: {duration: 0.5, dt: 4e-5, impact_speed: 0.003, min_steps_per_contact: 2}
+material: {G_n: 0, mu_pp: 0, mu_pw: 0}
+container: {size: [0.01, 0.01, 0.02]}
+grains:
+  positions: [[0.005, 0.005, 0.002], [0.005, 0.005, 0.006], [0.005, 0.005, 0.010]]
+  velocities: [[0, 0, 0.3], [0, 0, -0.3], [0, 0, 0.2]]
+output: {observables_interval: 4e-5}
+)",
+                                    "energy");
+  EXPECT_NE(e.find("total energy rose"), std::string::npos) << e;
+}
+
+TEST(Guards, TrackingErrorBeyondTheBoundIsStopped) {
+  const auto s =
+      scene::load_scene(std::string(SANDFISH_SOURCE_DIR) + "/scenes/vacuum_tapered.yaml",
+                        {"swimmer.solver=sequential_impulse", "swimmer.solver_iterations=1"});
+  run::RunOptions opt;
+  opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/guard_tracking";
+  opt.quiet = true;
+  try {
+    run::run_scene(s, opt);
+    FAIL() << "no guard fired";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("from its prescribed angle"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Stiff, PaperExperimentalStiffnessRunsCorrectly) {
+  // k = 5.7e9, G_n = 1500 (Table 1, experiment): contacts of ~5 us. dt: auto
+  // resolves them; the head-on restitution matches the reference integration.
+  const auto s = scene::scene_from_text(R"(
+kind: grains
+gravity: [0, 0, 0]
+time: {duration: 2e-4}
+material: {k: 5.7e9, G_n: 1500}
+container: {size: [0.02, 0.02, 0.02]}
+grains:
+  positions: [[0.008497, 0.01, 0.01], [0.011503, 0.01, 0.01]]  # 6 um apart: contact at 60 us
+  velocities: [[0.05, 0, 0], [-0.05, 0, 0]]
+output: {snapshot_interval: 1e-4}
+)",
+                                        "stiff");
+  run::RunOptions opt;
+  opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/stiff";
+  fs::remove_all(opt.out_dir);
+  opt.quiet = true;
+  const auto r = run::run_scene(s, opt);
+  const double dt = r.summary["time"]["dt_s"].get<double>();
+  const double m = 0.5 * test::grain_mass(1.5e-3);
+  EXPECT_NEAR(dt, contact::hertz_contact_time(m, 5.7e9, 1.0) / 50, 1e-12);
+  EXPECT_LT(dt, 1.1e-7);  // ~0.1 us: slow but correct
+  // Kinetic energy after / before = e^2, against the reference integration
+  // (e = 0.8868 at 0.1 m/s for this law; scipy's solve_ivp agrees to 1e-6).
+  const double ke0 = 2 * 0.5 * test::grain_mass(1.5e-3) * 0.05 * 0.05;
+  const double e = std::sqrt(r.summary["final"]["kinetic_energy_J"].get<double>() / ke0);
+  const auto ref = test::reference_impact(m, 5.7e9, 1500, 0.1);
+  EXPECT_NEAR(e / ref.restitution, 1.0, 0.01) << e << " vs " << ref.restitution;
+}
