@@ -20,6 +20,7 @@ add_library(sandfish_lib
   sandfish/swimmer/gait.cpp
   sandfish/swimmer/multibody.cpp
   sandfish/rft/rft.cpp
+  sandfish/contact/prism.cpp
   sandfish/rft/swim.cpp
 )
 target_include_directories(sandfish_lib PUBLIC
