@@ -356,6 +356,17 @@ void Engine::wall_forces() {
   wall_contacts_ = contacts;
 }
 
+inline void Engine::half_kick(std::int64_t i, double h) {
+  const double im = inv_mass[i], ii = inv_inertia[i];
+  const Wrench& w = wrench[i];
+  g_.vx[i] += h * w.f[0] * im;
+  g_.vy[i] += h * w.f[1] * im;
+  g_.vz[i] += h * w.f[2] * im;
+  g_.wx[i] += h * w.t[0] * ii;
+  g_.wy[i] += h * w.t[1] * ii;
+  g_.wz[i] += h * w.t[2] * ii;
+}
+
 void Engine::begin_step() {
   // Velocity Verlet needs F(t) for the first half-kick.
   if (!forces_valid_) compute_forces();
@@ -365,14 +376,7 @@ void Engine::begin_step() {
   double maxd2 = 0;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : maxd2)
   for (std::int64_t i = 0; i < n; ++i) {
-    const double im = inv_mass[i], ii = inv_inertia[i];
-    const Wrench& w = wrench[i];
-    g_.vx[i] += h * w.f[0] * im;
-    g_.vy[i] += h * w.f[1] * im;
-    g_.vz[i] += h * w.f[2] * im;
-    g_.wx[i] += h * w.t[0] * ii;
-    g_.wy[i] += h * w.t[1] * ii;
-    g_.wz[i] += h * w.t[2] * ii;
+    half_kick(i, h);
     g_.x[i] += dt * g_.vx[i];
     g_.y[i] += dt * g_.vy[i];
     g_.z[i] += dt * g_.vz[i];
@@ -407,14 +411,7 @@ void Engine::finish_step() {
   const double h = 0.5 * p_.dt;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
-    const double im = inv_mass[i], ii = inv_inertia[i];
-    const Wrench& w = wrench[i];
-    g_.vx[i] += h * w.f[0] * im;
-    g_.vy[i] += h * w.f[1] * im;
-    g_.vz[i] += h * w.f[2] * im;
-    g_.wx[i] += h * w.t[0] * ii;
-    g_.wy[i] += h * w.t[1] * ii;
-    g_.wz[i] += h * w.t[2] * ii;
+    half_kick(i, h);
   }
   time_ += p_.dt;
   ++steps_;

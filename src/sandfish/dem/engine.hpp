@@ -114,6 +114,7 @@ class Engine {
       const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);
   void refresh_mass();
   void pack();
+  void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
   void pair_forces();
   void wall_forces();
 

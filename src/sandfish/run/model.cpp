@@ -49,11 +49,15 @@ TimeStep choose_time_step(const scene::Scene& s, double r) {
   return ts;
 }
 
+body::SegmentedBody swimmer_body(const scene::Scene& s) {
+  const auto& w = *s.swimmer;
+  return body::segment_body(body::load_mesh(w.mesh, w.scale, 0.01, 1.0), w.segments, w.mass);
+}
+
 swimmer::SwimmerConfig swimmer_config(const scene::Scene& s, double dt) {
   const auto& w = *s.swimmer;
   swimmer::SwimmerConfig c;
-  const body::Mesh mesh = body::load_mesh(w.mesh, w.scale, 0.01, 1.0);
-  c.body = body::segment_body(mesh, w.segments, w.mass);
+  c.body = swimmer_body(s);
   c.gait = {w.a_over_lambda, w.frequency, w.periods};
   c.dt = dt;
   c.gravity = s.gravity;

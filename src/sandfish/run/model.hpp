@@ -21,6 +21,9 @@ struct TimeStep {
 // safe value.
 TimeStep choose_time_step(const scene::Scene& s, double smallest_radius);
 
+// The segmented body of a scene's `swimmer` section (mesh loaded and checked).
+body::SegmentedBody swimmer_body(const scene::Scene& s);
+
 // The swimmer of a scene's `swimmer` section, stepping with dt.
 swimmer::SwimmerConfig swimmer_config(const scene::Scene& s, double dt);
 

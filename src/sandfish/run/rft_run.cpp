@@ -4,10 +4,10 @@
 
 #include <chrono>
 
-#include "sandfish/body/mesh.hpp"
 #include "sandfish/io/atomic.hpp"
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/rft/swim.hpp"
+#include "sandfish/run/model.hpp"
 #include "sandfish/version.hpp"
 
 namespace sandfish::run {
@@ -19,7 +19,7 @@ RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
   const auto& w = *s.swimmer;
   const auto& c = *s.rft;
   rft::SwimConfig cfg;
-  cfg.body = body::segment_body(body::load_mesh(w.mesh, w.scale, 0.01, 1.0), w.segments, w.mass);
+  cfg.body = swimmer_body(s);
   cfg.gait = {w.a_over_lambda, w.frequency, w.periods};
   cfg.model = c.model;
   cfg.depth = c.depth;

@@ -30,6 +30,22 @@ double wall_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// A grain-state file (checkpoint or bed) of `g` in the engine's container.
+io::GrainFile grain_file(const dem::Engine& e, const dem::Grains& g, double time,
+                         std::uint64_t step, const std::string& phase, const std::string& format,
+                         const std::string& scene_yaml) {
+  io::GrainFile f;
+  f.grains = g;
+  f.time = time;
+  f.step = step;
+  f.phase = phase;
+  f.format = format;
+  f.container = e.params().box;
+  f.density = e.params().density;
+  f.scene_yaml = scene_yaml;
+  return f;
+}
+
 std::int64_t every(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
 }
@@ -140,16 +156,9 @@ class Recorder {
   }
 
   void checkpoint() {
-    io::GrainFile f;
-    f.grains = e_.grains();
-    f.time = e_.time();
-    f.step = e_.steps();
-    f.phase = phase_;
-    f.format = "sandfish-checkpoint-1";
-    f.container = e_.params().box;
-    f.density = e_.params().density;
-    f.scene_yaml = s_.resolved_yaml;
-    io::write_grain_file(dir_ + "/checkpoint.h5", f);
+    io::write_grain_file(dir_ + "/checkpoint.h5",
+                         grain_file(e_, e_.grains(), e_.time(), e_.steps(), phase_,
+                                    "sandfish-checkpoint-1", s_.resolved_yaml));
     ++checkpoints_;
   }
 
@@ -231,16 +240,11 @@ class Recorder {
   void write_last_good() {
     // Before any state passed, the current (failing) one is all there is.
     const bool any = last_good_.size() > 0;
-    io::GrainFile f;
-    f.grains = any ? last_good_ : e_.grains();
-    f.time = any ? last_good_time_ : e_.time();
-    f.step = any ? last_good_step_ : e_.steps();
-    f.phase = phase_;
-    f.format = "sandfish-checkpoint-1";
-    f.container = e_.params().box;
-    f.density = e_.params().density;
-    f.scene_yaml = s_.resolved_yaml;
-    io::write_grain_file(dir_ + "/checkpoint.h5", f);
+    io::write_grain_file(
+        dir_ + "/checkpoint.h5",
+        grain_file(e_, any ? last_good_ : e_.grains(), any ? last_good_time_ : e_.time(),
+                   any ? last_good_step_ : e_.steps(), phase_, "sandfish-checkpoint-1",
+                   s_.resolved_yaml));
   }
 
   double max_overlap() const { return max_overlap_; }
@@ -467,16 +471,8 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
       con.line(
           fmt::format("  depth {:7.4f} m  pressure {:8.2f} Pa  sigma_zz {:8.2f} Pa  phi {:.3f}",
                       st.depth[k], st.pressure[k], st.sigma_zz[k], st.phi_profile[k]));
-    io::GrainFile f;
-    f.grains = gr;
-    f.time = engine.time();
-    f.step = engine.steps();
-    f.phase = "bed";
-    f.format = "sandfish-bed-1";
-    f.container = engine.params().box;
-    f.density = engine.params().density;
-    f.scene_yaml = s.resolved_yaml;
-    io::write_grain_file(dir + "/bed.h5", f);
+    io::write_grain_file(dir + "/bed.h5", grain_file(engine, gr, engine.time(), engine.steps(),
+                                                     "bed", "sandfish-bed-1", s.resolved_yaml));
     con.line("Bed file written to " + dir + "/bed.h5");
   }
   const double loop = wall_now() - loop0;
