@@ -21,6 +21,7 @@ add_library(sandfish_lib
   sandfish/swimmer/multibody.cpp
   sandfish/rft/rft.cpp
   sandfish/contact/prism.cpp
+  sandfish/contact/body_layer.cpp
   sandfish/rft/swim.cpp
 )
 target_include_directories(sandfish_lib PUBLIC

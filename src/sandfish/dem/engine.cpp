@@ -80,6 +80,12 @@ void Engine::rebuild() {
     std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
     for (std::size_t i = 0; i < n; ++i) perm[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
+  grid_cell_ = cell;
+  for (int d = 0; d < 3; ++d) {
+    grid_lo_[d] = lo[d];
+    grid_nc_[d] = nc[d];
+  }
+  cell_start_ = cell_start;
   // Forces need no permuting: the force pass that follows every rebuild overwrites them.
   g_.permute(perm);
   refresh_mass();
@@ -422,6 +428,33 @@ void Engine::step() {
   begin_step();
   compute_forces();
   finish_step();
+}
+
+void Engine::grains_in_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                           std::vector<std::uint32_t>& out) {
+  if (dirty_) rebuild();
+  out.clear();
+  if (g_.size() == 0) return;
+  // Grains sit in the cell of their position at the last rebuild and have moved
+  // less than half a skin since.
+  int c0[3], c1[3];
+  for (int d = 0; d < 3; ++d) {
+    c0[d] = std::max(
+        0, static_cast<int>(std::floor((lo[d] - 0.5 * p_.skin - grid_lo_[d]) / grid_cell_)));
+    c1[d] =
+        std::min(grid_nc_[d] - 1,
+                 static_cast<int>(std::floor((hi[d] + 0.5 * p_.skin - grid_lo_[d]) / grid_cell_)));
+    if (c1[d] < c0[d]) return;
+  }
+  for (int ix = c0[0]; ix <= c1[0]; ++ix)
+    for (int iy = c0[1]; iy <= c1[1]; ++iy)
+      for (int iz = c0[2]; iz <= c1[2]; ++iz) {
+        const std::size_t c = (static_cast<std::size_t>(ix) * grid_nc_[1] + iy) * grid_nc_[2] + iz;
+        for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i)
+          if (g_.x[i] >= lo[0] && g_.x[i] <= hi[0] && g_.y[i] >= lo[1] && g_.y[i] <= hi[1] &&
+              g_.z[i] >= lo[2] && g_.z[i] <= hi[2])
+            out.push_back(i);
+      }
 }
 
 Thermo Engine::thermo() const {

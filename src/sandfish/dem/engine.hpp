@@ -97,6 +97,11 @@ class Engine {
   void for_each_contact(F&& fn) {
     for_each_contact_impl(fn);
   }
+  // Indices of the grains whose centre lies in the box [lo, hi] (broad phase
+  // for other contact layers, through the neighbour grid; no O(N) scan).
+  void grains_in_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                     std::vector<std::uint32_t>& out);
+  double max_radius() const { return r_max_; }
   // Grains changed from outside (added, removed, moved): rebuild before next force pass.
   void invalidate();
 
@@ -140,7 +145,12 @@ class Engine {
   std::vector<std::uint32_t> nbr_start_, nbr_;  // CSR half list
   std::vector<std::uint32_t> owner_;            // first grain of each list entry
   std::vector<std::uint32_t> near_wall_;        // grains within a skin of a wall at the last build
-  std::vector<std::uint32_t> slab_start_;       // grain index range of each x-slab
+  // The cell grid of the last rebuild (grains are sorted by cell).
+  std::array<double, 3> grid_lo_{0, 0, 0};
+  std::array<int, 3> grid_nc_{1, 1, 1};
+  double grid_cell_ = 1;
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> slab_start_;  // grain index range of each x-slab
   double r_max_ = 0;
   // Per-slab sums from the last force pass (summed in slab order: deterministic).
   std::vector<double> slab_elastic_, slab_overlap_;
