@@ -63,3 +63,34 @@ output: {thermo_interval: 0.05}
   EXPECT_EQ(f.grains.size(), b["grains"].get<std::size_t>());
   EXPECT_EQ(f.format, "sandfish-bed-1");
 }
+
+TEST(Bed, DifferentSeedsGiveDifferentBedsOfTheSameStatistics) {
+  // Two seeds: different grain positions, the same packing within the
+  // statistical spread of a ~1,700-grain bed (interior phi +- 0.02, Z +- 0.3).
+  std::vector<double> phi, z;
+  std::vector<std::vector<double>> xs;
+  for (int seed : {5, 6}) {
+    const auto s = scene::scene_from_text(R"(
+kind: bed
+time: {impact_speed: 0.5, steps_per_contact: 25}
+container: {size: [0.04, 0.04, 0.03]}
+pour: {settle_speed: 0.02, relax_time: 0.01}
+output: {thermo_interval: 0.05}
+)",
+                                          "inline", {"seed=" + std::to_string(seed)});
+    run::RunOptions opt;
+    opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/seed_bed_" + std::to_string(seed);
+    fs::remove_all(opt.out_dir);
+    opt.quiet = true;
+    const auto res = run::run_scene(s, opt);
+    phi.push_back(res.summary["bed"]["volume_fraction_interior"].get<double>());
+    z.push_back(res.summary["bed"]["coordination"].get<double>());
+    xs.push_back(io::read_grain_file(opt.out_dir + "/bed.h5").grains.x);
+  }
+  std::cout << "seeds 5, 6: phi " << phi[0] << ", " << phi[1] << "; Z " << z[0] << ", " << z[1]
+            << "\n";
+  ASSERT_EQ(xs[0].size(), xs[1].size());
+  EXPECT_NE(xs[0], xs[1]);
+  EXPECT_NEAR(phi[0], phi[1], 0.02);
+  EXPECT_NEAR(z[0], z[1], 0.3);
+}
