@@ -127,3 +127,23 @@ TEST(Multibody, ExternalForceAcceleratesCentreOfMassByFOverM) {
   // It turned: the force acts 1.2 cm behind... or ahead of the COM.
   EXPECT_GT(std::abs(s.angular_momentum()[2]), 0);
 }
+
+TEST(Multibody, InclinedPlaneSlidesTheBodyAtGSinTheta) {
+  // The plane tilted by 22 degrees (the paper's entry angle): held in shape
+  // and free in the plane, the body's COM accelerates down the slope at
+  // g sin(22 deg) and stays in the plane (the planar joint carries the rest).
+  auto c = config("uniform_body", 4, 1e-4);
+  c.incline_deg = 22;
+  c.actuation_start = 1.0;
+  swimmer::Swimmer s(c);
+  const auto c0 = s.com();
+  const int steps = 500;
+  for (int i = 0; i < steps; ++i) s.step();
+  const double T = steps * 1e-4, g = 9.81, th = 22 * std::numbers::pi / 180;
+  const auto v = s.com_velocity(), c1 = s.com();
+  const auto ex = s.plane_x(), n = s.plane_normal();
+  const double along = v[0] * ex[0] + v[1] * ex[1] + v[2] * ex[2];
+  EXPECT_NEAR(along / (g * std::sin(th) * T), 1.0, 1e-6);  // forward points down-slope
+  const double off = (c1[0] - c0[0]) * n[0] + (c1[1] - c0[1]) * n[1] + (c1[2] - c0[2]) * n[2];
+  EXPECT_NEAR(off, 0, 1e-12);
+}
