@@ -26,15 +26,16 @@ if(SANDFISH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
 
-# Version string: git describe if available, else the project version.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SANDFISH_GIT_VERSION
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SANDFISH_GIT_VERSION)
-  set(SANDFISH_GIT_VERSION "unknown")
-endif()
-configure_file(src/sandfish/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sandfish/version.hpp @ONLY)
+# Version header, regenerated at every build from `git describe`.
+set(SANDFISH_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/sandfish/version.hpp)
+add_custom_target(sandfish_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${SANDFISH_VERSION_HEADER}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}
+          -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${SANDFISH_VERSION_HEADER}
+  COMMENT "Version header")
 
 add_subdirectory(src)
 if(SANDFISH_BUILD_TESTS)

@@ -40,6 +40,9 @@ if(SANDFISH_NATIVE)
   target_compile_options(sandfish_lib PUBLIC -march=native)
 endif()
 
+add_dependencies(sandfish_lib sandfish_version)
+
 add_executable(sandfish main.cpp)
 target_link_libraries(sandfish PRIVATE sandfish_lib CLI11::CLI11)
+add_dependencies(sandfish sandfish_version)
 set_target_properties(sandfish PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

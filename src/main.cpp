@@ -70,9 +70,18 @@ int main(int argc, char** argv) {
     const sandfish::scene::Scene scene = sandfish::scene::load_scene(scene_path, sets);
     if (*check) {
       const auto ts = sandfish::run::choose_time_step(scene, sandfish::run::smallest_radius(scene));
-      std::printf("# %s: valid (kind %s)\n# dt = %.4g s (%s), %.1f steps per shortest contact\n%s",
-                  scene_path.c_str(), scene.kind.c_str(), ts.dt, ts.automatic ? "auto" : "set",
-                  ts.steps_per_contact, scene.resolved_yaml.c_str());
+      std::printf("# %s: valid (kind %s)\n", scene_path.c_str(), scene.kind.c_str());
+      if (ts.contact_time > 0)
+        std::printf("# dt = %.4g s (%s), %.1f steps per shortest contact\n", ts.dt,
+                    ts.automatic ? "auto" : "set", ts.steps_per_contact);
+      else
+        std::printf("# dt = %.4g s (%s)\n", ts.dt, ts.automatic ? "auto" : "set");
+      std::printf("%s", scene.resolved_yaml.c_str());
+      if (scene.swimmer) {  // load and check the body mesh too
+        const auto body = sandfish::run::swimmer_body(scene);
+        std::printf("# body: %s, %zu segments, %.4g m long, %.4g kg\n", scene.swimmer->mesh.c_str(),
+                    body.segments.size(), body.length, body.mass);
+      }
       return kOk;
     }
     sandfish::run::install_signal_handlers();

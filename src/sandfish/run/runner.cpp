@@ -1,7 +1,9 @@
 #include "sandfish/run/runner.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <omp.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -320,6 +322,23 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw IoError(dir + ": cannot create the run folder: " + ec.message());
+  // One run per folder: a second run would overwrite the first one's files.
+  const std::string lock = dir + "/run.lock";
+  {
+    const int fd = ::open(lock.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+    if (fd < 0)
+      throw IoError(lock +
+                    ": another run is using this folder (if none is, a crashed run left "
+                    "this file: remove it), or choose another folder with -o DIR");
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::write(fd, pid.data(), pid.size()) < 0) { /* the lock holds without the pid */
+    }
+    ::close(fd);
+  }
+  struct Unlock {
+    std::string path;
+    ~Unlock() { std::filesystem::remove(path); }
+  } unlock{lock};
   const int threads = opt.threads > 0 ? opt.threads : s.threads;
   if (threads > 0) omp_set_num_threads(threads);
   const int nthreads = omp_get_max_threads();
