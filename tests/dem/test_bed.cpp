@@ -94,3 +94,27 @@ output: {thermo_interval: 0.05}
   EXPECT_NEAR(phi[0], phi[1], 0.02);
   EXPECT_NEAR(z[0], z[1], 0.3);
 }
+
+TEST(Bed, TrimmedToTargetHeight) {
+  // Poured taller than wanted, trimmed to 1.5 cm, settled again: no grain
+  // centre above the cut is left, and the written bed and snapshot agree.
+  const auto s = scene::scene_from_text(R"(
+kind: bed
+time: {impact_speed: 0.5, steps_per_contact: 25}
+container: {size: [0.025, 0.025, 0.02]}
+pour: {settle_speed: 0.05, relax_time: 0.01, target_height: 0.015}
+output: {thermo_interval: 0.05}
+)",
+                                        "inline");
+  run::RunOptions opt;
+  opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/trimmed_bed";
+  fs::remove_all(opt.out_dir);
+  opt.quiet = true;
+  const auto res = run::run_scene(s, opt);
+  EXPECT_GT(res.summary["bed"]["removed_grains"].get<int>(), 0);
+  const auto f = io::read_grain_file(opt.out_dir + "/bed.h5");
+  EXPECT_EQ(f.grains.size(), res.summary["bed"]["grains"].get<std::size_t>());
+  double zmax = 0;
+  for (double z : f.grains.z) zmax = std::max(zmax, z);
+  EXPECT_LT(zmax, 0.015 + 0.002);  // settled again: a little rearrangement only
+}

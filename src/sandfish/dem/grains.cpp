@@ -33,6 +33,10 @@ void Grains::filter(const std::vector<char>& keep) {
     a.resize(k);
   });
 }
+void Grains::renumber() {
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<std::uint32_t>(i);
+}
+
 void Grains::permute(const std::vector<std::uint32_t>& perm) {
   each_array(*this, [&perm](auto& a) {
     auto old = a;

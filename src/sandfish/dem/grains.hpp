@@ -23,6 +23,8 @@ struct Grains {
   void add(double px, double py, double pz, double radius);
   // Keep only grains for which keep[i] is true; ids are kept (not renumbered).
   void filter(const std::vector<char>& keep);
+  // Ids 0..N-1 in the current order (after removing grains).
+  void renumber();
   // Reorder by `perm`: new grain i is old grain perm[i].
   void permute(const std::vector<std::uint32_t>& perm);
 };

@@ -449,7 +449,9 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
           keep[i] = gr.z[i] <= *p.target_height;
           removed += keep[i] ? 0 : 1;
         }
-        engine.grains_mutable().filter(keep);
+        auto& kept = engine.grains_mutable();
+        kept.filter(keep);
+        kept.renumber();  // snapshots index grains by id
         engine.invalidate();
         con.line(fmt::format("Removed {} grains above {:g} m", removed, *p.target_height));
         summary["bed"]["removed_grains"] = removed;
