@@ -15,6 +15,7 @@ set(SANDFISH_TEST_SOURCES
   run/test_guards.cpp
   contact/test_prism.cpp
   contact/test_body_layer.cpp
+  run/test_swim.cpp
 )
 add_executable(sandfish_tests ${SANDFISH_TEST_SOURCES})
 target_link_libraries(sandfish_tests PRIVATE sandfish_lib GTest::gtest GTest::gtest_main)

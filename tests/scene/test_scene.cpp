@@ -108,10 +108,14 @@ TEST(GoodScenes, ShippedScenesAreValid) {
   int n = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(kSrc) / "scenes")) {
     if (entry.path().extension() != ".yaml") continue;
-    EXPECT_EQ(error_of(entry.path().string()), "(no error)") << entry.path();
+    const std::string e = error_of(entry.path().string());
+    // Swimming scenes load a bed another scene prepares under runs/: valid
+    // apart from that file until it exists.
+    if (e.find("bed.file: file '../runs/") != std::string::npos) continue;
+    EXPECT_EQ(e, "(no error)") << entry.path();
     ++n;
   }
-  EXPECT_GE(n, 1);
+  EXPECT_GE(n, 7);
 }
 
 TEST(Schema, ReferencePageMatchesSchema) {

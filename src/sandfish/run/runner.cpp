@@ -19,6 +19,7 @@
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/model.hpp"
 #include "sandfish/run/rft_run.hpp"
+#include "sandfish/run/swim.hpp"
 #include "sandfish/run/vacuum.hpp"
 #include "sandfish/version.hpp"
 
@@ -68,6 +69,7 @@ class Recorder {
 
   void set_end(double t) { end_ = t; }
   void set_phase(const std::string& p) { phase_ = p; }
+  void set_work_input(bool on) { work_input_ = on; }
   void enable_snapshots(bool on) { snapshots_ = on; }
 
   void header() {
@@ -227,7 +229,7 @@ class Recorder {
     const double E = th.kinetic + th.potential + th.elastic;
     scale_ = std::max(scale_, th.kinetic + th.elastic);
     e_min_ = std::min(e_min_, E);
-    if (E - e_min_ > 0.01 * scale_ + 1e-15)
+    if (!work_input_ && E - e_min_ > 0.01 * scale_ + 1e-15)
       fail("energy growth",
            fmt::format(
                "the total energy rose by {:.3g} J since its minimum ({:.1f}% of the motion's "
@@ -271,6 +273,7 @@ class Recorder {
   std::vector<double> snap_times_;
   size_t snap_n_ = 0;
   double scale_ = 0, e_min_ = 1e300;  // energy guard
+  bool work_input_ = false;           // a swimmer puts work in: no energy guard
   dem::Grains last_good_;             // the last sampled state that passed the guards
   double last_good_time_ = 0;
   std::uint64_t last_good_step_ = 0;
@@ -390,6 +393,11 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
 
   dem::Engine engine(params, std::move(grains));
   engine.set_clock(resume_time, resume_step);
+  std::unique_ptr<SwimCoupling> swim;
+  if (s.kind == "swim") {
+    if (opt.resume) throw UsageError("--resume is not supported for swim scenes yet");
+    swim = std::make_unique<SwimCoupling>(s, engine, con);
+  }
   io::RunInfo info{s.resolved_yaml, opt.command_line, s.seed};
   io::H5mdFile h5(dir + "/run.h5", info);
   const double end = s.kind == "bed" ? s.pour->settle_time_max : s.time.duration;
@@ -411,6 +419,25 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
 
   if (s.kind == "grains") {
     advance_until(engine, rec, s.time.duration);
+  } else if (s.kind == "swim") {
+    rec.set_work_input(true);  // the motors put work in: no energy guard
+    const auto n_obs = every(s.output.observables_interval, ts.dt);
+    swim->record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
+    while (engine.time() < s.time.duration - 0.5 * ts.dt) {
+      swim->step(engine);
+      rec.after_step();
+      if (static_cast<std::int64_t>(engine.steps()) % n_obs == 0)
+        swim->record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
+    }
+    summary["swim"] = swim->summary();
+    const auto& sj = summary["swim"];
+    if (sj.contains("mean_forward_speed_m_s"))
+      con.line(fmt::format(
+          "Swimming: {:.4g} m/s over {} cycles, wave efficiency {:.3f}, head drag "
+          "{:.3g} N, actuator power {:.3g} W, power to the medium {:.3g} W",
+          sj["mean_forward_speed_m_s"].get<double>(), sj["whole_cycles"].get<int>(),
+          sj["wave_efficiency"].get<double>(), sj["mean_head_drag_n"].get<double>(),
+          sj["mean_actuator_power_w"].get<double>(), sj["mean_power_to_medium_w"].get<double>()));
   } else if (s.kind == "bed") {
     const auto& p = *s.pour;
     // Phase 1: pour and settle. Grains start at rest on the lattice, so

@@ -139,6 +139,8 @@ Scene build_scene(const Value& merged, const std::string& source) {
     c.solver_iterations = std::stoi(need(*w, "solver_iterations").scalar);
     c.steps_per_cycle = std::stoi(need(*w, "steps_per_cycle").scalar);
     c.max_tracking_error = num(*w, "max_tracking_error");
+    c.depth = auto_or(need(*w, "depth"));
+    c.coupling_substeps = std::stoi(need(*w, "coupling_substeps").scalar);
     s.swimmer = c;
   }
 
@@ -174,6 +176,10 @@ Scene build_scene(const Value& merged, const std::string& source) {
   if (s.kind == "rft" && (!s.swimmer || !s.rft || sources != 0))
     throw SceneError(kind_mark, "kind",
                      "an 'rft' scene needs 'swimmer' and 'rft' sections and no grains");
+  if (s.kind == "swim" && (!s.swimmer || !s.bed || s.grains || s.pour))
+    throw SceneError(kind_mark, "kind",
+                     "a 'swim' scene needs a 'swimmer' section and a 'bed' section (a bed file "
+                     "written by a 'bed' scene)");
   if (s.kind == "vacuum" && (!s.swimmer || sources != 0))
     throw SceneError(kind_mark, "kind",
                      "a 'vacuum' scene needs a 'swimmer' section and no grains ('grains', "

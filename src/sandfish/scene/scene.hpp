@@ -52,6 +52,8 @@ struct SwimmerCfg {
   int solver_iterations = 100;
   int steps_per_cycle = 2500;
   double max_tracking_error = 0.01;  // rad
+  std::optional<double> depth;       // swim: top of the body below the bed surface, m
+  int coupling_substeps = 1;         // swim: DEM steps per multibody step
 };
 
 struct RftCfg {

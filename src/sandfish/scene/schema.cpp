@@ -44,12 +44,13 @@ Field choice(std::string key, std::vector<std::string> choices, std::string def,
 Field build_schema() {
   Field root = sec("", "", {}, false);
   root.fields = {
-      choice("kind", {"grains", "bed", "vacuum", "rft"}, "",
+      choice("kind", {"grains", "bed", "vacuum", "rft", "swim"}, "",
              "What to simulate. `grains`: grains in the container (given explicitly, "
              "poured, or loaded from a bed file) evolve for `time.duration`. `bed`: pour "
              "grains into the container, settle them and write a bed file. `vacuum`: the "
              "swimmer alone, no medium (builds no grains). `rft`: the swimmer in resistive "
-             "force theory (builds no grains and no multibody)."),
+             "force theory (builds no grains and no multibody). `swim`: the swimmer in a "
+             "bed loaded with `bed: {file: ...}` (body-grain contacts, coupled stepping)."),
       val("name", Type::String, "\"\"", "",
           "Run name; empty means the scene file's stem. Used in the default output folder."),
       [] {
@@ -192,6 +193,19 @@ Field build_schema() {
                 Field f = val("solver_iterations", Type::Int, "100", "",
                               "Iterations of the sequential-impulse solver.");
                 f.range(1, 100000);
+                return f;
+              }(),
+              val("depth", Type::FloatOrAuto, "auto", "m",
+                  "Kind `swim`: depth of the body's top surface below the bed surface (paper: "
+                  "0.039); `auto` uses position[2] as the height of the body axis.")
+                  ,
+              [] {
+                Field f = val("coupling_substeps", Type::Int, "1", "",
+                              "Kind `swim`: DEM steps per multibody step. 1 couples every step; "
+                              "more steps the multibody with the loads averaged over the "
+                              "substeps and moves the segments with their velocities in between "
+                              "(cheaper; an approximation).");
+                f.range(1, 1000);
                 return f;
               }(),
               num("max_tracking_error", "0.01", "rad",

@@ -1,0 +1,55 @@
+#pragma once
+// Kind `swim`: the sandfish in a granular bed (docs/contact.md, "coupling").
+//
+// Set-up: the swimmer in its t = 0 shape with its top `swimmer.depth` below
+// the bed surface; grains that overlap it removed; the body holds its shape
+// until `swimmer.actuation_start` (the paper's 0.3 s of settling).
+// One coupled step: grains kick and drift; every `coupling_substeps` DEM
+// steps the multibody steps once with the grain loads averaged over those
+// steps (in between the segments move with their velocities); the force pass
+// evaluates grain-grain, wall and body-grain contacts; grains kick.
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "sandfish/contact/body_layer.hpp"
+#include "sandfish/dem/engine.hpp"
+#include "sandfish/io/h5md.hpp"
+#include "sandfish/run/console.hpp"
+#include "sandfish/scene/scene.hpp"
+#include "sandfish/swimmer/multibody.hpp"
+
+namespace sandfish::run {
+
+class SwimCoupling {
+ public:
+  // Places the swimmer and removes the grains it overlaps (call before any output).
+  SwimCoupling(const scene::Scene& s, dem::Engine& engine, Console& con);
+  // One coupled step of the engine and the swimmer.
+  void step(dem::Engine& engine);
+  // Swimmer time series at the current step.
+  void record(io::H5mdFile& h5, std::int64_t step, double t);
+  // Swimming measurements over whole cycles after actuation.
+  nlohmann::json summary() const;
+  double max_overlap() const { return max_overlap_; }
+  const swimmer::Swimmer& swimmer() const { return *sw_; }
+
+ private:
+  void refresh_poses();
+  void extrapolate(double dt);
+
+  const scene::Scene& s_;
+  std::unique_ptr<swimmer::Swimmer> sw_;
+  std::unique_ptr<contact::BodyContactLayer> layer_;
+  std::vector<contact::SegmentPose> poses_;
+  std::vector<contact::SegmentLoad> loads_, acc_;
+  int substeps_ = 1, count_ = 0;
+  std::uint64_t steps_ = 0;
+  double max_overlap_ = 0, max_track_ = 0;
+  int contacts_ = 0;
+  // Cycle bookkeeping for the summary.
+  std::vector<std::array<double, 4>> cycle_marks_;  // t, com x, y, z at cycle boundaries
+  double head_drag_sum_ = 0, act_power_sum_ = 0, med_power_sum_ = 0;
+  std::uint64_t sums_ = 0;
+};
+
+}  // namespace sandfish::run
