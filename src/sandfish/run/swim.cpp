@@ -134,9 +134,17 @@ void SwimCoupling::step(dem::Engine& e) {
       pm += -(loads_[k].force[0] * p.vel[0] + loads_[k].force[1] * p.vel[1] +
               loads_[k].force[2] * p.vel[2]);
     }
-    // Head drag: the force against the snout segment's axis direction.
+    // Head drag (DESIGN.md section 4): against the snout's axis, the snout end
+    // cap for the uniform body, the whole tapered head (the last sixth) otherwise.
     const auto& hp = poses_.back();
-    const auto& hf = loads_.back().force;
+    contact::V3 hf{0, 0, 0};
+    if (s_.swimmer->body == "uniform") {
+      hf = loads_.back().by_face[static_cast<int>(contact::FaceKind::SnoutCap)];
+    } else {
+      const size_t n = loads_.size();
+      for (size_t k = n - n / 6; k < n; ++k)
+        for (int d = 0; d < 3; ++d) hf[d] += loads_[k].force[d];
+    }
     head_drag_sum_ += -(hf[0] * hp.R[0][0] + hf[1] * hp.R[0][1] + hf[2] * hp.R[0][2]);
     act_power_sum_ += pa;
     med_power_sum_ += pm;
