@@ -7,6 +7,7 @@ container:
   size: [0.18, 0.07, 0.05]
 pour:
   settle_speed: 0.02
+  settle_quantile: 0.999  # all but ~22 surface rollers
   relax_time: 0.02
 output:
   dir: runs/bed_swim_small

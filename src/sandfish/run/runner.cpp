@@ -49,6 +49,16 @@ io::GrainFile grain_file(const dem::Engine& e, const dem::Grains& g, double time
   return f;
 }
 
+// Fraction of the grains slower than `speed`.
+double slow_fraction(const dem::Engine& e, double speed) {
+  const auto& g = e.grains();
+  if (g.size() == 0) return 1;
+  std::size_t slow = 0;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    slow += (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i] < speed * speed) ? 1 : 0;
+  return static_cast<double>(slow) / g.size();
+}
+
 std::int64_t every(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
 }
@@ -457,15 +467,21 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
           h5.abandon("bed did not settle");
           throw InstabilityError(fmt::format(
               "the bed did not settle within pour.settle_time_max = {:g} s (fastest grain "
-              "{:.3g} m/s, threshold pour.settle_speed = {:g} m/s); raise settle_time_max or "
-              "settle_speed, then continue from {}/checkpoint.h5 with --resume",
-              p.settle_time_max, engine.thermo().max_speed, p.settle_speed, dir));
+              "{:.3g} m/s, threshold pour.settle_speed = {:g} m/s for a fraction "
+              "pour.settle_quantile = {:g}); raise settle_time_max or settle_speed, or lower "
+              "settle_quantile, then continue from {}/checkpoint.h5 with --resume",
+              p.settle_time_max, engine.thermo().max_speed, p.settle_speed, p.settle_quantile,
+              dir));
         }
         advance_until(engine, rec, engine.time() + check_dt);
-        settled = engine.time() > t_fall + 0.02 && engine.thermo().max_speed < p.settle_speed;
+        settled = engine.time() > t_fall + 0.02 &&
+                  slow_fraction(engine, p.settle_speed) >= p.settle_quantile;
       }
-      con.line(fmt::format("Settled at t = {:.4g} s (fastest grain below {:g} m/s)", engine.time(),
-                           p.settle_speed));
+      con.line(
+          fmt::format("Settled at t = {:.4g} s ({:.4g} of the grains below {:g} m/s; "
+                      "fastest {:.3g} m/s)",
+                      engine.time(), slow_fraction(engine, p.settle_speed), p.settle_speed,
+                      engine.thermo().max_speed));
       summary["bed"]["settle_time_s"] = engine.time();
       // Phase 2: trim to the target height and settle again.
       if (p.target_height) {
@@ -506,6 +522,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
     b["coordination_nonrattler"] = st.coordination_nonrattler;
     b["max_speed_m_s"] = th.max_speed;
     b["surface_creep_m_s"] = creep;
+    b["fraction_below_settle_speed"] = slow_fraction(engine, p.settle_speed);
     b["depth_m"] = st.depth;
     b["pressure_pa"] = st.pressure;
     b["sigma_zz_pa"] = st.sigma_zz;

@@ -104,6 +104,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
     c.drop_speed = num(*p, "drop_speed");
     c.target_height = auto_or(need(*p, "target_height"));
     c.settle_speed = num(*p, "settle_speed");
+    c.settle_quantile = num(*p, "settle_quantile");
     c.settle_time_max = num(*p, "settle_time_max");
     c.relax_time = num(*p, "relax_time");
     if (c.diameters.empty() || c.diameters.size() != c.fractions.size())

@@ -37,7 +37,7 @@ struct PourCfg {
   std::int64_t count = 0;
   double volume_fraction = 0.6, spacing = 1.15, jitter = 0.05, drop_speed = 0;
   std::optional<double> target_height;
-  double settle_speed = 0.01, settle_time_max = 3.0, relax_time = 0.05;
+  double settle_speed = 0.01, settle_quantile = 1.0, settle_time_max = 3.0, relax_time = 0.05;
 };
 
 struct SwimmerCfg {

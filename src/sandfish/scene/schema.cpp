@@ -147,6 +147,11 @@ Field build_schema() {
               num("settle_speed", "0.01", "m/s",
                   "The bed counts as settled when the fastest grain is slower than this.")
                   .positive(),
+              num("settle_quantile", "1.0", "",
+                  "Settled when this fraction of the grains is slower than settle_speed: 1 "
+                  "waits for the fastest grain; 0.999 ignores the few surface grains that "
+                  "keep rolling (the law has no rolling resistance).")
+                  .range(0.5, 1.0),
               num("settle_time_max", "3.0", "s",
                   "Give up (with an error) if not settled after this much simulated time.")
                   .positive(),
@@ -197,8 +202,7 @@ Field build_schema() {
               }(),
               val("depth", Type::FloatOrAuto, "auto", "m",
                   "Kind `swim`: depth of the body's top surface below the bed surface (paper: "
-                  "0.039); `auto` uses position[2] as the height of the body axis.")
-                  ,
+                  "0.039); `auto` uses position[2] as the height of the body axis."),
               [] {
                 Field f = val("coupling_substeps", Type::Int, "1", "",
                               "Kind `swim`: DEM steps per multibody step. 1 couples every step; "
