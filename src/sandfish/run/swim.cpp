@@ -120,7 +120,8 @@ void SwimCoupling::step(dem::Engine& e) {
   const double ta = s_.swimmer->actuation_start, f = s_.swimmer->frequency;
   const double t = e.time();
   if (t >= ta) {
-    const int cycle = static_cast<int>(std::floor((t - ta) * f + 1e-9));
+    // Half a step of tolerance: the run's last step lands on the last boundary.
+    const int cycle = static_cast<int>(std::floor((t - ta) * f + 0.5 * dt * f));
     if (static_cast<int>(cycle_marks_.size()) <= cycle) {
       const auto c = sw_->com();
       cycle_marks_.push_back({t, c[0], c[1], c[2]});
