@@ -1,20 +1,17 @@
 #include "sandfish/dem/engine.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <numbers>
+
+#include "sandfish/wall_clock.hpp"
 
 namespace sandfish::dem {
 
 namespace {
 // Below this many grains the threads cost more than they save.
 constexpr std::int64_t kParallelMin = 2000;
-
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 }  // namespace
 
 Engine::Engine(const EngineParams& params, Grains grains) : p_(params), g_(std::move(grains)) {
@@ -376,7 +373,7 @@ inline void Engine::half_kick(std::int64_t i, double h) {
 void Engine::begin_step() {
   // Velocity Verlet needs F(t) for the first half-kick.
   if (!forces_valid_) compute_forces();
-  const double t0 = now();
+  const double t0 = wall_seconds();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt, dt = p_.dt;
   double maxd2 = 0;
@@ -391,28 +388,28 @@ void Engine::begin_step() {
       maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
     }
   }
-  const double t1 = now();
+  const double t1 = wall_seconds();
   times_.integrate += t1 - t0;
   if (dirty_ || maxd2 > 0.25 * p_.skin * p_.skin) {
     rebuild();
-    times_.neighbor += now() - t1;
+    times_.neighbor += wall_seconds() - t1;
   }
 }
 
 void Engine::compute_forces() {
   if (dirty_) rebuild();
-  const double t0 = now();
+  const double t0 = wall_seconds();
   pack();  // also sets gravity and clears the contact counts
   pair_forces();
-  const double t1 = now();
+  const double t1 = wall_seconds();
   times_.pair += t1 - t0;
   if (p_.walls) wall_forces();
-  times_.wall += now() - t1;
+  times_.wall += wall_seconds() - t1;
   forces_valid_ = true;
 }
 
 void Engine::finish_step() {
-  const double t0 = now();
+  const double t0 = wall_seconds();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
@@ -421,7 +418,7 @@ void Engine::finish_step() {
   }
   time_ += p_.dt;
   ++steps_;
-  times_.integrate += now() - t0;
+  times_.integrate += wall_seconds() - t0;
 }
 
 void Engine::step() {

@@ -9,13 +9,14 @@
 #include "sandfish/rft/swim.hpp"
 #include "sandfish/run/model.hpp"
 #include "sandfish/version.hpp"
+#include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {
 using nlohmann::json;
 
 RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
                   const std::string& dir) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = wall_seconds();
   const auto& w = *s.swimmer;
   const auto& c = *s.rft;
   rft::SwimConfig cfg;
@@ -29,7 +30,7 @@ RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
   cfg.body_law = {c.body_law[0], c.body_law[1], c.body_law[2], c.body_law[3]};
   cfg.head_law = {c.head_law[0], c.head_law[1], c.head_law[2], c.head_law[3]};
   const rft::SwimResult r = rft::swim(cfg);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = wall_seconds() - t0;
 
   io::H5mdFile h5(dir + "/run.h5", {s.resolved_yaml, opt.command_line, s.seed});
   const std::string g = "/observables/rft/";

@@ -22,16 +22,13 @@
 #include "sandfish/run/swim.hpp"
 #include "sandfish/run/vacuum.hpp"
 #include "sandfish/version.hpp"
+#include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-double wall_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 // A grain-state file (checkpoint or bed) of `g` in the engine's container.
 io::GrainFile grain_file(const dem::Engine& e, const dem::Grains& g, double time,
@@ -74,7 +71,7 @@ class Recorder {
     n_obs_ = every(s.output.observables_interval, dt);
     n_thermo_ = every(s.output.thermo_interval, dt);
     n_snap_ = s.output.snapshot_interval > 0 ? every(s.output.snapshot_interval, dt) : 0;
-    last_checkpoint_ = wall_now();
+    last_checkpoint_ = wall_seconds();
   }
 
   void set_end(double t) { end_ = t; }
@@ -90,16 +87,16 @@ class Recorder {
   // After every step.
   void after_step() {
     const auto step = static_cast<std::int64_t>(e_.steps());
-    const double t0 = wall_now();
+    const double t0 = wall_seconds();
     if (step % n_obs_ == 0) observe();
     if (step % n_thermo_ == 0) thermo_line();
     if (snapshots_ && n_snap_ > 0 && step % n_snap_ == 0) snapshot();
     if (s_.output.checkpoint_interval > 0 &&
         t0 - last_checkpoint_ > s_.output.checkpoint_interval) {
       checkpoint();
-      last_checkpoint_ = wall_now();
+      last_checkpoint_ = wall_seconds();
     }
-    e_.times_mutable().output += wall_now() - t0;
+    e_.times_mutable().output += wall_seconds() - t0;
     con_.progress(e_.time(), end_, e_.steps());
     if (interrupted()) stop_interrupted();
   }
@@ -330,7 +327,7 @@ void closing_summary(Console& con, const dem::Engine& e, double loop, int thread
 }  // namespace
 
 RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
-  const double wall0 = wall_now();
+  const double wall0 = wall_seconds();
   const std::string dir = opt.out_dir.empty() ? s.output.dir : opt.out_dir;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -424,7 +421,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   summary["scene"] = s.name;
   summary["kind"] = s.kind;
   summary["sandfish_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
-  const double loop0 = wall_now();
+  const double loop0 = wall_seconds();
   const std::uint64_t step0 = engine.steps();
 
   if (s.kind == "grains") {
@@ -540,7 +537,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
                                                      "bed", "sandfish-bed-1", s.resolved_yaml));
     con.line("Bed file written to " + dir + "/bed.h5");
   }
-  const double loop = wall_now() - loop0;
+  const double loop = wall_seconds() - loop0;
   const std::uint64_t steps = engine.steps() - step0;
 
   // Final state.
@@ -560,7 +557,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
                      {"steps", engine.steps()},
                      {"simulated_s", engine.time()}};
   summary["performance"] = {
-      {"wall_s", wall_now() - wall0},
+      {"wall_s", wall_seconds() - wall0},
       {"loop_s", loop},
       {"threads", nthreads},
       {"steps_per_s", loop > 0 ? steps / loop : 0},

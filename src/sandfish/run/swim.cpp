@@ -7,6 +7,7 @@
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
 #include "sandfish/run/model.hpp"
+#include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {
 using nlohmann::json;
@@ -79,7 +80,7 @@ void SwimCoupling::extrapolate(double dt) {
 void SwimCoupling::step(dem::Engine& e) {
   const double dt = e.params().dt;
   e.begin_step();
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = wall_seconds();
   if (count_ == 0) {
     // The multibody takes one step with the loads averaged over the last substeps.
     for (int k = 0; k < sw_->links(); ++k) {
@@ -102,11 +103,11 @@ void SwimCoupling::step(dem::Engine& e) {
   }
   count_ = (count_ + 1) % substeps_;
   auto& times = e.times_mutable();
-  times.external += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  times.external += wall_seconds() - t0;
   e.compute_forces();
-  const auto t1 = std::chrono::steady_clock::now();
+  const double t1 = wall_seconds();
   const auto st = layer_->apply(e, poses_, loads_);
-  times.external += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  times.external += wall_seconds() - t1;
   contacts_ = st.contacts;
   max_overlap_ = std::max(max_overlap_, st.max_overlap);
   for (size_t k = 0; k < loads_.size(); ++k)

@@ -10,15 +10,10 @@
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/run/model.hpp"
 #include "sandfish/version.hpp"
+#include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {
 using nlohmann::json;
-
-namespace {
-double wall_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
 
 RunResult run_vacuum(const scene::Scene& s, const RunOptions& opt, Console& con,
                      const std::string& dir) {
@@ -72,12 +67,12 @@ RunResult run_vacuum(const scene::Scene& s, const RunOptions& opt, Console& con,
   con.line(fmt::format("{:>10} {:>11} {:>12} {:>12} {:>12} {:>12}", "Step", "Time", "KinEng",
                        "ActWork", "COMdrift", "TrackErr"));
   record(0);
-  const double loop0 = wall_now();
+  const double loop0 = wall_seconds();
   for (std::int64_t step = 1; step <= steps; ++step) {
-    const double t0 = wall_now();
+    const double t0 = wall_seconds();
     const auto rate0 = sw.joint_rates();
     sw.step();
-    mb_time += wall_now() - t0;
+    mb_time += wall_seconds() - t0;
     const auto tau = sw.joint_torques(), rate = sw.joint_rates();
     for (int j = 0; j < n - 1; ++j) {
       // The motor impulse changes the rate within the step: trapezoid rule.
@@ -122,7 +117,7 @@ RunResult run_vacuum(const scene::Scene& s, const RunOptions& opt, Console& con,
       throw Interrupted(why);
     }
   }
-  const double loop = wall_now() - loop0;
+  const double loop = wall_seconds() - loop0;
   con.line(
       fmt::format("Loop time of {:.4g} s for {} steps: {:.1f} us per multibody step ({} solver)",
                   loop, steps, steps ? 1e6 * mb_time / steps : 0.0, s.swimmer->solver));
