@@ -92,12 +92,11 @@ void SwimCoupling::step(dem::Engine& e) {
     sw_->step();
     acc_.assign(sw_->links(), contact::SegmentLoad{});
     refresh_poses();
-    max_track_ = std::max(max_track_, sw_->tracking_error());
-    if (sw_->tracking_error() > s_.swimmer->max_tracking_error)
-      throw InstabilityError(fmt::format(
-          "step {}, t = {:.6g} s: a joint is {:.3g} rad from its prescribed angle, beyond "
-          "swimmer.max_tracking_error = {:g} rad; use swimmer.solver: mlcp or a smaller dt",
-          e.steps(), e.time(), sw_->tracking_error(), s_.swimmer->max_tracking_error));
+    const auto tr = sw_->tracking();
+    max_track_ = std::max(max_track_, tr.error);
+    if (const auto why = sw_->tracking_failure(tr, s_.swimmer->max_tracking_error, e.steps());
+        !why.empty())
+      throw InstabilityError(why);
   } else {
     extrapolate(dt);
   }

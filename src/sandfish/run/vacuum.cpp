@@ -80,18 +80,12 @@ RunResult run_vacuum(const scene::Scene& s, const RunOptions& opt, Console& con,
       tau_sq[j] += tau[j] * tau[j];
     }
     ++tau_samples;
-    worst_track = std::max(worst_track, sw.tracking_error());
-    if (sw.tracking_error() > s.swimmer->max_tracking_error) {
-      const auto a = sw.joint_angles(), p = sw.prescribed_angles(sw.time());
-      size_t j = 0;
-      for (size_t k = 0; k < a.size(); ++k)
-        if (std::abs(a[k] - p[k]) > std::abs(a[j] - p[j])) j = k;
+    const auto tr = sw.tracking();
+    worst_track = std::max(worst_track, tr.error);
+    if (const auto why = sw.tracking_failure(tr, s.swimmer->max_tracking_error, step);
+        !why.empty()) {
       h5.abandon("unstable: tracking error");
-      throw InstabilityError(fmt::format(
-          "step {}, t = {:.6g} s: joint {} (between segments {} and {}) is {:.3g} rad from its "
-          "prescribed angle, beyond swimmer.max_tracking_error = {:g} rad: the motor solver does "
-          "not converge; use swimmer.solver: mlcp or more solver_iterations, or a smaller dt",
-          step, sw.time(), j + 1, j, j + 1, std::abs(a[j] - p[j]), s.swimmer->max_tracking_error));
+      throw InstabilityError(why);
     }
     if (!std::isfinite(sw.kinetic_energy())) {
       h5.abandon("unstable: non-finite state");

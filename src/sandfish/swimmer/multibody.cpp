@@ -8,6 +8,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 #include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
 #include <btBulletDynamicsCommon.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <numbers>
@@ -227,11 +228,21 @@ std::vector<double> Swimmer::joint_torques() const {
   return tau;
 }
 
-double Swimmer::tracking_error() const {
+Swimmer::Tracking Swimmer::tracking() const {
   const auto a = joint_angles(), p = prescribed_angles(time_);
-  double e = 0;
-  for (size_t i = 0; i < a.size(); ++i) e = std::max(e, std::abs(a[i] - p[i]));
-  return e;
+  Tracking tr;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - p[i]) > tr.error) tr = {std::abs(a[i] - p[i]), static_cast<int>(i) + 1};
+  return tr;
+}
+
+std::string Swimmer::tracking_failure(const Tracking& tr, double bound, std::uint64_t step) const {
+  if (tr.error <= bound) return "";
+  return fmt::format(
+      "step {}, t = {:.6g} s: joint {} (between segments {} and {}) is {:.3g} rad from its "
+      "prescribed angle, beyond swimmer.max_tracking_error = {:g} rad: the motor solver does "
+      "not converge; use swimmer.solver: mlcp or more solver_iterations, or a smaller dt",
+      step, time_, tr.joint, tr.joint - 1, tr.joint, tr.error, bound);
 }
 
 V3 Swimmer::com() const {

@@ -72,7 +72,17 @@ class Swimmer {
   std::vector<double> joint_rates() const;     // rad/s
   std::vector<double> prescribed_angles(double t) const;
   std::vector<double> joint_torques() const;  // last step, N m
-  double tracking_error() const;              // max |beta - beta*| now
+  // The joint furthest from its prescribed angle now: joint j (1..N-1, between
+  // segments j-1 and j) and |beta_j - beta_j*|.
+  struct Tracking {
+    double error = 0;  // rad
+    int joint = 1;
+  };
+  Tracking tracking() const;
+  double tracking_error() const { return tracking().error; }
+  // The guard: an InstabilityError message when the worst joint is beyond
+  // `bound` rad, "" otherwise.
+  std::string tracking_failure(const Tracking& tr, double bound, std::uint64_t step) const;
   double total_mass() const { return mass_; }
   V3 com() const;
   V3 com_velocity() const;
