@@ -92,6 +92,10 @@ void SwimCoupling::step(dem::Engine& e) {
     sw_->step();
     acc_.assign(sw_->links(), contact::SegmentLoad{});
     refresh_poses();
+    // Torques and rates change only when the multibody steps.
+    const auto tau = sw_->joint_torques(), rate = sw_->joint_rates();
+    act_power_ = 0;
+    for (size_t j = 0; j < tau.size(); ++j) act_power_ += tau[j] * rate[j];
     const auto tr = sw_->tracking();
     max_track_ = std::max(max_track_, tr.error);
     if (const auto why = sw_->tracking_failure(tr, s_.swimmer->max_tracking_error, e.steps());
@@ -126,9 +130,6 @@ void SwimCoupling::step(dem::Engine& e) {
       const auto c = sw_->com();
       cycle_marks_.push_back({t, c[0], c[1], c[2]});
     }
-    const auto tau = sw_->joint_torques(), rate = sw_->joint_rates();
-    double pa = 0;
-    for (size_t j = 0; j < tau.size(); ++j) pa += tau[j] * rate[j];
     double pm = 0;
     for (size_t k = 0; k < loads_.size(); ++k) {
       const auto& p = poses_[k];
@@ -147,7 +148,7 @@ void SwimCoupling::step(dem::Engine& e) {
         for (int d = 0; d < 3; ++d) hf[d] += loads_[k].force[d];
     }
     head_drag_sum_ += -(hf[0] * hp.R[0][0] + hf[1] * hp.R[0][1] + hf[2] * hp.R[0][2]);
-    act_power_sum_ += pa;
+    act_power_sum_ += act_power_;
     med_power_sum_ += pm;
     ++sums_;
   }

@@ -49,6 +49,7 @@ class SwimCoupling {
   // Cycle bookkeeping for the summary.
   std::vector<std::array<double, 4>> cycle_marks_;  // t, com x, y, z at cycle boundaries
   double head_drag_sum_ = 0, act_power_sum_ = 0, med_power_sum_ = 0;
+  double act_power_ = 0;  // sum of tau * dbeta/dt after the last multibody step, W
   std::uint64_t sums_ = 0;
 };
 
