@@ -154,12 +154,23 @@ void SwimCoupling::step(dem::Engine& e) {
   }
 }
 
-void SwimCoupling::record(io::H5mdFile& h5, std::int64_t step, double t) {
-  const int n = sw_->links();
+void record_swimmer(io::H5mdFile& h5, const swimmer::Swimmer& sw, std::int64_t step, double t) {
   const std::string g = "/observables/swimmer/";
-  const auto c = sw_->com(), v = sw_->com_velocity();
+  const auto c = sw.com(), v = sw.com_velocity();
   h5.append(g + "com_position", step, t, c.data(), {3}, "m");
   h5.append(g + "com_velocity", step, t, v.data(), {3}, "m s-1");
+  const auto beta = sw.joint_angles(), target = sw.prescribed_angles(sw.time()),
+             tau = sw.joint_torques();
+  const hsize_t nj = beta.size();
+  h5.append(g + "joint_angle", step, t, beta.data(), {nj}, "rad");
+  h5.append(g + "joint_angle_prescribed", step, t, target.data(), {nj}, "rad");
+  h5.append(g + "joint_torque", step, t, tau.data(), {nj}, "N m");
+}
+
+void SwimCoupling::record(io::H5mdFile& h5, std::int64_t step, double t) {
+  record_swimmer(h5, *sw_, step, t);
+  const int n = sw_->links();
+  const std::string g = "/observables/swimmer/";
   std::vector<double> pos(3 * n), force(3 * n), torque(3 * n);
   for (int k = 0; k < n; ++k)
     for (int d = 0; d < 3; ++d) {
@@ -167,15 +178,10 @@ void SwimCoupling::record(io::H5mdFile& h5, std::int64_t step, double t) {
       force[3 * k + d] = loads_[k].force[d];
       torque[3 * k + d] = loads_[k].torque[d];
     }
-  const hsize_t nl = n, nj = n - 1;
+  const hsize_t nl = n;
   h5.append(g + "link_position", step, t, pos.data(), {nl, 3}, "m");
   h5.append(g + "segment_force", step, t, force.data(), {nl, 3}, "N");
   h5.append(g + "segment_torque", step, t, torque.data(), {nl, 3}, "N m");
-  const auto beta = sw_->joint_angles(), target = sw_->prescribed_angles(sw_->time()),
-             tau = sw_->joint_torques();
-  h5.append(g + "joint_angle", step, t, beta.data(), {nj}, "rad");
-  h5.append(g + "joint_angle_prescribed", step, t, target.data(), {nj}, "rad");
-  h5.append(g + "joint_torque", step, t, tau.data(), {nj}, "N m");
   h5.append(g + "body_contacts", step, t, static_cast<double>(contacts_), "");
 }
 

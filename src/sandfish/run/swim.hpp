@@ -20,6 +20,11 @@
 
 namespace sandfish::run {
 
+// The swimmer series that vacuum and swim runs share, under
+// /observables/swimmer/: com_position, com_velocity, joint_angle,
+// joint_angle_prescribed, joint_torque.
+void record_swimmer(io::H5mdFile& h5, const swimmer::Swimmer& sw, std::int64_t step, double t);
+
 class SwimCoupling {
  public:
   // Places the swimmer and removes the grains it overlaps (call before any output).

@@ -9,6 +9,7 @@
 #include "sandfish/io/atomic.hpp"
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/run/model.hpp"
+#include "sandfish/run/swim.hpp"
 #include "sandfish/version.hpp"
 #include "sandfish/wall_clock.hpp"
 
@@ -44,21 +45,16 @@ RunResult run_vacuum(const scene::Scene& s, const RunOptions& opt, Console& con,
       for (int d = 0; d < 3; ++d) pos[3 * k + d] = links[k].pos[d];
       heading[k] = links[k].heading;
     }
-    const auto beta = sw.joint_angles(), target = sw.prescribed_angles(t), tau = sw.joint_torques(),
-               rate = sw.joint_rates();
+    record_swimmer(h5, sw, step, t);
+    const auto tau = sw.joint_torques(), rate = sw.joint_rates();
     std::vector<double> power(n - 1);
     for (int j = 0; j < n - 1; ++j) power[j] = tau[j] * rate[j];
     const hsize_t nj = n - 1, nl = n;
     const std::string g = "/observables/swimmer/";
-    h5.append(g + "joint_angle", step, t, beta.data(), {nj}, "rad");
-    h5.append(g + "joint_angle_prescribed", step, t, target.data(), {nj}, "rad");
-    h5.append(g + "joint_torque", step, t, tau.data(), {nj}, "N m");
     h5.append(g + "joint_power", step, t, power.data(), {nj}, "W");
     h5.append(g + "link_position", step, t, pos.data(), {nl, 3}, "m");
     h5.append(g + "link_heading", step, t, heading.data(), {nl}, "rad");
-    const auto c = sw.com(), v = sw.com_velocity(), L = sw.angular_momentum();
-    h5.append(g + "com_position", step, t, c.data(), {3}, "m");
-    h5.append(g + "com_velocity", step, t, v.data(), {3}, "m s-1");
+    const auto L = sw.angular_momentum();
     h5.append(g + "angular_momentum", step, t, L.data(), {3}, "kg m2 s-1");
     h5.append(g + "tracking_error", step, t, sw.tracking_error(), "rad");
     h5.append(g + "kinetic_energy", step, t, sw.kinetic_energy(), "J");
