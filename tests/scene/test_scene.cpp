@@ -150,3 +150,21 @@ TEST(Schema, NearestSuggestsCloseWordsOnly) {
   EXPECT_EQ(scene::nearest("swimer", {"swimmer", "seed"}), "swimmer");
   EXPECT_EQ(scene::nearest("xyzzy", {"swimmer", "seed"}), "");
 }
+
+// A checkpoint may be continued with new stop criteria and output settings,
+// never with different physics.
+TEST(Resume, OnlyStopCriteriaAndOutputMayChange) {
+  const std::string scene = kSrc + "/scenes/bed_paper.yaml";
+  const std::string old_yaml = scene::load_scene(scene).resolved_yaml;
+  EXPECT_EQ(scene::resume_conflict(old_yaml, scene::load_scene(scene)), "");
+  EXPECT_EQ(scene::resume_conflict(
+                old_yaml, scene::load_scene(scene, {"pour.settle_quantile=0.999",
+                                                    "output.thermo_interval=0.1", "threads=1"})),
+            "");
+  EXPECT_EQ(scene::resume_conflict(old_yaml, scene::load_scene(scene, {"material.k=3e6"})),
+            "material.k");
+  EXPECT_EQ(scene::resume_conflict(old_yaml, scene::load_scene(scene, {"seed=2"})), "seed");
+  EXPECT_EQ(
+      scene::resume_conflict(old_yaml, scene::load_scene(scene, {"container.size=[0.3,0.15,0.1]"})),
+      "container.size");
+}

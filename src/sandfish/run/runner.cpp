@@ -383,10 +383,13 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   const std::string ckpt = dir + "/checkpoint.h5";
   if (opt.resume && fs::exists(ckpt)) {
     io::GrainFile f = io::read_grain_file(ckpt);
-    if (f.scene_yaml != s.resolved_yaml)
-      throw UsageError(ckpt +
-                       " was written by a different scene; remove it or run without "
-                       "--resume");
+    const std::string conflict = scene::resume_conflict(f.scene_yaml, s);
+    if (!conflict.empty())
+      throw UsageError(fmt::format(
+          "{} was written by a scene that differs at '{}'; a resumed run may change only "
+          "time.duration, the pour.settle_* criteria, output.*, threads and name. Restore "
+          "'{}', or remove the checkpoint (or run without --resume) to start again",
+          ckpt, conflict, conflict));
     grains = std::move(f.grains);
     resume_phase = f.phase;
     resume_time = f.time;

@@ -204,4 +204,56 @@ Scene scene_from_text(const std::string& text, const std::string& origin,
   return build_scene(tree, "");
 }
 
+bool may_change_on_resume(const std::string& dotted) {
+  static const char* const keys[] = {
+      "time.duration",        "pour.settle_speed", "pour.settle_quantile",
+      "pour.settle_time_max", "threads",           "name"};
+  for (const char* k : keys)
+    if (dotted == k) return true;
+  return dotted == "output" || dotted.rfind("output.", 0) == 0;
+}
+
+namespace {
+
+std::string first_difference(const Value& a, const Value& b, const std::string& path) {
+  if (!path.empty() && may_change_on_resume(path)) return {};
+  const std::string here = path.empty() ? "(the whole scene)" : path;
+  if (a.kind != b.kind) return here;
+  switch (a.kind) {
+    case Value::Kind::Null:
+      return {};
+    case Value::Kind::Scalar:
+      return a.scalar == b.scalar ? std::string{} : here;
+    case Value::Kind::Seq:
+      if (a.seq.size() != b.seq.size()) return here;
+      for (std::size_t i = 0; i < a.seq.size(); ++i)
+        if (first_difference(a.seq[i], b.seq[i], "") != "") return here;
+      return {};
+    case Value::Kind::Map: {
+      for (const auto& [k, va] : a.map) {
+        const std::string sub = path.empty() ? k : path + "." + k;
+        const Value* vb = b.find(k);
+        if (!vb) {
+          if (!may_change_on_resume(sub)) return sub;
+          continue;
+        }
+        std::string d = first_difference(va, *vb, sub);
+        if (!d.empty()) return d;
+      }
+      for (const auto& [k, vb] : b.map) {
+        const std::string sub = path.empty() ? k : path + "." + k;
+        if (!a.find(k) && !may_change_on_resume(sub)) return sub;
+      }
+      return {};
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string resume_conflict(const std::string& old_yaml, const Scene& now) {
+  return first_difference(parse_yaml(old_yaml, "checkpoint scene"), now.resolved, "");
+}
+
 }  // namespace sandfish::scene

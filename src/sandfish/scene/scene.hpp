@@ -101,4 +101,13 @@ Scene scene_from_text(const std::string& text, const std::string& origin,
 // Build from an already merged tree.
 Scene build_scene(const Value& merged, const std::string& source);
 
+// Keys a resumed run may change: when to stop (time.duration, the settle
+// criteria), what and where to write (output.*), threads and name. Any other
+// key changes the physics of the state in the checkpoint.
+bool may_change_on_resume(const std::string& dotted);
+// The first key (dotted path) at which the scene that wrote a checkpoint
+// (`old_yaml`, its resolved YAML) and `now` differ in a way that
+// may_change_on_resume refuses; empty when the checkpoint may be continued.
+std::string resume_conflict(const std::string& old_yaml, const Scene& now);
+
 }  // namespace sandfish::scene
