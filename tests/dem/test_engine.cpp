@@ -261,3 +261,84 @@ TEST(Determinism, BitIdenticalRunToRunAndAcrossThreadCounts) {
   EXPECT_EQ(a, poured_hash(1, 1500));
   EXPECT_EQ(a, poured_hash(2, 1500));
 }
+
+// An active region that holds every grain changes nothing, bit for bit, while
+// grains pour (many rebuilds, every code path of the region).
+TEST(ActiveRegion, CoveringEveryGrainIsBitIdentical) {
+  const auto reference = poured_hash(2, 1500);
+  dem::PourSpec spec;
+  spec.count = 4000;
+  spec.seed = 11;
+  dem::EngineParams p;
+  p.box = {0.06, 0.04, 0.05};
+  p.dt = 5e-6;
+  dem::Engine e(p, dem::pour_lattice(spec, p.box));
+  e.set_active_region(dem::Region{{-1, -1, -1}, {1, 1, 1}});
+  for (int s = 0; s < 1500; ++s) e.step();
+  EXPECT_EQ(e.active_count(), e.grains().size());
+  EXPECT_EQ(state_hash(e.grains()), reference);
+}
+
+// Frozen grains do not move; active ones do, and feel the frozen ones as
+// immovable spheres: a grain resting on a frozen grain settles at the Hertz
+// equilibrium overlap k d^{3/2} = m g (closed form).
+TEST(ActiveRegion, FrozenGrainsHoldStillAndCarryActiveOnes) {
+  dem::EngineParams p;
+  p.walls = false;
+  p.dt = 2e-6;
+  const double r = 1.5e-3, m = test::grain_mass(r);
+  dem::Grains g;
+  g.add(0.0, 0.0, 0.0, r);           // frozen support
+  g.add(0.0, 0.0, 2 * r + 1e-4, r);  // active, dropped from 0.1 mm
+  dem::Engine e(p, g);
+  e.set_active_region(dem::Region{{-0.01, -0.01, r}, {0.01, 0.01, 0.01}});
+  for (int s = 0; s < 100000; ++s) e.step();  // 0.2 s: the bounce has died out
+  EXPECT_EQ(e.active_count(), 1u);
+  const auto& q = e.grains();
+  const std::size_t lo = q.id[0] == 0 ? 0 : 1, hi = 1 - lo;
+  EXPECT_EQ(q.z[lo], 0.0);
+  EXPECT_EQ(q.vz[lo], 0.0);
+  const double d_eq = std::pow(m * 9.81 / p.k, 2.0 / 3.0);
+  const double d = 2 * r - (q.z[hi] - q.z[lo]);
+  std::printf("overlap on a frozen grain %.6e m, closed form %.6e m\n", d, d_eq);
+  EXPECT_NEAR(d / d_eq, 1.0, 1e-3);
+}
+
+// A region over part of a poured bed: grains outside keep their positions
+// exactly and have zero velocity; the step lists only pairs with an active grain.
+TEST(ActiveRegion, GrainsOutsideAreFrozen) {
+  dem::PourSpec spec;
+  spec.count = 4000;
+  spec.seed = 11;
+  dem::EngineParams p;
+  p.box = {0.06, 0.04, 0.05};
+  p.dt = 5e-6;
+  dem::Engine e(p, dem::pour_lattice(spec, p.box));
+  for (int s = 0; s < 500; ++s) e.step();
+  e.set_active_region(dem::Region{{0.0, 0.0, 0.0}, {0.03, 0.04, 1.0}});
+  e.invalidate();
+  e.step();
+  std::vector<std::array<double, 3>> frozen(e.grains().size(), {0, 0, -1});
+  std::size_t nfrozen = 0;
+  for (std::size_t i = 0; i < e.grains().size(); ++i)
+    if (e.grains().x[i] > 0.03) {
+      frozen[e.grains().id[i]] = {e.grains().x[i], e.grains().y[i], e.grains().z[i]};
+      ++nfrozen;
+    }
+  const std::size_t active = e.active_count();
+  EXPECT_GT(nfrozen, 1000u);
+  EXPECT_EQ(active + nfrozen, e.grains().size());
+  for (int s = 0; s < 1000; ++s) e.step();
+  // Grains that stayed frozen throughout kept their place; none outside moves.
+  const auto& g = e.grains();
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const auto& f = frozen[g.id[i]];
+    if (f[2] < 0 || g.x[i] <= 0.03) continue;
+    EXPECT_EQ(g.x[i], f[0]);
+    EXPECT_EQ(g.z[i], f[2]);
+    EXPECT_EQ(g.vz[i], 0.0);
+    ++kept;
+  }
+  EXPECT_GT(kept, 1000u);
+}

@@ -86,6 +86,7 @@ void Engine::rebuild() {
   // Forces need no permuting: the force pass that follows every rebuild overwrites them.
   g_.permute(perm);
   refresh_mass();
+  mark_active();
   // Slabs: one per x cell.
   slab_start_.resize(nc[0] + 1);
   for (int s = 0; s <= nc[0]; ++s)
@@ -106,7 +107,22 @@ void Engine::rebuild() {
   const double* Z = g_.z.data();
   const double* R = g_.r.data();
   const double skin = p_.skin;
+  // With an active region only pairs with an active grain are listed, and
+  // only grains within a cutoff of the region can have one.
+  const std::uint8_t* act = active_.data();
+  std::vector<std::uint8_t> near;
+  if (region_) {
+    near.assign(n, 0);
+    const double c = 2 * r_max_ + skin;
+    for (std::size_t i = 0; i < n; ++i)
+      near[i] = act[i] || (X[i] > region_->lo[0] - c && X[i] < region_->hi[0] + c &&
+                           Y[i] > region_->lo[1] - c && Y[i] < region_->hi[1] + c &&
+                           Z[i] > region_->lo[2] - c && Z[i] < region_->hi[2] + c);
+  }
+  const bool all = !region_;
+  const std::uint8_t* nr = near.data();
   auto visit = [&](std::uint32_t i, auto&& emit) {
+    if (!all && !nr[i]) return;
     const std::uint32_t c = sorted_cell[i];
     const int iz = c % nc[2], iy = (c / nc[2]) % nc[1], ix = c / (nc[2] * nc[1]);
     for (const auto& s : stencil) {
@@ -118,7 +134,7 @@ void Engine::rebuild() {
       for (std::uint32_t j = j0; j < cell_start[cj + 1]; ++j) {
         const double dx = X[i] - X[j], dy = Y[i] - Y[j], dz = Z[i] - Z[j];
         const double cut = R[i] + R[j] + skin;
-        if (dx * dx + dy * dy + dz * dz < cut * cut) emit(j);
+        if (dx * dx + dy * dy + dz * dz < cut * cut && (all || act[i] || act[j])) emit(j);
       }
     }
   };
@@ -139,6 +155,7 @@ void Engine::rebuild() {
   }
   near_wall_.clear();
   for (std::size_t i = 0; i < n; ++i) {
+    if (!act[i]) continue;
     const double reach = g_.r[i] + p_.skin;
     if (g_.z[i] < reach || g_.x[i] < reach || p_.box[0] - g_.x[i] < reach || g_.y[i] < reach ||
         p_.box[1] - g_.y[i] < reach)
@@ -149,6 +166,17 @@ void Engine::rebuild() {
   for (std::int64_t i = 0; i < sn; ++i)
     for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
       owner_[k] = static_cast<std::uint32_t>(i);
+  halo_.clear();
+  if (region_) {
+    std::vector<std::uint8_t> in_halo(n, 0);
+    for (std::size_t k = 0; k < nbr_.size(); ++k) {
+      if (!act[owner_[k]]) in_halo[owner_[k]] = 1;
+      if (!act[nbr_[k]]) in_halo[nbr_[k]] = 1;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (in_halo[i]) halo_.push_back(static_cast<std::uint32_t>(i));
+  }
+  full_pack_ = true;
   x0_ = g_.x;
   y0_ = g_.y;
   z0_ = g_.z;
@@ -156,6 +184,30 @@ void Engine::rebuild() {
   slab_overlap_.assign(nc[0], 0.0);
   slab_contacts_.assign(nc[0], 0);
   dirty_ = false;
+}
+
+void Engine::set_active_region(const std::optional<Region>& r) {
+  if (r.has_value() != region_.has_value()) dirty_ = true;
+  region_ = r;
+}
+
+void Engine::mark_active() {
+  const std::size_t n = g_.size();
+  active_.assign(n, 1);
+  active_idx_.clear();
+  if (!region_) return;
+  const Region& b = *region_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool in = g_.x[i] >= b.lo[0] && g_.x[i] <= b.hi[0] && g_.y[i] >= b.lo[1] &&
+                    g_.y[i] <= b.hi[1] && g_.z[i] >= b.lo[2] && g_.z[i] <= b.hi[2];
+    if (in) {
+      active_idx_.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      active_[i] = 0;
+      g_.vx[i] = g_.vy[i] = g_.vz[i] = 0;
+      g_.wx[i] = g_.wy[i] = g_.wz[i] = 0;
+    }
+  }
 }
 
 namespace {
@@ -198,10 +250,24 @@ void Engine::pack() {
   sph_.resize(n);
   mot_.resize(n);
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) {
+  auto one = [&](std::int64_t i) {
     sph_[i] = {g_.x[i], g_.y[i], g_.z[i], g_.r[i]};
     mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], mass[i], g_.wx[i], g_.wy[i], g_.wz[i]};
+    wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
+    ncontact[i] = 0;
+  };
+  if (!region_ || full_pack_) {
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (std::int64_t i = 0; i < n; ++i) one(i);
+    full_pack_ = false;
+    return;
+  }
+  // Frozen grains do not move: only the active ones and the forces on their
+  // frozen neighbours need refreshing.
+  const std::int64_t na = static_cast<std::int64_t>(active_idx_.size());
+#pragma omp parallel for schedule(static) if (na >= kParallelMin)
+  for (std::int64_t q = 0; q < na; ++q) one(active_idx_[q]);
+  for (const std::uint32_t i : halo_) {
     wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
     ncontact[i] = 0;
   }
@@ -377,8 +443,13 @@ void Engine::begin_step() {
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt, dt = p_.dt;
   double maxd2 = 0;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : maxd2)
-  for (std::int64_t i = 0; i < n; ++i) {
+  // Only active grains move (all grains without a region).
+  const bool all = !region_;
+  const std::int64_t na = all ? n : static_cast<std::int64_t>(active_idx_.size());
+  const std::uint32_t* idx = active_idx_.data();
+#pragma omp parallel for schedule(static) if (na >= kParallelMin) reduction(max : maxd2)
+  for (std::int64_t q = 0; q < na; ++q) {
+    const std::int64_t i = all ? q : idx[q];
     half_kick(i, h);
     g_.x[i] += dt * g_.vx[i];
     g_.y[i] += dt * g_.vy[i];
@@ -412,10 +483,11 @@ void Engine::finish_step() {
   const double t0 = wall_seconds();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) {
-    half_kick(i, h);
-  }
+  const bool all = !region_;
+  const std::int64_t na = all ? n : static_cast<std::int64_t>(active_idx_.size());
+  const std::uint32_t* idx = active_idx_.data();
+#pragma omp parallel for schedule(static) if (na >= kParallelMin)
+  for (std::int64_t q = 0; q < na; ++q) half_kick(all ? q : idx[q], h);
   time_ += p_.dt;
   ++steps_;
   times_.integrate += wall_seconds() - t0;

@@ -18,6 +18,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "sandfish/contact/hertz.hpp"
@@ -65,6 +66,11 @@ struct alignas(64) Wrench {
   double t[3];  // N m
 };
 
+// An axis-aligned box, m.
+struct Region {
+  std::array<double, 3> lo, hi;
+};
+
 class Engine {
  public:
   Engine(const EngineParams& params, Grains grains);
@@ -105,8 +111,21 @@ class Engine {
   // Grains changed from outside (added, removed, moved): rebuild before next force pass.
   void invalidate();
 
+  // Active region (docs/physics.md, "Active region"). At every neighbour
+  // rebuild the grains whose centre lies outside `r` are frozen: their
+  // velocity and spin are set to zero and they are not integrated; they still
+  // push on active grains. Pairs of two frozen grains are not evaluated, so a
+  // step costs in proportion to the active grains. nullopt: every grain is
+  // active. Takes effect at the next rebuild (call every step as the region
+  // moves; a rebuild follows within half a skin of motion).
+  void set_active_region(const std::optional<Region>& r);
+  const std::optional<Region>& active_region() const { return region_; }
+  // Active grains at the last rebuild (all when no region is set).
+  std::size_t active_count() const { return region_ ? active_idx_.size() : g_.size(); }
+
   // Per-grain force and torque of the last force pass; other contact layers
-  // add theirs between compute_forces() and finish_step().
+  // add theirs between compute_forces() and finish_step(). With an active
+  // region it is kept only for active grains and their frozen neighbours.
   std::vector<Wrench> wrench;
   // Per-grain mass and inverse moment of inertia (kept in grain order).
   std::vector<double> mass, inv_mass, inv_inertia;
@@ -119,6 +138,7 @@ class Engine {
       const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);
   void refresh_mass();
   void pack();
+  void mark_active();
   void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
   void pair_forces();
   void wall_forces();
@@ -152,6 +172,12 @@ class Engine {
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> slab_start_;  // grain index range of each x-slab
   double r_max_ = 0;
+  // Active region: per grain 1 = integrated (all 1 without a region), the
+  // active grains, and the frozen grains that share a pair with one.
+  std::optional<Region> region_;
+  std::vector<std::uint8_t> active_;
+  std::vector<std::uint32_t> active_idx_, halo_;
+  bool full_pack_ = true;  // frozen grains' packed copies are stale
   // Per-slab sums from the last force pass (summed in slab order: deterministic).
   std::vector<double> slab_elastic_, slab_overlap_;
   std::vector<std::size_t> slab_contacts_;
