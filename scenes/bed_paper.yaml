@@ -11,6 +11,7 @@ container:
 pour:
   volume_fraction: 0.60
   settle_speed: 0.01
+  settle_quantile: 0.999  # all but ~180 surface rollers
   relax_time: 0.02
 output:
   dir: runs/bed_paper

@@ -1,65 +1,101 @@
-// A swim run end to end on a small bed of coarse grains (fast enough for a
-// unit test): the swimmer in the bed moves head first, its motors track, and
-// the actuator puts in at least the power the medium takes (the rest goes to
-// kinetic energy of body and grains).
+// The swim regression run (tests/golden/bed.yaml + swim.yaml: about 3,500
+// grains of 4 mm, a half-size uniform body, one cycle at 8 Hz), run once
+// for the suite:
+// - physics: the swimmer moves head first, its motors track, the impulse of
+//   the grain forces equals the body's momentum change, actuator work equals
+//   the work done on the grains plus the body's energy change, and the mean
+//   net in-plane force is small against the head drag;
+// - regression: the summary matches tests/golden/swim_summary.json within the
+//   tolerances stored there (4 seed-to-seed standard deviations, written by
+//   scripts/golden_swim.py, which explains why).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "sandfish/run/runner.hpp"
 #include "sandfish/scene/scene.hpp"
 
 using namespace sandfish;
 namespace fs = std::filesystem;
+using nlohmann::json;
 
-TEST(Swim, SmallBedSwimmerMovesHeadFirst) {
-  const std::string out = std::string(SANDFISH_TEST_OUT) + "/swim_test";
+namespace {
+const std::string kSrc = SANDFISH_SOURCE_DIR;
+
+// The regression run's swim summary.
+json run_golden_scenes() {
+  const std::string out = std::string(SANDFISH_TEST_OUT) + "/swim_golden";
   fs::remove_all(out);
-  // 1. A 10 x 4 x 3 cm bed of 6 mm grains.
-  {
-    const auto s = scene::scene_from_text(R"(
-kind: bed
-time: {impact_speed: 0.5, steps_per_contact: 25}
-container: {size: [0.10, 0.04, 0.03]}
-pour: {diameters: [6.0e-3, 6.8e-3], settle_speed: 0.05, relax_time: 0.005}
-output: {thermo_interval: 0.1}
-)",
-                                          "bed");
-    run::RunOptions opt;
-    opt.out_dir = out + "/bed";
-    opt.quiet = true;
-    run::run_scene(s, opt);
-  }
-  // 2. A half-size body (6 cm, scale 0.0005) 5 mm under the surface, 8 Hz.
-  const auto s = scene::scene_from_text(R"(
-kind: swim
-time: {duration: 0.16, impact_speed: 0.5, steps_per_contact: 25}
-bed: {file: )" + out + R"(/bed/bed.h5}
-swimmer:
-  body: uniform
-  scale: 0.0005
-  mass: 0.00175
-  frequency: 8
-  position: [0.015, 0.02, 0]
-  depth: 0.005
-  actuation_start: 0.035
-  coupling_substeps: 10
-output: {observables_interval: 0.01, thermo_interval: 0.1}
-)",
-                                        "swim");
   run::RunOptions opt;
-  opt.out_dir = out + "/swim";
   opt.quiet = true;
-  const auto r = run::run_scene(s, opt);
-  const auto& sw = r.summary["swim"];
-  std::cout << sw.dump() << "\n";
-  ASSERT_GE(sw["whole_cycles"].get<int>(), 1);
+  opt.out_dir = out + "/bed";
+  run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
+  opt.out_dir = out + "/swim";
+  const auto s =
+      scene::load_scene(kSrc + "/tests/golden/swim.yaml", {"bed.file=" + out + "/bed/bed.h5"});
+  json sw = run::run_scene(s, opt).summary["swim"];
+  std::cout << sw.dump(1) << "\n";
+  return sw;
+}
+
+void check_physics(const json& sw) {
+  auto get = [&sw](const char* key) { return sw[key].get<double>(); };
+  ASSERT_EQ(sw["whole_cycles"].get<int>(), 1);
   // Head first: forward along +x (the snout's side) at a fair fraction of the wave speed.
-  EXPECT_GT(sw["wave_efficiency"].get<double>(), 0.1);
-  EXPECT_LT(sw["wave_efficiency"].get<double>(), 1.0);
-  EXPECT_LT(sw["max_tracking_error_rad"].get<double>(), 1e-3);
-  EXPECT_GT(sw["mean_head_drag_n"].get<double>(), 0);
-  EXPECT_GT(sw["mean_actuator_power_w"].get<double>(), 0);
-  EXPECT_GT(sw["mean_actuator_power_w"].get<double>(),
-            0.8 * sw["mean_power_to_medium_w"].get<double>());
+  EXPECT_GT(sw["forward_direction"][0].get<double>(), 0.95);
+  EXPECT_GT(get("wave_efficiency"), 0.2);
+  EXPECT_LT(get("wave_efficiency"), 1.0);
+  EXPECT_LT(get("max_tracking_error_rad"), 1e-6);
+  EXPECT_GT(get("mean_head_drag_n"), 0);
+  // Momentum: joint forces are internal, so the impulse of the in-plane grain
+  // forces equals M dv_com. Bullet's joint-space integration is first order
+  // (docs/swimmer.md: the vacuum COM drift); measured 4e-5 of the head drag's
+  // impulse; bound 1e-3.
+  EXPECT_LT(get("momentum_balance_residual"), 1e-3);
+  // Over a whole cycle the net force only changes the body's momentum: its
+  // mean is small against the head drag (measured 1.4 %, from the body still
+  // accelerating in its first cycle; bound 5 %).
+  const auto& net = sw["mean_net_force_n"];
+  EXPECT_LT(std::hypot(net[0].get<double>(), net[1].get<double>(), net[2].get<double>()),
+            0.05 * get("mean_head_drag_n"));
+  // Energy: actuator work = work on the grains + change of the body's kinetic
+  // energy. The torques and rates come from Bullet's first-order step
+  // (vacuum balance 1.0 % -> 0.5 % at 1000 -> 2000 steps per cycle,
+  // docs/swimmer.md); this run takes ~16,000 steps per cycle and measured
+  // 6e-4; bound 1 %.
+  EXPECT_LT(std::abs(get("energy_balance_residual")), 0.01);
+  EXPECT_GT(get("mean_actuator_power_w"), 0);
+  EXPECT_GT(get("head_power_share"), 0);
+  EXPECT_LT(get("head_power_share"), 1);
+}
+
+void check_golden(const json& sw) {
+  std::ifstream f(kSrc + "/tests/golden/swim_summary.json");
+  ASSERT_TRUE(f) << "tests/golden/swim_summary.json missing (scripts/golden_swim.py writes it)";
+  const json golden = json::parse(f);
+  for (const auto& [key, g] : golden["keys"].items()) {
+    ASSERT_TRUE(sw.contains(key)) << key;
+    const double v = sw[key].get<double>();
+    const double want = g["value"].get<double>(), tol = g["tolerance"].get<double>();
+    std::printf("%-34s %12.5g golden %12.5g +- %.3g\n", key.c_str(), v, want, tol);
+    EXPECT_NEAR(v, want, tol) << key;
+  }
+}
+}  // namespace
+
+// One test, not two: ctest runs each test in its own process, and the run
+// is the expensive part.
+TEST(SwimRegression, PhysicsAndGoldenSummary) {
+  const json sw = run_golden_scenes();
+  {
+    SCOPED_TRACE("physics");
+    check_physics(sw);
+  }
+  {
+    SCOPED_TRACE("golden summary");
+    check_golden(sw);
+  }
 }

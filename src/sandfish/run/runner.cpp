@@ -306,6 +306,11 @@ void closing_summary(Console& con, const dem::Engine& e, double loop, int thread
   const double ps = loop > 0 ? n * steps / loop : 0;
   con.line(fmt::format("Loop time of {:.4g} s on {} threads for {} steps with {} grains", loop,
                        threads, steps, e.grains().size()));
+  if (e.active_region())
+    con.line(
+        fmt::format("Active region: {} of {} grains integrated at the end (grain-steps below "
+                    "count every grain)",
+                    e.active_count(), e.grains().size()));
   con.line(
       fmt::format("Performance: {:.4g} steps/s, {:.4g} grain-steps/s, {:.4g} ns/grain-step, "
                   "{} neighbour rebuilds",
@@ -441,13 +446,24 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
     }
     summary["swim"] = swim->summary();
     const auto& sj = summary["swim"];
-    if (sj.contains("mean_forward_speed_m_s"))
+    if (sj.contains("mean_forward_speed_m_s")) {
       con.line(fmt::format(
           "Swimming: {:.4g} m/s over {} cycles, wave efficiency {:.3f}, head drag "
-          "{:.3g} N, actuator power {:.3g} W, power to the medium {:.3g} W",
+          "{:.3g} N, actuator power {:.3g} W ({:.3g} J per cycle), power to the medium {:.3g} W, "
+          "head share {:.2f}",
           sj["mean_forward_speed_m_s"].get<double>(), sj["whole_cycles"].get<int>(),
           sj["wave_efficiency"].get<double>(), sj["mean_head_drag_n"].get<double>(),
-          sj["mean_actuator_power_w"].get<double>(), sj["mean_power_to_medium_w"].get<double>()));
+          sj["mean_actuator_power_w"].get<double>(), sj["work_per_cycle_j"].get<double>(),
+          sj["mean_power_to_medium_w"].get<double>(), sj["head_power_share"].get<double>()));
+      if (sj.contains("max_yaw_deg"))
+        con.line(fmt::format(
+            "  speed oscillation {:.2f} peak-to-peak over mean at {} f; yaw {:.3g} deg; cost of "
+            "transport {:.3g} J/(kg m); energy balance residual {:.2e}",
+            sj["speed_oscillation_p2p_over_mean"].get<double>(),
+            sj["speed_oscillation_dominant_frequency_over_f"].get<int>(),
+            sj["max_yaw_deg"].get<double>(), sj["cost_of_transport_j_per_kg_m"].get<double>(),
+            sj["energy_balance_residual"].get<double>()));
+    }
   } else if (s.kind == "bed") {
     const auto& p = *s.pour;
     // Phase 1: pour and settle. Grains start at rest on the lattice, so
@@ -554,6 +570,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   const dem::Thermo th = engine.thermo();
   const double n = static_cast<double>(engine.grains().size());
   summary["grains"] = engine.grains().size();
+  summary["active_grains_at_end"] = engine.active_count();
   summary["time"] = {{"dt_s", ts.dt},
                      {"dt_auto", ts.automatic},
                      {"shortest_contact_s", ts.contact_time},

@@ -49,6 +49,39 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
                   inside.size(), g.size(), substeps_));
   acc_.assign(sw_->links(), contact::SegmentLoad{});
   loads_ = acc_;
+  // Active region: the body's contacts must reach active grains only.
+  margin_ = w.active_margin;
+  for (const auto& seg : cfg.body.segments) {
+    reach_ = std::max(reach_, 0.5 * std::hypot(seg.length, seg.width, seg.height));
+    seg_mass_.push_back(seg.mass);
+    seg_izz_.push_back(seg.Izz);
+  }
+  snout_cap_offset_ = cfg.body.segments.back().x1 - cfg.body.segments.back().com[0];
+  if (margin_ > 0) {
+    const double need = 2 * e.max_radius() + e.params().skin;
+    if (margin_ < need)
+      throw SceneError(s.resolved.at_path("swimmer.active_margin")->mark, "swimmer.active_margin",
+                       fmt::format("{:g} m is less than a grain diameter plus the skin ({:g} m): "
+                                   "grains touching the body would be frozen. Use at least "
+                                   "{:g} m (docs/physics.md measures the error of 0.02-0.04 m), "
+                                   "or 0 to integrate every grain",
+                                   margin_, need, need));
+    update_region(e);
+    e.invalidate();
+    con.line(fmt::format("Active region: {:g} m around the body", margin_));
+  }
+}
+
+void SwimCoupling::update_region(dem::Engine& e) const {
+  if (margin_ <= 0) return;
+  dem::Region r{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
+  for (const auto& p : poses_)
+    for (int d = 0; d < 3; ++d) {
+      r.lo[d] = std::min(r.lo[d], p.pos[d] - reach_ - margin_);
+      r.hi[d] = std::max(r.hi[d], p.pos[d] + reach_ + margin_);
+    }
+  r.hi[2] = 1e300;  // the whole column above the body: the free surface moves
+  e.set_active_region(r);
 }
 
 void SwimCoupling::refresh_poses() {
@@ -79,9 +112,11 @@ void SwimCoupling::extrapolate(double dt) {
 
 void SwimCoupling::step(dem::Engine& e) {
   const double dt = e.params().dt;
+  update_region(e);
   e.begin_step();
   const double t0 = wall_seconds();
-  if (count_ == 0) {
+  const bool stepped = count_ == 0;
+  if (stepped) {
     // The multibody takes one step with the loads averaged over the last substeps.
     for (int k = 0; k < sw_->links(); ++k) {
       const double inv = 1.0 / substeps_;
@@ -120,37 +155,95 @@ void SwimCoupling::step(dem::Engine& e) {
     }
   e.finish_step();
   ++steps_;
-  // Measurements after actuation: cycle boundaries, head drag, power.
+  measure(e, stepped);
+}
+
+// Power and forces of the current step (DESIGN.md section 4).
+void SwimCoupling::instant(Instant& m) const {
+  const size_t n = loads_.size();
+  m = Instant{};
+  m.segment_power.assign(n, 0);
+  for (size_t k = 0; k < n; ++k) {
+    const auto& p = poses_[k];
+    const auto& L = loads_[k];
+    // Power the segment delivers to the grains: -(F . v + T . omega).
+    m.segment_power[k] =
+        -(L.force[0] * p.vel[0] + L.force[1] * p.vel[1] + L.force[2] * p.vel[2] +
+          L.torque[0] * p.omega[0] + L.torque[1] * p.omega[1] + L.torque[2] * p.omega[2]);
+    m.medium_power += m.segment_power[k];
+    for (int d = 0; d < 3; ++d) m.net_force[d] += L.force[d];
+  }
+  // The in-plane part of the net force (the part that reaches Bullet).
+  const auto nrm = sw_->plane_normal();
+  const double fn = m.net_force[0] * nrm[0] + m.net_force[1] * nrm[1] + m.net_force[2] * nrm[2];
+  for (int d = 0; d < 3; ++d) m.net_force[d] -= fn * nrm[d];
+  // Head (DESIGN.md section 4): the snout end cap for the uniform body, the
+  // whole tapered head (the last sixth of the segments) otherwise. Head drag
+  // is the force against the snout's axis.
+  const auto& hp = poses_.back();
+  contact::V3 hf{0, 0, 0};
+  if (s_.swimmer->body == "uniform") {
+    hf = loads_.back().by_face[static_cast<int>(contact::FaceKind::SnoutCap)];
+    // Velocity of the cap's centre: v + omega x (a x_axis), a = COM to cap.
+    const double a = snout_cap_offset_;
+    const contact::V3 r{a * hp.R[0][0], a * hp.R[0][1], a * hp.R[0][2]};
+    const contact::V3 w = cross(hp.omega, r);
+    m.head_power =
+        -(hf[0] * (hp.vel[0] + w[0]) + hf[1] * (hp.vel[1] + w[1]) + hf[2] * (hp.vel[2] + w[2]));
+  } else {
+    for (size_t k = n - n / 6; k < n; ++k) {
+      for (int d = 0; d < 3; ++d) hf[d] += loads_[k].force[d];
+      m.head_power += m.segment_power[k];
+    }
+  }
+  m.head_drag = -(hf[0] * hp.R[0][0] + hf[1] * hp.R[0][1] + hf[2] * hp.R[0][2]);
+}
+
+double SwimCoupling::body_energy() const {
+  // Kinetic energy of the segments plus their potential energy in gravity.
+  double E = 0;
+  const auto& g = s_.gravity;
+  for (size_t k = 0; k < poses_.size(); ++k) {
+    const auto& p = poses_[k];
+    const double v2 = p.vel[0] * p.vel[0] + p.vel[1] * p.vel[1] + p.vel[2] * p.vel[2];
+    const double w2 = p.omega[0] * p.omega[0] + p.omega[1] * p.omega[1] + p.omega[2] * p.omega[2];
+    E += 0.5 * seg_mass_[k] * v2 + 0.5 * seg_izz_[k] * w2 -
+         seg_mass_[k] * (g[0] * p.pos[0] + g[1] * p.pos[1] + g[2] * p.pos[2]);
+  }
+  return E;
+}
+
+void SwimCoupling::measure(const dem::Engine& e, bool stepped) {
   const double ta = s_.swimmer->actuation_start, f = s_.swimmer->frequency;
-  const double t = e.time();
-  if (t >= ta) {
-    // Half a step of tolerance: the run's last step lands on the last boundary.
-    const int cycle = static_cast<int>(std::floor((t - ta) * f + 0.5 * dt * f));
-    if (static_cast<int>(cycle_marks_.size()) <= cycle) {
-      const auto c = sw_->com();
-      cycle_marks_.push_back({t, c[0], c[1], c[2]});
-    }
-    double pm = 0;
-    for (size_t k = 0; k < loads_.size(); ++k) {
-      const auto& p = poses_[k];
-      pm += -(loads_[k].force[0] * p.vel[0] + loads_[k].force[1] * p.vel[1] +
-              loads_[k].force[2] * p.vel[2]);
-    }
-    // Head drag (DESIGN.md section 4): against the snout's axis, the snout end
-    // cap for the uniform body, the whole tapered head (the last sixth) otherwise.
-    const auto& hp = poses_.back();
-    contact::V3 hf{0, 0, 0};
-    if (s_.swimmer->body == "uniform") {
-      hf = loads_.back().by_face[static_cast<int>(contact::FaceKind::SnoutCap)];
-    } else {
-      const size_t n = loads_.size();
-      for (size_t k = n - n / 6; k < n; ++k)
-        for (int d = 0; d < 3; ++d) hf[d] += loads_[k].force[d];
-    }
-    head_drag_sum_ += -(hf[0] * hp.R[0][0] + hf[1] * hp.R[0][1] + hf[2] * hp.R[0][2]);
-    act_power_sum_ += act_power_;
-    med_power_sum_ += pm;
-    ++sums_;
+  const double t = e.time(), dt = e.params().dt;
+  if (t < ta) return;
+  Instant m;
+  instant(m);
+  // Running integrals since actuation (the summary differences them between
+  // cycle boundaries, so its means are over whole cycles).
+  acc_sum_.actuator_work += act_power_ * dt;
+  acc_sum_.medium_work += m.medium_power * dt;
+  acc_sum_.head_work += m.head_power * dt;
+  acc_sum_.head_drag_impulse += m.head_drag * dt;
+  for (int d = 0; d < 3; ++d) acc_sum_.net_impulse[d] += m.net_force[d] * dt;
+  // Half a step of tolerance: the run's last step lands on the last boundary.
+  const int cycle = static_cast<int>(std::floor((t - ta) * f + 0.5 * dt * f));
+  if (static_cast<int>(marks_.size()) <= cycle) {
+    Mark k;
+    k.t = t;
+    k.com = sw_->com();
+    k.com_vel = sw_->com_velocity();
+    k.sums = acc_sum_;
+    k.body_energy = body_energy();
+    marks_.push_back(k);
+  }
+  if (stepped) {
+    Sample q;
+    q.t = t;
+    q.v = sw_->com_velocity();
+    const auto &a = poses_.front().pos, &b = poses_.back().pos;
+    q.axis = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    samples_.push_back(q);
   }
 }
 
@@ -171,17 +264,31 @@ void SwimCoupling::record(io::H5mdFile& h5, std::int64_t step, double t) {
   record_swimmer(h5, *sw_, step, t);
   const int n = sw_->links();
   const std::string g = "/observables/swimmer/";
-  std::vector<double> pos(3 * n), force(3 * n), torque(3 * n);
+  std::vector<double> pos(3 * n), vel(3 * n), force(3 * n), torque(3 * n);
   for (int k = 0; k < n; ++k)
     for (int d = 0; d < 3; ++d) {
       pos[3 * k + d] = poses_[k].pos[d];
+      vel[3 * k + d] = poses_[k].vel[d];
       force[3 * k + d] = loads_[k].force[d];
       torque[3 * k + d] = loads_[k].torque[d];
     }
   const hsize_t nl = n;
   h5.append(g + "link_position", step, t, pos.data(), {nl, 3}, "m");
+  h5.append(g + "link_velocity", step, t, vel.data(), {nl, 3}, "m s-1");
   h5.append(g + "segment_force", step, t, force.data(), {nl, 3}, "N");
   h5.append(g + "segment_torque", step, t, torque.data(), {nl, 3}, "N m");
+  Instant m;
+  instant(m);
+  h5.append(g + "segment_power", step, t, m.segment_power.data(), {nl}, "W");
+  const auto tau = sw_->joint_torques(), rate = sw_->joint_rates();
+  std::vector<double> jp(tau.size());
+  for (size_t k = 0; k < tau.size(); ++k) jp[k] = tau[k] * rate[k];
+  h5.append(g + "joint_power", step, t, jp.data(), {static_cast<hsize_t>(jp.size())}, "W");
+  h5.append(g + "net_force", step, t, m.net_force.data(), {3}, "N");
+  h5.append(g + "head_drag", step, t, m.head_drag, "N");
+  h5.append(g + "head_power", step, t, m.head_power, "W");
+  h5.append(g + "medium_power", step, t, m.medium_power, "W");
+  h5.append(g + "actuator_power", step, t, act_power_, "W");
   h5.append(g + "body_contacts", step, t, static_cast<double>(contacts_), "");
 }
 
@@ -189,27 +296,116 @@ json SwimCoupling::summary() const {
   json j;
   const auto& gait = sw_->gait();
   const double f = s_.swimmer->frequency, vw = f * gait.wavelength();
+  const double mass = sw_->total_mass();
   j["body"] = s_.swimmer->body;
+  j["body_mass_kg"] = mass;
   j["wavelength_m"] = gait.wavelength();
   j["wave_speed_m_s"] = vw;
   j["coupling_substeps"] = substeps_;
-  const int cycles = static_cast<int>(cycle_marks_.size()) - 1;
-  j["whole_cycles"] = std::max(0, cycles);
-  if (cycles >= 1) {
-    const auto& a = cycle_marks_.front();
-    const auto& b = cycle_marks_.back();
-    const double T = b[0] - a[0];
-    const double v = std::hypot(b[1] - a[1], b[2] - a[2], b[3] - a[3]) / T;
-    j["mean_forward_speed_m_s"] = v;
-    j["wave_efficiency"] = v / vw;
-  }
-  if (sums_ > 0) {
-    j["mean_head_drag_n"] = head_drag_sum_ / sums_;
-    j["mean_actuator_power_w"] = act_power_sum_ / sums_;
-    j["mean_power_to_medium_w"] = med_power_sum_ / sums_;
-  }
+  j["active_margin_m"] = margin_;
   j["max_tracking_error_rad"] = max_track_;
   j["max_body_overlap_over_diameter"] = max_overlap_;
+  const int cycles = static_cast<int>(marks_.size()) - 1;
+  j["whole_cycles"] = std::max(0, cycles);
+  if (cycles < 1) return j;
+  // Everything below is over whole cycles, from the first boundary to the last.
+  const Mark& a = marks_.front();
+  const Mark& b = marks_.back();
+  const double T = b.t - a.t;
+  const contact::V3 dx{b.com[0] - a.com[0], b.com[1] - a.com[1], b.com[2] - a.com[2]};
+  const double dist = std::hypot(dx[0], dx[1], dx[2]);
+  const double v = dist / T;
+  j["mean_forward_speed_m_s"] = v;
+  j["wave_efficiency"] = v / vw;
+  // Forward axis: the displacement over the whole cycles; lateral = normal x forward.
+  const auto nrm = sw_->plane_normal();
+  const contact::V3 ex{dx[0] / dist, dx[1] / dist, dx[2] / dist};
+  const contact::V3 ey = cross(nrm, ex);
+  j["forward_direction"] = {ex[0], ex[1], ex[2]};
+  // Forward-speed oscillation: Fourier series of the COM's forward velocity over
+  // the whole cycles (harmonics of f up to kHarmonics f; the rest is grain noise).
+  constexpr int kHarmonics = 10;
+  std::vector<double> vt, tt;
+  std::vector<double> yaw;
+  for (const auto& q : samples_) {
+    if (q.t < a.t || q.t > b.t) continue;
+    tt.push_back(q.t - a.t);
+    vt.push_back(q.v[0] * ex[0] + q.v[1] * ex[1] + q.v[2] * ex[2]);
+    yaw.push_back(std::atan2(q.axis[0] * ey[0] + q.axis[1] * ey[1] + q.axis[2] * ey[2],
+                             q.axis[0] * ex[0] + q.axis[1] * ex[1] + q.axis[2] * ex[2]));
+  }
+  if (vt.size() >= 4 * kHarmonics) {
+    const double M = static_cast<double>(vt.size());
+    double mean = 0;
+    for (double x : vt) mean += x;
+    mean /= M;
+    std::array<double, kHarmonics + 1> ca{}, sa{};
+    int dominant = 1;
+    double best = -1;
+    for (int h = 1; h <= kHarmonics; ++h) {
+      for (size_t i = 0; i < vt.size(); ++i) {
+        const double ph = 2 * M_PI * h * f * tt[i];
+        ca[h] += 2.0 / M * vt[i] * std::cos(ph);
+        sa[h] += 2.0 / M * vt[i] * std::sin(ph);
+      }
+      const double amp = std::hypot(ca[h], sa[h]);
+      if (amp > best) best = amp, dominant = h;
+    }
+    double lo = 1e300, hi = -1e300;
+    for (int i = 0; i < 1000; ++i) {
+      const double ph = 2 * M_PI * i / 1000.0;
+      double x = mean;
+      for (int h = 1; h <= kHarmonics; ++h)
+        x += ca[h] * std::cos(h * ph) + sa[h] * std::sin(h * ph);
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    j["speed_oscillation_p2p_over_mean"] = (hi - lo) / v;
+    j["speed_oscillation_dominant_frequency_over_f"] = dominant;
+    double ymean = 0;
+    for (double x : yaw) ymean += x;
+    ymean /= static_cast<double>(yaw.size());
+    double ymax = 0;
+    for (double x : yaw) ymax = std::max(ymax, std::abs(x - ymean));
+    j["max_yaw_deg"] = ymax * 180 / M_PI;
+  }
+  const double W_act = b.sums.actuator_work - a.sums.actuator_work;
+  const double W_med = b.sums.medium_work - a.sums.medium_work;
+  const double W_head = b.sums.head_work - a.sums.head_work;
+  const double dE = b.body_energy - a.body_energy;
+  const double P = W_act / T;
+  j["mean_head_drag_n"] = (b.sums.head_drag_impulse - a.sums.head_drag_impulse) / T;
+  const contact::V3 net{(b.sums.net_impulse[0] - a.sums.net_impulse[0]) / T,
+                        (b.sums.net_impulse[1] - a.sums.net_impulse[1]) / T,
+                        (b.sums.net_impulse[2] - a.sums.net_impulse[2]) / T};
+  j["mean_net_force_n"] = {net[0], net[1], net[2]};
+  j["mean_net_forward_force_n"] = net[0] * ex[0] + net[1] * ex[1] + net[2] * ex[2];
+  // Momentum balance of the body (internal joint forces cancel): the impulse of
+  // the in-plane grain forces equals the change of M v_com; relative to the
+  // head drag's impulse.
+  {
+    double r2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double imp = b.sums.net_impulse[d] - a.sums.net_impulse[d];
+      const double dp = mass * (b.com_vel[d] - a.com_vel[d]);
+      r2 += (imp - dp) * (imp - dp);
+    }
+    const double drag_impulse = b.sums.head_drag_impulse - a.sums.head_drag_impulse;
+    j["momentum_balance_residual"] =
+        drag_impulse != 0 ? std::sqrt(r2) / std::abs(drag_impulse) : 0.0;
+  }
+  j["mean_actuator_power_w"] = P;
+  j["mean_power_to_medium_w"] = W_med / T;
+  j["power_relative_difference"] = W_act != 0 ? (W_act - W_med) / W_act : 0.0;
+  j["head_power_share"] = W_med != 0 ? W_head / W_med : 0.0;
+  j["work_per_cycle_j"] = W_act / cycles;
+  j["cost_of_transport_j_per_kg_m"] = P / (mass * v);
+  const double g = std::hypot(s_.gravity[0], s_.gravity[1], s_.gravity[2]);
+  j["cost_of_transport_dimensionless"] = g > 0 ? P / (mass * g * v) : 0.0;
+  // Energy balance of the body: actuator work = work on the grains + change of
+  // the body's kinetic and potential energy.
+  j["body_energy_change_j"] = dE;
+  j["energy_balance_residual"] = W_act != 0 ? (W_act - W_med - dE) / W_act : 0.0;
   return j;
 }
 

@@ -41,6 +41,8 @@ class SwimCoupling {
  private:
   void refresh_poses();
   void extrapolate(double dt);
+  // Sets the engine's active region around the body (no-op when margin_ is 0).
+  void update_region(dem::Engine& e) const;
 
   const scene::Scene& s_;
   std::unique_ptr<swimmer::Swimmer> sw_;
@@ -48,14 +50,38 @@ class SwimCoupling {
   std::vector<contact::SegmentPose> poses_;
   std::vector<contact::SegmentLoad> loads_, acc_;
   int substeps_ = 1, count_ = 0;
+  double margin_ = 0, reach_ = 0;  // active region margin; largest segment half-diagonal, m
   std::uint64_t steps_ = 0;
   double max_overlap_ = 0, max_track_ = 0;
   int contacts_ = 0;
-  // Cycle bookkeeping for the summary.
-  std::vector<std::array<double, 4>> cycle_marks_;  // t, com x, y, z at cycle boundaries
-  double head_drag_sum_ = 0, act_power_sum_ = 0, med_power_sum_ = 0;
+  // Measurements (DESIGN.md section 4).
+  struct Instant {
+    std::vector<double> segment_power;  // W, -(F.v + T.w) of each segment
+    double medium_power = 0, head_power = 0, head_drag = 0;
+    contact::V3 net_force{0, 0, 0};  // N, in-plane sum over the segments
+  };
+  struct Sums {  // integrals since actuation
+    double actuator_work = 0, medium_work = 0, head_work = 0, head_drag_impulse = 0;
+    contact::V3 net_impulse{0, 0, 0};
+  };
+  struct Mark {  // state at a cycle boundary
+    double t = 0, body_energy = 0;
+    contact::V3 com{0, 0, 0}, com_vel{0, 0, 0};
+    Sums sums;
+  };
+  struct Sample {  // at every multibody step after actuation
+    double t = 0;
+    contact::V3 v{0, 0, 0}, axis{0, 0, 0};  // COM velocity; tail-to-snout vector
+  };
+  void instant(Instant& m) const;
+  void measure(const dem::Engine& e, bool stepped);
+  double body_energy() const;
+  std::vector<double> seg_mass_, seg_izz_;
+  double snout_cap_offset_ = 0;  // m, snout segment's COM to its end cap
+  Sums acc_sum_;
+  std::vector<Mark> marks_;
+  std::vector<Sample> samples_;
   double act_power_ = 0;  // sum of tau * dbeta/dt after the last multibody step, W
-  std::uint64_t sums_ = 0;
 };
 
 }  // namespace sandfish::run

@@ -142,6 +142,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
     c.max_tracking_error = num(*w, "max_tracking_error");
     c.depth = auto_or(need(*w, "depth"));
     c.coupling_substeps = std::stoi(need(*w, "coupling_substeps").scalar);
+    c.active_margin = num(*w, "active_margin");
     s.swimmer = c;
   }
 

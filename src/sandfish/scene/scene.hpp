@@ -54,6 +54,7 @@ struct SwimmerCfg {
   double max_tracking_error = 0.01;  // rad
   std::optional<double> depth;       // swim: top of the body below the bed surface, m
   int coupling_substeps = 1;         // swim: DEM steps per multibody step
+  double active_margin = 0;          // swim: active region around the body, m (0: every grain)
 };
 
 struct RftCfg {

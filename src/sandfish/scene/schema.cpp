@@ -212,6 +212,11 @@ Field build_schema() {
                 f.range(1, 1000);
                 return f;
               }(),
+              num("active_margin", "0", "m",
+                  "Kind `swim`: integrate only the grains within this distance of the body's "
+                  "bounding box (the column above it included); the others are frozen in place "
+                  "(docs/physics.md, \"Active region\"). 0 integrates every grain.")
+                  .nonnegative(),
               num("max_tracking_error", "0.01", "rad",
                   "Guard: stop the run when a joint is further than this from its prescribed "
                   "angle.")
