@@ -17,6 +17,7 @@
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/io/xdmf.hpp"
 #include "sandfish/run/console.hpp"
+#include "sandfish/run/drag.hpp"
 #include "sandfish/run/model.hpp"
 #include "sandfish/run/rft_run.hpp"
 #include "sandfish/run/swim.hpp"
@@ -413,6 +414,11 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
     if (opt.resume) throw UsageError("--resume is not supported for swim scenes yet");
     swim = std::make_unique<SwimCoupling>(s, engine, con);
   }
+  std::unique_ptr<DragRod> rod;
+  if (s.kind == "drag") {
+    if (opt.resume) throw UsageError("--resume is not supported for drag scenes yet");
+    rod = std::make_unique<DragRod>(s, engine, con);
+  }
   io::RunInfo info{s.resolved_yaml, opt.command_line, s.seed};
   io::H5mdFile h5(dir + "/run.h5", info);
   const double end = s.kind == "bed" ? s.pour->settle_time_max : s.time.duration;
@@ -464,6 +470,31 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
             sj["max_yaw_deg"].get<double>(), sj["cost_of_transport_j_per_kg_m"].get<double>(),
             sj["energy_balance_residual"].get<double>()));
     }
+  } else if (s.kind == "drag") {
+    rec.set_work_input(true);  // the rod does work on the grains: no energy guard
+    const auto n_obs = every(s.output.observables_interval, ts.dt);
+    rod->record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
+    while (engine.time() < s.time.duration - 0.5 * ts.dt) {
+      rod->step(engine);
+      rec.after_step();
+      if (static_cast<std::int64_t>(engine.steps()) % n_obs == 0)
+        rod->record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
+    }
+    summary["drag"] = rod->summary();
+    const auto& dj = summary["drag"];
+    if (dj.contains("drag_n"))
+      con.line(fmt::format(
+          "Drag: {:.4g} N (std {:.3g}); long faces F_par {:.4g} N, F_perp {:.4g} N; end caps "
+          "F_par {:.4g} N, F_perp {:.4g} N (mean over t = {:.3g}..{:.3g} s)",
+          dj["drag_n"].get<double>(), dj["drag_std_n"].get<double>(),
+          dj["long_faces"]["F_par_n"].get<double>(), dj["long_faces"]["F_perp_n"].get<double>(),
+          dj["end_caps"]["F_par_n"].get<double>(), dj["end_caps"]["F_perp_n"].get<double>(),
+          dj["window_s"][0].get<double>(), dj["window_s"][1].get<double>()));
+    if (dj.contains("mean_rise_fraction"))
+      con.line(
+          fmt::format("Oscillation: {} half-cycles, force reaches 90 % of its steady value "
+                      "after {:.3f} of a half-cycle on average",
+                      dj["half_cycles"].get<int>(), dj["mean_rise_fraction"].get<double>()));
   } else if (s.kind == "bed") {
     const auto& p = *s.pour;
     // Phase 1: pour and settle. Grains start at rest on the lattice, so

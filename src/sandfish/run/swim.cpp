@@ -6,6 +6,7 @@
 
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
+#include "sandfish/run/drag.hpp"
 #include "sandfish/run/model.hpp"
 #include "sandfish/wall_clock.hpp"
 
@@ -73,15 +74,7 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
 }
 
 void SwimCoupling::update_region(dem::Engine& e) const {
-  if (margin_ <= 0) return;
-  dem::Region r{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
-  for (const auto& p : poses_)
-    for (int d = 0; d < 3; ++d) {
-      r.lo[d] = std::min(r.lo[d], p.pos[d] - reach_ - margin_);
-      r.hi[d] = std::max(r.hi[d], p.pos[d] + reach_ + margin_);
-    }
-  r.hi[2] = 1e300;  // the whole column above the body: the free surface moves
-  e.set_active_region(r);
+  if (margin_ > 0) e.set_active_region(region_around(poses_, reach_, margin_));
 }
 
 void SwimCoupling::refresh_poses() {

@@ -175,6 +175,29 @@ Scene build_scene(const Value& merged, const std::string& source) {
     }
     s.rft = c;
   }
+  if (const Value* d = r.find("drag")) {
+    DragCfg c;
+    c.rod = need(*d, "rod").scalar;
+    c.mesh = d->find("mesh") ? need(*d, "mesh").scalar
+                             : std::string(SANDFISH_ASSET_DIR) + "/rod_" + c.rod + ".obj";
+    c.scale = num(*d, "scale");
+    c.depth = num(*d, "depth");
+    c.position = vec3(need(*d, "position"));
+    c.motion = need(*d, "motion").scalar;
+    c.speed = num(*d, "speed");
+    c.angle_deg = num(*d, "angle_deg");
+    c.heading_deg = num(*d, "heading_deg");
+    c.amplitude = num(*d, "amplitude");
+    c.frequency = num(*d, "frequency");
+    c.start_time = num(*d, "start_time");
+    c.average_from = num(*d, "average_from");
+    c.active_margin = num(*d, "active_margin");
+    s.drag = c;
+  }
+  if (s.kind == "drag" && (!s.drag || !s.bed || s.grains || s.pour || s.swimmer))
+    throw SceneError(kind_mark, "kind",
+                     "a 'drag' scene needs a 'drag' section and a 'bed' section (a bed file "
+                     "written by a 'bed' scene), and no 'swimmer'");
   if (s.kind == "rft" && (!s.swimmer || !s.rft || sources != 0))
     throw SceneError(kind_mark, "kind",
                      "an 'rft' scene needs 'swimmer' and 'rft' sections and no grains");

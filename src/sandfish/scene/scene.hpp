@@ -64,6 +64,17 @@ struct RftCfg {
   std::array<double, 4> body_law{5.57, 2.30, -1.74, 1.93}, head_law{19.52, 1.24, -0.99, 0.14};
 };
 
+struct DragCfg {
+  std::string rod = "square_4cm";
+  std::string mesh;  // resolved path of the mesh file
+  double scale = 0.001, depth = 0.076;
+  Vec3 position{0.1, 0.075, 0};
+  std::string motion = "constant";
+  double speed = 0.01, angle_deg = 90, heading_deg = 0;
+  double amplitude = 0.0159, frequency = 1;
+  double start_time = 0.02, average_from = 0.5, active_margin = 0.03;
+};
+
 struct BedCfg {
   std::string file;
 };
@@ -89,6 +100,7 @@ struct Scene {
   std::optional<BedCfg> bed;
   std::optional<SwimmerCfg> swimmer;
   std::optional<RftCfg> rft;
+  std::optional<DragCfg> drag;
   OutputCfg output;
   Value resolved;             // the resolved tree (defaults filled in)
   std::string resolved_yaml;  // the same as YAML text, stored in every output

@@ -44,13 +44,15 @@ Field choice(std::string key, std::vector<std::string> choices, std::string def,
 Field build_schema() {
   Field root = sec("", "", {}, false);
   root.fields = {
-      choice("kind", {"grains", "bed", "vacuum", "rft", "swim"}, "",
+      choice("kind", {"grains", "bed", "vacuum", "rft", "swim", "drag"}, "",
              "What to simulate. `grains`: grains in the container (given explicitly, "
              "poured, or loaded from a bed file) evolve for `time.duration`. `bed`: pour "
              "grains into the container, settle them and write a bed file. `vacuum`: the "
              "swimmer alone, no medium (builds no grains). `rft`: the swimmer in resistive "
              "force theory (builds no grains and no multibody). `swim`: the swimmer in a "
-             "bed loaded with `bed: {file: ...}` (body-grain contacts, coupled stepping)."),
+             "bed loaded with `bed: {file: ...}` (body-grain contacts, coupled stepping). "
+             "`drag`: a rigid rod moved along a prescribed path through a bed (no "
+             "multibody); see docs/drag.md."),
       val("name", Type::String, "\"\"", "",
           "Run name; empty means the scene file's stem. Used in the default output folder."),
       [] {
@@ -257,6 +259,49 @@ Field build_schema() {
                   {num("C_S", "19.52", "N", "C_S."), num("C_F", "1.24", "N", "C_F."),
                    num("C_L", "-0.99", "N", "C_L."), num("gamma", "0.14", "", "gamma.")},
                   false),
+          }),
+      sec("drag",
+          "Kind `drag`: a rigid body (a rod mesh) moved along a prescribed path through "
+          "the bed; its grain forces from the body-grain contact layer, split into long "
+          "faces and end caps (docs/drag.md).",
+          {
+              choice("rod", {"square_4cm", "square_10cm", "cylinder_4cm"}, "square_4cm",
+                     "Rod mesh: assets/rod_<rod>.obj (1.6 x 1.6 x 4 cm square, 1.6 x 1.6 x 10 "
+                     "cm square, 1.6 cm x 4 cm cylinder)."),
+              val("mesh", Type::Path, "", "",
+                  "A rod mesh file to use instead of `rod` (x along the axis, convex "
+                  "cross-sections)."),
+              num("scale", "0.001", "", "Mesh units to metres (the shipped meshes are in mm).")
+                  .positive(),
+              num("depth", "0.076", "m",
+                  "Depth of the rod's axis below the bed surface (paper: 7.6 cm).")
+                  .positive(),
+              val("position", Type::Vec3, "[0.1, 0.075, 0]", "m",
+                  "Start position of the rod's centre (x, y; z is set by `depth`)."),
+              choice("motion", {"constant", "oscillate"}, "constant",
+                     "`constant`: velocity `speed` at `angle_deg` to the rod's axis; "
+                     "`oscillate`: lateral oscillation normal to the axis, y = A sin(2 pi f t)."),
+              num("speed", "0.01", "m/s", "Speed of the constant-velocity motion.").positive(),
+              num("angle_deg", "90", "deg",
+                  "Angle psi between the velocity and the rod's axis (90: broadside, 0: "
+                  "along the axis)."),
+              num("heading_deg", "0", "deg",
+                  "Direction of motion in the horizontal plane, from +x (constant); the "
+                  "rod's axis is at heading - angle."),
+              num("amplitude", "0.0159", "m", "Amplitude A of the oscillation.").positive(),
+              num("frequency", "1", "Hz", "Frequency f of the oscillation.").positive(),
+              num("start_time", "0.02", "s",
+                  "Settling time with the rod held before it moves (grains overlapping the "
+                  "rod are removed at t = 0).")
+                  .nonnegative(),
+              num("average_from", "0.5", "",
+                  "Constant motion: the steady force is averaged from this fraction of the "
+                  "run's moving time to its end (skips the start-up transient).")
+                  .range(0, 0.99),
+              num("active_margin", "0.03", "m",
+                  "Integrate only grains within this distance of the rod's box (the column "
+                  "above included); 0 integrates every grain (docs/physics.md).")
+                  .nonnegative(),
           }),
       sec("bed", "Start from a prepared bed file (written by a `bed` scene).",
           {

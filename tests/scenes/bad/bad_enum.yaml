@@ -1,4 +1,4 @@
-# expect: {file}:2:7: kind: expected one of: grains, bed, vacuum, rft, swim; got 'grain' (did you mean 'grains'?)
+# expect: {file}:2:7: kind: expected one of: grains, bed, vacuum, rft, swim, drag; got 'grain' (did you mean 'grains'?)
 kind: grain
 grains:
   positions: [[0.01, 0.01, 0.01]]

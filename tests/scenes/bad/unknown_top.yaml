@@ -1,4 +1,4 @@
-# expect: {file}:3:1: materail: unknown key; did you mean 'material'? (valid keys: kind, name, seed, threads, time, material, gravity, container, grains, pour, swimmer, rft, bed, output)
+# expect: {file}:3:1: materail: unknown key; did you mean 'material'? (valid keys: kind, name, seed, threads, time, material, gravity, container, grains, pour, swimmer, rft, drag, bed, output)
 kind: grains
 materail:
   k: 2e6

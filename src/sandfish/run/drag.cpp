@@ -1,0 +1,240 @@
+#include "sandfish/run/drag.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "sandfish/body/mesh.hpp"
+#include "sandfish/body/segments.hpp"
+#include "sandfish/dem/bed.hpp"
+#include "sandfish/errors.hpp"
+#include "sandfish/wall_clock.hpp"
+
+namespace sandfish::run {
+using nlohmann::json;
+
+dem::Region region_around(const std::vector<contact::SegmentPose>& poses, double reach,
+                          double margin) {
+  dem::Region r{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
+  for (const auto& p : poses)
+    for (int d = 0; d < 3; ++d) {
+      r.lo[d] = std::min(r.lo[d], p.pos[d] - reach - margin);
+      r.hi[d] = std::max(r.hi[d], p.pos[d] + reach + margin);
+    }
+  r.hi[2] = 1e300;  // the whole column above: the free surface moves
+  return r;
+}
+
+DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con) : s_(s), c_(*s.drag) {
+  const body::SegmentedBody rod =
+      body::segment_body(body::load_mesh(c_.mesh, c_.scale, 0.005, 1.0), 1, 1.0);
+  const auto& seg = rod.segments[0];
+  reach_ = 0.5 * std::hypot(seg.length, seg.width, seg.height);
+  const dem::BedStats st = dem::measure_bed(e, 2 * 1.5e-3);
+  const double deg = M_PI / 180;
+  const double h = c_.heading_deg * deg;
+  move_ = {std::cos(h), std::sin(h), 0};
+  // constant: the axis is at psi from the velocity; oscillate: normal to it.
+  const double a = c_.motion == "constant" ? h - c_.angle_deg * deg : h - M_PI / 2;
+  axis_ = {std::cos(a), std::sin(a), 0};
+  p0_ = {c_.position[0], c_.position[1], st.surface_height - c_.depth};
+  if (p0_[2] - 0.5 * seg.height < 0)
+    throw SceneError(s.resolved.at_path("drag.depth")->mark, "drag.depth",
+                     fmt::format("the rod's bottom would be {:.3g} m below the floor (bed surface "
+                                 "at {:.4g} m); use a depth below {:.3g} m",
+                                 0.5 * seg.height - p0_[2], st.surface_height,
+                                 st.surface_height - 0.5 * seg.height));
+  auto& pose = poses_[0];
+  pose.R = {axis_, contact::V3{-axis_[1], axis_[0], 0}, contact::V3{0, 0, 1}};
+  layer_ = std::make_unique<contact::BodyContactLayer>(rod, s.material.k, s.material.G_n,
+                                                       s.material.mu_bp, s.material.slip_kappa);
+  set_pose(e.time());
+  const auto inside = layer_->overlapping(e, poses_);
+  std::vector<char> keep(e.grains().size(), 1);
+  for (auto i : inside) keep[i] = 0;
+  auto& g = e.grains_mutable();
+  g.filter(keep);
+  g.renumber();
+  e.invalidate();
+  con.line(fmt::format(
+      "Rod {} ({:.3g} x {:.3g} x {:.3g} m) with its axis {:.4g} m deep (bed surface at {:.4g} "
+      "m); {} grains overlapping it removed, {} left",
+      c_.rod, seg.length, seg.width, seg.height, c_.depth, st.surface_height, inside.size(),
+      g.size()));
+  if (c_.active_margin > 0) {
+    const double need = 2 * e.max_radius() + e.params().skin;
+    if (c_.active_margin < need)
+      throw SceneError(s.resolved.at_path("drag.active_margin")->mark, "drag.active_margin",
+                       fmt::format("{:g} m is less than a grain diameter plus the skin ({:g} m); "
+                                   "use at least that, or 0 to integrate every grain",
+                                   c_.active_margin, need));
+    e.set_active_region(region_around(poses_, reach_, c_.active_margin));
+  }
+}
+
+void DragRod::set_pose(double t) {
+  auto& p = poses_[0];
+  const double tm = std::max(0.0, t - c_.start_time);
+  double x = 0, v = 0;
+  if (t > c_.start_time) {
+    if (c_.motion == "constant") {
+      x = c_.speed * tm;
+      v = c_.speed;
+    } else {
+      const double w = 2 * M_PI * c_.frequency;
+      x = c_.amplitude * std::sin(w * tm);
+      v = c_.amplitude * w * std::cos(w * tm);
+    }
+  }
+  for (int d = 0; d < 3; ++d) {
+    p.pos[d] = p0_[d] + x * move_[d];
+    p.vel[d] = v * move_[d];
+  }
+}
+
+void DragRod::step(dem::Engine& e) {
+  if (c_.active_margin > 0) e.set_active_region(region_around(poses_, reach_, c_.active_margin));
+  e.begin_step();
+  e.compute_forces();
+  const double t1 = wall_seconds();
+  // The force pass is at the new time: the rod's pose there.
+  set_pose(e.time() + e.params().dt);
+  const auto st = layer_->apply(e, poses_, loads_);
+  e.times_mutable().external += wall_seconds() - t1;
+  contacts_ = st.contacts;
+  max_overlap_ = std::max(max_overlap_, st.max_overlap);
+  e.finish_step();
+  if (e.time() > c_.start_time) samples_.emplace_back(e.time(), parts());
+}
+
+DragRod::Parts DragRod::parts() const {
+  const auto& L = loads_[0];
+  const auto& v = poses_[0].vel;
+  auto dot = [](const contact::V3& a, const contact::V3& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
+  contact::V3 fl{0, 0, 0}, fc{0, 0, 0};
+  using FK = contact::FaceKind;
+  for (int d = 0; d < 3; ++d) {
+    fl[d] =
+        L.by_face[static_cast<int>(FK::Side)][d] + L.by_face[static_cast<int>(FK::TopBottom)][d];
+    fc[d] = L.by_face[static_cast<int>(FK::TailCap)][d] +
+            L.by_face[static_cast<int>(FK::SnoutCap)][d] +
+            L.by_face[static_cast<int>(FK::Joint)][d];
+  }
+  // Axis and in-plane normal oriented along the velocity's components (so the
+  // resistive components are positive); at rest, along the nominal motion.
+  const contact::V3 nrm{-axis_[1], axis_[0], 0};
+  const double va = dot(v, axis_), vn = dot(v, nrm);
+  const double sa = va < 0 ? -1 : 1;
+  const double sn = vn < 0 || (vn == 0 && dot(move_, nrm) < 0) ? -1 : 1;
+  Parts p;
+  p.long_par = -sa * dot(fl, axis_);
+  p.long_perp = -sn * dot(fl, nrm);
+  p.long_z = fl[2];
+  p.cap_par = -sa * dot(fc, axis_);
+  p.cap_perp = -sn * dot(fc, nrm);
+  p.cap_z = fc[2];
+  const double speed = std::sqrt(dot(v, v));
+  p.drag = speed > 0 ? -dot(L.force, v) / speed : 0.0;
+  p.lateral = -dot(L.force, move_);
+  return p;
+}
+
+void DragRod::record(io::H5mdFile& h5, std::int64_t step, double t) {
+  const std::string g = "/observables/rod/";
+  const auto& p = poses_[0];
+  h5.append(g + "position", step, t, p.pos.data(), {3}, "m");
+  h5.append(g + "velocity", step, t, p.vel.data(), {3}, "m s-1");
+  const auto& L = loads_[0];
+  h5.append(g + "force", step, t, L.force.data(), {3}, "N");
+  const Parts q = parts();
+  const double lp[3] = {q.long_par, q.long_perp, q.long_z};
+  const double cp[3] = {q.cap_par, q.cap_perp, q.cap_z};
+  h5.append(g + "long_faces_par_perp_z", step, t, lp, {3}, "N");
+  h5.append(g + "end_caps_par_perp_z", step, t, cp, {3}, "N");
+  h5.append(g + "drag", step, t, q.drag, "N");
+  h5.append(g + "lateral_force", step, t, q.lateral, "N");
+  h5.append(g + "contacts", step, t, static_cast<double>(contacts_), "");
+}
+
+json DragRod::summary() const {
+  json j;
+  j["rod"] = c_.rod;
+  j["motion"] = c_.motion;
+  j["depth_m"] = c_.depth;
+  j["max_overlap_over_diameter"] = max_overlap_;
+  j["active_margin_m"] = c_.active_margin;
+  if (samples_.empty()) return j;
+  const double t_end = samples_.back().first;
+  if (c_.motion == "constant") {
+    j["speed_m_s"] = c_.speed;
+    j["angle_deg"] = c_.angle_deg;
+    const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
+    Parts m;
+    std::size_t n = 0;
+    double d2 = 0;
+    for (const auto& [t, p] : samples_) {
+      if (t < from) continue;
+      m.long_par += p.long_par;
+      m.long_perp += p.long_perp;
+      m.long_z += p.long_z;
+      m.cap_par += p.cap_par;
+      m.cap_perp += p.cap_perp;
+      m.cap_z += p.cap_z;
+      m.drag += p.drag;
+      d2 += p.drag * p.drag;
+      ++n;
+    }
+    const double inv = n ? 1.0 / n : 0.0;
+    j["window_s"] = {from, t_end};
+    j["distance_m"] = c_.speed * (t_end - c_.start_time);
+    j["long_faces"] = {{"F_par_n", m.long_par * inv},
+                       {"F_perp_n", m.long_perp * inv},
+                       {"F_lift_n", m.long_z * inv}};
+    j["end_caps"] = {
+        {"F_par_n", m.cap_par * inv}, {"F_perp_n", m.cap_perp * inv}, {"F_lift_n", m.cap_z * inv}};
+    j["drag_n"] = m.drag * inv;
+    j["drag_std_n"] = n ? std::sqrt(std::max(0.0, d2 * inv - m.drag * m.drag * inv * inv)) : 0.0;
+    return j;
+  }
+  // Oscillation: each half-cycle between velocity reversals; the steady force
+  // is the mean lateral force over the half-cycle's second half, and the rise
+  // fraction the part of the half-cycle before the force first reaches 90 % of
+  // it (paper Fig. 8: about 1/5 at A = 1.59 cm).
+  j["amplitude_m"] = c_.amplitude;
+  j["frequency_hz"] = c_.frequency;
+  const double half = 0.5 / c_.frequency;
+  // Velocity reversals at t = start + (k + 1/2) half ... with x = A sin: v = 0 at quarter cycles.
+  std::vector<double> rise, steady;
+  for (int k = 0;; ++k) {
+    const double a = c_.start_time + (0.5 + k) * half, b = a + half;
+    if (b > t_end + 1e-12) break;
+    double sum = 0;
+    std::size_t n = 0;
+    for (const auto& [t, p] : samples_)
+      if (t >= a + 0.5 * half && t <= b) sum += p.lateral, ++n;
+    if (n == 0) continue;
+    const double level = sum / n;
+    double t90 = b;
+    for (const auto& [t, p] : samples_)
+      if (t >= a && t <= b && std::abs(p.lateral) >= 0.9 * std::abs(level) &&
+          p.lateral * level > 0) {
+        t90 = t;
+        break;
+      }
+    steady.push_back(std::abs(level));
+    rise.push_back((t90 - a) / half);
+  }
+  j["half_cycles"] = rise.size();
+  j["steady_lateral_force_n"] = steady;
+  j["rise_fraction_of_half_cycle"] = rise;
+  if (!rise.empty()) {
+    double m = 0;
+    for (double r : rise) m += r;
+    j["mean_rise_fraction"] = m / rise.size();
+  }
+  return j;
+}
+
+}  // namespace sandfish::run

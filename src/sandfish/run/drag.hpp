@@ -1,0 +1,59 @@
+#pragma once
+// Kind `drag`: a rigid rod (a mesh) moved along a prescribed path through a
+// bed (docs/drag.md). No multibody: the rod is kinematic, its grain forces
+// come from the body-grain contact layer (the same law as every contact,
+// mu = mu_bp) and are split into long faces (sides, top, bottom) and end caps.
+//
+// Paths: `constant` (velocity `speed` at angle psi to the rod's axis) and
+// `oscillate` (y = A sin(2 pi f t) normal to the axis). The rod holds still
+// until `start_time`, with the grains it overlaps at t = 0 removed.
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "sandfish/contact/body_layer.hpp"
+#include "sandfish/dem/engine.hpp"
+#include "sandfish/io/h5md.hpp"
+#include "sandfish/run/console.hpp"
+#include "sandfish/scene/scene.hpp"
+
+namespace sandfish::run {
+
+// The engine's active region around bodies: every segment's centre +- reach
+// + margin, with the whole column above (docs/physics.md, "Active region").
+dem::Region region_around(const std::vector<contact::SegmentPose>& poses, double reach,
+                          double margin);
+
+class DragRod {
+ public:
+  DragRod(const scene::Scene& s, dem::Engine& engine, Console& con);
+  void step(dem::Engine& engine);
+  void record(io::H5mdFile& h5, std::int64_t step, double t);
+  nlohmann::json summary() const;
+  double max_overlap() const { return max_overlap_; }
+
+ private:
+  // Pose and velocity of the rod at time t.
+  void set_pose(double t);
+  // Resistive components of the last load: (F_par, F_perp, F_z) of the long
+  // faces and of the caps; par/perp are against the velocity's components
+  // along and across the axis (positive = resisting), z is the lift (up > 0).
+  struct Parts {
+    double long_par = 0, long_perp = 0, long_z = 0, cap_par = 0, cap_perp = 0, cap_z = 0;
+    double drag = 0;     // -F . v_hat, the whole rod
+    double lateral = 0;  // -F . m_hat (oscillation: against the direction of positive motion)
+  };
+  Parts parts() const;
+
+  const scene::Scene& s_;
+  scene::DragCfg c_;
+  std::unique_ptr<contact::BodyContactLayer> layer_;
+  std::vector<contact::SegmentPose> poses_{1};
+  std::vector<contact::SegmentLoad> loads_{1};
+  contact::V3 p0_{0, 0, 0}, axis_{1, 0, 0}, move_{1, 0, 0};
+  double reach_ = 0, max_overlap_ = 0;
+  int contacts_ = 0;
+  // Samples after start_time: t, Parts.
+  std::vector<std::pair<double, Parts>> samples_;
+};
+
+}  // namespace sandfish::run
