@@ -29,6 +29,16 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
     double h = 0;
     for (const auto& seg : cfg.body.segments) h = std::max(h, seg.height);
     cfg.origin[2] = st.surface_height - *w.depth - 0.5 * h;
+    // The body must fit between the floor and the surface (with a grain
+    // radius of clearance below: a body on the floor has no grains under it).
+    const double floor_gap = cfg.origin[2] - 0.5 * h;
+    if (floor_gap < e.max_radius())
+      throw SceneError(s.resolved.at_path("swimmer.depth")->mark, "swimmer.depth",
+                       fmt::format("{:g} m puts the body's bottom {:.3g} m above the floor (bed "
+                                   "surface at {:.4g} m, body {:.3g} m tall); the deepest "
+                                   "placement is {:.4g} m",
+                                   *w.depth, floor_gap, st.surface_height, h,
+                                   st.surface_height - h - e.max_radius()));
     con.line(fmt::format("Bed surface at {:.4g} m; body axis at {:.4g} m (top {:.4g} m deep)",
                          st.surface_height, cfg.origin[2], *w.depth));
   }

@@ -1,0 +1,226 @@
+#!/usr/bin/python3
+"""The paper's rod-drag experiments (Figs. 2 and 8, Table 2) with kind `drag`.
+
+    /usr/bin/python3 scripts/drag_experiments.py laws [--angles 0,15,30,45,60,75,90]
+        [--speeds 0.05,0.1] [--depth 0.076] [common options]
+    /usr/bin/python3 scripts/drag_experiments.py depth [--depths 0.03,0.05,0.076]
+        [--rods square_4cm,cylinder_4cm] [common options]
+    /usr/bin/python3 scripts/drag_experiments.py oscillate
+        [--cases 1:0.0159,4:0.0159,4:0.002] [--cycles 2] [common options]
+
+common options: --bed BED.h5 (default runs/bed_paper/bed.h5), --out DIR,
+--sandfish build/sandfish, --threads N, --set key=value (passed to every run),
+--rerun (run again even where a summary exists).
+
+laws: drags the square rod (scenes/drag_rod.yaml) at each angle psi and
+speed, takes the steady F_perp and F_par of the long faces (the body law) and
+of the end caps (the head law: its "perpendicular" is the rod's axis, its
+angle 90 deg - psi), fits paper eq. 3 (C_S, C_F, C_L, gamma) to each and
+prints them beside Table 2; writes laws.md and laws.png (Fig. 2).
+depth: broadside drag against depth with a linear fit per rod; depth.md,
+depth.png.
+oscillate: the 10 cm rod (scenes/drag_oscillate.yaml) oscillating at (f, A);
+lateral force against time beside the empirical law's square wave, the
+steady force of each half-cycle and the fraction of it needed to reach 90 %
+of that force; oscillate.md, oscillate.png (Fig. 8).
+"""
+import argparse
+import json
+import os
+import subprocess
+
+import h5py
+import matplotlib
+import numpy as np
+from scipy.optimize import curve_fit
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+TABLE2 = {"body": (5.57, 2.30, -1.74, 1.93), "head": (19.52, 1.24, -0.99, 0.14)}
+
+
+def run(a, scene, name, sets):
+    out = os.path.join(a.out, name)
+    summary = os.path.join(out, "summary.json")
+    if not os.path.exists(summary) or a.rerun:
+        cmd = [a.sandfish, "run", scene, "-o", out, "-q", "--threads", str(a.threads),
+               "--set", f"bed.file={a.bed}"]
+        for s in list(sets) + (a.set or []):
+            cmd += ["--set", s]
+        print(" ".join(cmd), flush=True)
+        subprocess.run(cmd, check=True)
+    with open(summary) as f:
+        return json.load(f), out
+
+
+def f_perp(psi, C_S, gamma):
+    return C_S * np.sin(np.arctan(gamma * np.sin(psi)))
+
+
+def f_par(psi, C_F, C_L):
+    return C_F * np.cos(psi) + C_L * (1 - np.sin(psi))
+
+
+def fit(psi, perp, par):
+    (C_S, gamma), _ = curve_fit(f_perp, psi, perp, p0=(max(perp.max(), 1e-6), 2.0), maxfev=20000)
+    (C_F, C_L), _ = curve_fit(f_par, psi, par, p0=(max(par.max(), 1e-6), 0.0))
+    return C_S, C_F, C_L, gamma
+
+
+def write(path, text):
+    with open(path + ".partial", "w") as f:
+        f.write(text)
+    os.replace(path + ".partial", path)
+    print(text)
+
+
+def laws(a):
+    angles = [float(x) for x in a.angles.split(",")]
+    speeds = [float(x) for x in a.speeds.split(",")]
+    rows = []
+    for v in speeds:
+        dur = 0.02 + a.distance / v
+        for psi in angles:
+            s, _ = run(a, "scenes/drag_rod.yaml", f"v{v:g}_psi{psi:g}",
+                       [f"drag.angle_deg={psi}", f"drag.speed={v}", f"drag.depth={a.depth}",
+                        f"time.duration={dur}"])
+            d = s["drag"]
+            rows.append((v, psi, d["long_faces"]["F_perp_n"], d["long_faces"]["F_par_n"],
+                         d["end_caps"]["F_perp_n"], d["end_caps"]["F_par_n"], d["drag_n"],
+                         d["drag_std_n"], s["performance"]["wall_s"]))
+    R = np.array(rows)
+    lines = [f"# Rod drag: steady forces against psi (square 1.6 x 1.6 x 4 cm rod, {a.depth:g} m "
+             "deep)", "",
+             "| speed (m/s) | psi (deg) | long F_perp (N) | long F_par (N) | caps F_perp (N) | "
+             "caps F_par (N) | drag (N) | drag std (N) | wall (s) |",
+             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append("| " + " | ".join(f"{x:.4g}" for x in r) + " |")
+    fits = {}
+    for v in speeds:
+        m = R[:, 0] == v
+        psi = np.radians(R[m, 1])
+        fits[("body", v)] = fit(psi, R[m, 2], R[m, 3])
+        # Head law: perpendicular = along the rod's axis, angle 90 - psi.
+        fits[("head", v)] = fit(np.pi / 2 - psi, R[m, 5], R[m, 4])
+    lines += ["", "Eq. 3 fitted (C_S, C_F, C_L in N; gamma), beside Table 2:", "",
+              "| law | speed (m/s) | C_S | C_F | C_L | gamma |", "|---|---:|---:|---:|---:|---:|"]
+    for (law, v), c in fits.items():
+        lines.append(f"| {law} (sandfish) | {v:g} | " + " | ".join(f"{x:.3g}" for x in c) + " |")
+    for law, c in TABLE2.items():
+        lines.append(f"| {law} (paper, Table 2) | | " + " | ".join(f"{x:.3g}" for x in c) + " |")
+    if len(speeds) >= 2:
+        m0, m1 = R[:, 0] == speeds[0], R[:, 0] == speeds[-1]
+        ratio = R[m1, 6] / R[m0, 6]
+        lines += ["", f"Speed dependence: drag at {speeds[-1]:g} m/s over drag at {speeds[0]:g} "
+                  f"m/s: {', '.join(f'{x:.3f}' for x in ratio)} (psi = {', '.join(f'{x:g}' for x in R[m0, 1])})"]
+    write(os.path.join(a.out, "laws.md"), "\n".join(lines) + "\n")
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    for v in speeds:
+        m = R[:, 0] == v
+        ax[0].plot(R[m, 1], R[m, 2], "o", label=f"F_perp {v:g} m/s")
+        ax[0].plot(R[m, 1], R[m, 3], "s", label=f"F_par {v:g} m/s")
+        ax[1].plot(90 - R[m, 1], R[m, 5], "o", label=f"F_perp {v:g} m/s")
+        ax[1].plot(90 - R[m, 1], R[m, 4], "s", label=f"F_par {v:g} m/s")
+    x = np.linspace(0, np.pi / 2, 100)
+    for k, law in enumerate(("body", "head")):
+        c = fits[(law, speeds[-1])]
+        ax[k].plot(np.degrees(x), f_perp(x, c[0], c[3]), "-", label="fit F_perp")
+        ax[k].plot(np.degrees(x), f_par(x, c[1], c[2]), "--", label="fit F_par")
+        ax[k].set_xlabel("psi (deg)")
+        ax[k].set_ylabel("force (N)")
+        ax[k].legend(fontsize=7)
+    ax[0].set_title("long faces (body law)")
+    ax[1].set_title("end caps (head law)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "laws.png"), dpi=120)
+
+
+def depth(a):
+    depths = [float(x) for x in a.depths.split(",")]
+    lines = ["# Broadside drag against depth", "", "| rod | depth (m) | drag (N) | std (N) |",
+             "|---|---:|---:|---:|"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    fits = []
+    for rod in a.rods.split(","):
+        F = []
+        for dep in depths:
+            s, _ = run(a, "scenes/drag_rod.yaml", f"{rod}_d{dep:g}",
+                       [f"drag.rod={rod}", f"drag.depth={dep}", "drag.angle_deg=90",
+                        f"time.duration={0.02 + a.distance / 0.1}"])
+            F.append(s["drag"]["drag_n"])
+            lines.append(f"| {rod} | {dep:g} | {s['drag']['drag_n']:.4g} | "
+                         f"{s['drag']['drag_std_n']:.3g} |")
+        k, b = np.polyfit(depths, F, 1)
+        fits.append(f"- {rod}: F = {k:.4g} N/m x depth + {b:.3g} N")
+        ax.plot(100 * np.array(depths), F, "o", label=rod)
+        ax.plot(100 * np.array(depths), k * np.array(depths) + b, "-")
+    lines += ["", "Linear fits:", ""] + fits
+    write(os.path.join(a.out, "depth.md"), "\n".join(lines) + "\n")
+    ax.set_xlabel("depth of the axis (cm)")
+    ax.set_ylabel("broadside drag (N)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "depth.png"), dpi=120)
+
+
+def oscillate(a):
+    lines = ["# Oscillating rod (10 cm, broadside)", "",
+             "| f (Hz) | A (m) | half-cycles | steady force (N) | rise fraction (mean) | "
+             "rise fractions | wall (s) |", "|---:|---:|---:|---:|---:|---|---:|"]
+    cases = [tuple(float(x) for x in c.split(":")) for c in a.cases.split(",")]
+    fig, ax = plt.subplots(len(cases), 1, figsize=(7, 2.6 * len(cases)), squeeze=False)
+    for k, (f, A) in enumerate(cases):
+        s, out = run(a, "scenes/drag_oscillate.yaml", f"f{f:g}_A{A:g}",
+                     [f"drag.frequency={f}", f"drag.amplitude={A}",
+                      f"time.duration={0.02 + a.cycles / f}",
+                      f"output.observables_interval={min(0.0005, 0.005 / f)}"])
+        d = s["drag"]
+        steady = np.mean(d["steady_lateral_force_n"]) if d["steady_lateral_force_n"] else 0
+        rise = d.get("mean_rise_fraction", float("nan"))
+        lines.append(f"| {f:g} | {A:g} | {d['half_cycles']} | {steady:.4g} | {rise:.3f} | "
+                     + ", ".join(f"{x:.2f}" for x in d["rise_fraction_of_half_cycle"])
+                     + f" | {s['performance']['wall_s']:.0f} |")
+        with h5py.File(os.path.join(out, "run.h5"), "r") as h:
+            t = h["observables/rod/lateral_force/time"][:]
+            F = h["observables/rod/lateral_force/value"][:]
+            v = h["observables/rod/velocity/value"][:, 1]
+        x = ax[k][0]
+        x.plot(t, F, lw=0.8, label="DEM lateral force")
+        x.plot(t, steady * np.sign(v), "k--", lw=1, label="empirical law (square wave)")
+        x.set_ylabel("force (N)")
+        x.set_title(f"f = {f:g} Hz, A = {100 * A:g} cm", fontsize=9)
+        x.legend(fontsize=7)
+    ax[-1][0].set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "oscillate.png"), dpi=120)
+    write(os.path.join(a.out, "oscillate.md"), "\n".join(lines) + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("experiment", choices=["laws", "depth", "oscillate"])
+    ap.add_argument("--bed", default="runs/bed_paper/bed.h5")
+    ap.add_argument("--out")
+    ap.add_argument("--sandfish", default="build/sandfish")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--set", action="append")
+    ap.add_argument("--rerun", action="store_true")
+    ap.add_argument("--angles", default="0,15,30,45,60,75,90")
+    ap.add_argument("--speeds", default="0.05,0.1")
+    ap.add_argument("--depth", type=float, default=0.076)
+    ap.add_argument("--distance", type=float, default=0.02, help="m dragged (constant motion)")
+    ap.add_argument("--depths", default="0.03,0.05,0.076")
+    ap.add_argument("--rods", default="square_4cm,cylinder_4cm")
+    ap.add_argument("--cases", default="1:0.0159,4:0.0159,4:0.002")
+    ap.add_argument("--cycles", type=float, default=2)
+    a = ap.parse_args()
+    a.bed = os.path.abspath(a.bed)
+    a.out = a.out or os.path.join("runs", "drag_" + a.experiment)
+    os.makedirs(a.out, exist_ok=True)
+    {"laws": laws, "depth": depth, "oscillate": oscillate}[a.experiment](a)
+
+
+if __name__ == "__main__":
+    main()
