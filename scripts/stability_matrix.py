@@ -103,14 +103,24 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     bed_file = os.path.abspath(bed(a))
     only = set(a.only.split(",")) if a.only else None
+    # Rows of earlier runs (--only reruns some cases and keeps the others).
+    saved = os.path.join(a.out, "rows.json")
+    old = {r["name"]: r for r in json.load(open(saved))} if os.path.exists(saved) else {}
     rows = []
     for name, what, sets, T in CASES:
+        if only and name not in only:
+            if name in old:
+                rows.append(old[name])
+            continue
         if only and name not in only:
             continue
         r = run_case(a, bed_file, name, sets, T)
         r["what"] = what
         rows.append(r)
         print(f"{name:14s} {r['status']:20s} {r['wall_s']:7.1f} s  {r['message'][:150]}", flush=True)
+    with open(saved + ".partial", "w") as f:
+        json.dump(rows, f, indent=1)
+    os.replace(saved + ".partial", saved)
     lines = ["| case | what | outcome | wall (s) | steps/contact | max overlap/d (grains, body) | "
              "tracking (rad) | energy residual | momentum residual | message |",
              "|---|---|---|---:|---:|---|---:|---:|---:|---|"]

@@ -112,3 +112,44 @@ TEST(RftSwim, SpeedPeaksNearTheAnimalsAmplitude) {
   EXPECT_GE(best_a, 0.15);
   EXPECT_LE(best_a, 0.30);
 }
+
+// RFT along given kinematics (rft.kinematics): elements built from segment
+// centres, velocities and axes give the same forces as the gait's own
+// elements, so DEM and RFT forces are compared on the same footing.
+TEST(RftAlong, ElementsFromKinematicsMatchTheGaitsElements) {
+  const auto cfg = paper_config("forward", 0.22, 4);
+  const swimmer::Gait g(cfg.gait, cfg.body.length, static_cast<int>(cfg.body.segments.size()));
+  const double t = 0.037;
+  auto ref = rft::shape_elements(cfg, g, t);
+  for (auto& e : ref) e.depth = cfg.depth;  // horizontal body: one depth
+  const size_t n = cfg.body.segments.size();
+  std::vector<rft::V2> pos(n), vel(n), axis(n);
+  for (size_t k = 0; k < n; ++k) {
+    pos[k] = ref[k].pos;
+    vel[k] = ref[k].vel;
+    axis[k] = ref[k].axis;
+  }
+  // The snout segment's angular velocity, by central differences of its axis angle.
+  const double d = 1e-7;
+  auto angle = [&](double tt) {
+    const auto e = rft::shape_elements(cfg, g, tt);
+    return std::atan2(e[n - 1].axis[1], e[n - 1].axis[0]);
+  };
+  const double omega = (angle(t + d) - angle(t - d)) / (2 * d);
+  const auto els = rft::elements_from(cfg, pos, vel, axis, omega);
+  ASSERT_EQ(els.size(), ref.size());
+  const rft::V2 about{0, 0};
+  const auto a = rft::forces(ref, cfg.ref, cfg.body_law, cfg.head_law, about);
+  const auto b = rft::forces(els, cfg.ref, cfg.body_law, cfg.head_law, about);
+  for (size_t k = 0; k < n; ++k) {
+    EXPECT_NEAR(b.f[k][0], a.f[k][0], 1e-12);
+    EXPECT_NEAR(b.f[k][1], a.f[k][1], 1e-12);
+  }
+  // The head cap: at the snout tip, moving with it (v + omega x r).
+  EXPECT_NEAR(els[n].pos[0], ref[n].pos[0], 1e-9);
+  EXPECT_NEAR(els[n].pos[1], ref[n].pos[1], 1e-9);
+  EXPECT_NEAR(els[n].vel[0], ref[n].vel[0], 1e-6);
+  EXPECT_NEAR(els[n].vel[1], ref[n].vel[1], 1e-6);
+  EXPECT_NEAR(b.f[n][0], a.f[n][0], 1e-6);
+  EXPECT_NEAR(b.f[n][1], a.f[n][1], 1e-6);
+}

@@ -30,6 +30,11 @@ H5mdFile::H5mdFile(const std::string& final_path, const RunInfo& info)
   attr_int(params, "seed", static_cast<std::int64_t>(info.seed));
 }
 
+void H5mdFile::write_summary(const std::string& json_text) {
+  Handle params = require_group(file_, "/parameters");
+  write_string(params, "summary", json_text);
+}
+
 H5mdFile::~H5mdFile() {
   if (file_.valid()) abandon("not finished (the run stopped before writing its results)");
 }

@@ -46,6 +46,8 @@ class H5mdFile {
   const std::string& final_path() const { return final_; }
   const std::string& partial_path() const { return partial_; }
 
+  // The run's summary (summary.json's text) as /parameters/summary.
+  void write_summary(const std::string& json_text);
   // Mark complete, close and rename to the final name.
   void finish();
   // Mark partial with a reason and close; the file keeps its .partial name.

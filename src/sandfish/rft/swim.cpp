@@ -66,6 +66,29 @@ V2 com_of(const SwimConfig& cfg, const std::vector<Element>& els) {
 
 }  // namespace
 
+std::vector<Element> elements_from(const SwimConfig& cfg, const std::vector<V2>& pos,
+                                   const std::vector<V2>& vel, const std::vector<V2>& axis,
+                                   double snout_omega) {
+  const auto& segs = cfg.body.segments;
+  const size_t n = segs.size();
+  std::vector<Element> els(n + 1);
+  double max_area = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const auto& s = segs[k];
+    els[k] = {pos[k], vel[k], axis[k], s.height * s.length, cfg.depth, false};
+    max_area = std::max({max_area, s.end0.area, s.end1.area});
+  }
+  const double a = segs[n - 1].x1 - segs[n - 1].com[0];
+  els[n] = {{pos[n - 1][0] + a * axis[n - 1][0], pos[n - 1][1] + a * axis[n - 1][1]},
+            {vel[n - 1][0] - snout_omega * a * axis[n - 1][1],
+             vel[n - 1][1] + snout_omega * a * axis[n - 1][0]},
+            axis[n - 1],
+            max_area,
+            cfg.depth,
+            true};
+  return els;
+}
+
 std::vector<Element> shape_elements(const SwimConfig& cfg, const swimmer::Gait& g, double t) {
   const double d = 1e-6 / cfg.gait.frequency;
   auto a = shape_at(cfg, g, t - d), b = shape_at(cfg, g, t + d), e = shape_at(cfg, g, t);

@@ -50,4 +50,13 @@ SwimResult swim(const SwimConfig& cfg);
 // wave frame, with velocities from the shape change alone.
 std::vector<Element> shape_elements(const SwimConfig& cfg, const swimmer::Gait& g, double t);
 
+// Elements (segments, then the head cap) from given segment kinematics: each
+// segment's centre of mass, velocity and unit axis (tail to snout) in the
+// plane, all at cfg.depth. The head cap sits at the snout end of the last
+// segment and moves with it: v + omega x r, omega the last segment's angular
+// velocity about the plane normal (0 when not known).
+std::vector<Element> elements_from(const SwimConfig& cfg, const std::vector<V2>& pos,
+                                   const std::vector<V2>& vel, const std::vector<V2>& axis,
+                                   double snout_omega = 0);
+
 }  // namespace sandfish::rft

@@ -4,7 +4,9 @@
 
 #include <chrono>
 
+#include "sandfish/errors.hpp"
 #include "sandfish/io/atomic.hpp"
+#include "sandfish/io/h5.hpp"
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/rft/swim.hpp"
 #include "sandfish/run/model.hpp"
@@ -13,6 +15,143 @@
 
 namespace sandfish::run {
 using nlohmann::json;
+
+namespace {
+
+// RFT forces along a swim run's recorded kinematics, beside its DEM forces.
+RunResult rft_along(const scene::Scene& s, const RunOptions& opt, Console& con,
+                    const std::string& dir, const rft::SwimConfig& cfg) {
+  const double t0 = wall_seconds();
+  const std::string& src = s.rft->kinematics;
+  io::Handle f = io::open_file(src);
+  const std::string g = "/observables/swimmer/";
+  std::vector<hsize_t> dp, dv, dfc;
+  std::vector<double> P, V, F, T, D;
+  try {
+    P = io::read_doubles(f.get(), g + "link_position/value", &dp);
+    V = io::read_doubles(f.get(), g + "link_velocity/value", &dv);
+    F = io::read_doubles(f.get(), g + "segment_force/value", &dfc);
+    T = io::read_doubles(f.get(), g + "link_position/time");
+    D = io::read_doubles(f.get(), g + "head_drag/value");
+  } catch (const IoError& e) {
+    throw IoError(
+        fmt::format("rft.kinematics: {} is not a swim run with segment kinematics "
+                    "(written by a `swim` scene of this version): {}",
+                    src, e.what()));
+  }
+  // Segment angular velocities (files before link_omega existed: the head cap
+  // then moves with the snout segment's centre).
+  std::vector<double> W;
+  try {
+    W = io::read_doubles(f.get(), g + "link_omega/value");
+  } catch (const IoError&) {
+    con.line("Note: no link_omega in " + src +
+             "; the head cap moves with the snout segment's centre");
+  }
+  const size_t n = cfg.body.segments.size();
+  if (dp.size() != 3 || dp[1] != n || dv != dp || dfc != dp)
+    throw IoError(fmt::format("rft.kinematics: {} holds {} segments; the scene's swimmer has {}",
+                              src, dp.size() == 3 ? dp[1] : 0, n));
+  const scene::Value src_scene =
+      scene::parse_yaml(io::read_string(f.get(), "/parameters/scene"), src + ":/parameters/scene");
+  const double ta = std::stod(src_scene.at_path("swimmer.actuation_start")->scalar);
+  const size_t ns = dp[0];
+  auto at = [&](const std::vector<double>& a, size_t i, size_t k) {
+    return rft::V2{a[(i * n + k) * 3], a[(i * n + k) * 3 + 1]};
+  };
+  // Forward axis: the mean link position's displacement over the window.
+  size_t i0 = 0;
+  while (i0 < ns && T[i0] < ta) ++i0;
+  if (ns - i0 < 2)
+    throw IoError(fmt::format("rft.kinematics: {} has fewer than 2 samples after actuation", src));
+  rft::V2 c0{0, 0}, c1{0, 0};
+  for (size_t k = 0; k < n; ++k)
+    for (int d = 0; d < 2; ++d) {
+      c0[d] += at(P, i0, k)[d] / n;
+      c1[d] += at(P, ns - 1, k)[d] / n;
+    }
+  const double L = std::hypot(c1[0] - c0[0], c1[1] - c0[1]);
+  const rft::V2 ex = L > 0 ? rft::V2{(c1[0] - c0[0]) / L, (c1[1] - c0[1]) / L} : rft::V2{1, 0};
+  io::H5mdFile h5(dir + "/run.h5", {s.resolved_yaml, opt.command_line, s.seed});
+  double sxy = 0, sxx = 0, syy = 0, sx = 0, sy = 0, thrust_rft = 0, thrust_dem = 0;
+  double head_rft = 0, head_dem = 0;
+  std::size_t m = 0, samples = 0;
+  for (size_t i = i0; i < ns; ++i) {
+    std::vector<rft::V2> pos(n), vel(n), axis(n);
+    for (size_t k = 0; k < n; ++k) {
+      pos[k] = at(P, i, k);
+      vel[k] = at(V, i, k);
+    }
+    // Segment axes from the neighbouring centres (one-sided at the ends).
+    for (size_t k = 0; k < n; ++k) {
+      const auto& a = pos[k == 0 ? 0 : k - 1];
+      const auto& b = pos[k + 1 == n ? n - 1 : k + 1];
+      const double l = std::hypot(b[0] - a[0], b[1] - a[1]);
+      axis[k] = {(b[0] - a[0]) / l, (b[1] - a[1]) / l};
+    }
+    const auto els = rft::elements_from(cfg, pos, vel, axis, W.empty() ? 0.0 : W[i * n + n - 1]);
+    const rft::Forces R = rft::forces(els, cfg.ref, cfg.body_law, cfg.head_law, pos[n / 2]);
+    std::vector<double> fr(2 * (n + 1)), fd(2 * n);
+    double tr = 0, td = 0;
+    for (size_t k = 0; k < n; ++k) {
+      const rft::V2 dem = at(F, i, k);
+      fr[2 * k] = R.f[k][0];
+      fr[2 * k + 1] = R.f[k][1];
+      fd[2 * k] = dem[0];
+      fd[2 * k + 1] = dem[1];
+      // Lateral components (normal to the segment's axis).
+      const double nx = -axis[k][1], ny = axis[k][0];
+      const double x = dem[0] * nx + dem[1] * ny, y = R.f[k][0] * nx + R.f[k][1] * ny;
+      sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y, ++m;
+      tr += R.f[k][0] * ex[0] + R.f[k][1] * ex[1];
+      td += dem[0] * ex[0] + dem[1] * ex[1];
+    }
+    fr[2 * n] = R.f[n][0];
+    fr[2 * n + 1] = R.f[n][1];
+    // DEM body thrust: the segments' forward force without the head cap's drag.
+    thrust_rft += tr;
+    thrust_dem += td + D[i];
+    head_rft += -(R.f[n][0] * axis[n - 1][0] + R.f[n][1] * axis[n - 1][1]);
+    head_dem += D[i];
+    ++samples;
+    const auto step = static_cast<std::int64_t>(i);
+    h5.append("/observables/rft_along/segment_force", step, T[i], fr.data(), {n + 1, 2}, "N");
+    h5.append("/observables/rft_along/dem_segment_force", step, T[i], fd.data(), {n, 2}, "N");
+  }
+  const double M = static_cast<double>(m);
+  const double cov = sxy / M - sx / M * sy / M;
+  const double vx = sxx / M - sx / M * sx / M, vy = syy / M - sy / M * sy / M;
+  json summary;
+  summary["scene"] = s.name;
+  summary["kind"] = s.kind;
+  summary["sandfish_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  const double ns_ = static_cast<double>(samples);
+  summary["rft_along"] = {
+      {"kinematics", src},
+      {"samples", samples},
+      {"window_s", {T[i0], T[ns - 1]}},
+      {"depth_m", cfg.depth},
+      {"lateral_force_correlation", cov / std::sqrt(vx * vy)},
+      {"lateral_force_rms_ratio_rft_over_dem", std::sqrt(syy / sxx)},
+      {"mean_body_thrust_n", {{"rft", thrust_rft / ns_}, {"dem", thrust_dem / ns_}}},
+      {"mean_head_drag_n", {{"rft", head_rft / ns_}, {"dem", head_dem / ns_}}}};
+  summary["performance"] = {{"wall_s", wall_seconds() - t0}};
+  h5.write_summary(summary.dump(2));
+  h5.finish();
+  io::write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+  const auto& r = summary["rft_along"];
+  con.line(fmt::format(
+      "RFT along {} ({} samples): lateral segment forces correlate {:.3f} with the DEM's (RMS "
+      "ratio RFT/DEM {:.3f}); body thrust RFT {:.3g} N vs DEM {:.3g} N; head drag RFT {:.3g} N "
+      "vs DEM {:.3g} N",
+      src, samples, r["lateral_force_correlation"].get<double>(),
+      r["lateral_force_rms_ratio_rft_over_dem"].get<double>(), thrust_rft / ns_, thrust_dem / ns_,
+      head_rft / ns_, head_dem / ns_));
+  con.line("Results in " + dir + "/ (run.h5, summary.json, log.txt)");
+  return {dir, summary};
+}
+
+}  // namespace
 
 RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
                   const std::string& dir) {
@@ -29,6 +168,7 @@ RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
   cfg.steps_per_cycle = c.steps_per_cycle;
   cfg.body_law = {c.body_law[0], c.body_law[1], c.body_law[2], c.body_law[3]};
   cfg.head_law = {c.head_law[0], c.head_law[1], c.head_law[2], c.head_law[3]};
+  if (!c.kinematics.empty()) return rft_along(s, opt, con, dir, cfg);
   const rft::SwimResult r = rft::swim(cfg);
   const double wall = wall_seconds() - t0;
 

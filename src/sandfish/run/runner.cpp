@@ -625,7 +625,21 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
                       {"max_speed_m_s", th.max_speed},
                       {"contacts", th.contacts}};
 
+  if (summary.contains("swim")) {
+    // The swim run's own error indicators beside the bed's.
+    const json& sw = summary["swim"];
+    json& e = summary["error"];
+    e["max_body_overlap_over_diameter"] = sw["max_body_overlap_over_diameter"];
+    e["max_tracking_error_rad"] = sw["max_tracking_error_rad"];
+    for (const char* k : {"energy_balance_residual", "momentum_balance_residual"})
+      if (sw.contains(k)) e[k] = sw[k];
+  }
+  if (summary.contains("drag"))
+    summary["error"]["max_body_overlap_over_diameter"] =
+        summary["drag"]["max_overlap_over_diameter"];
+
   // Results: summary and sidecar first, then the HDF5 file is renamed complete.
+  h5.write_summary(summary.dump(2));
   h5.finish();
   if (!rec.snapshot_times().empty())
     io::write_text_atomic(dir + "/run.xmf",

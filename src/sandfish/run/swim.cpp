@@ -34,9 +34,9 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
     const double floor_gap = cfg.origin[2] - 0.5 * h;
     if (floor_gap < e.max_radius())
       throw SceneError(s.resolved.at_path("swimmer.depth")->mark, "swimmer.depth",
-                       fmt::format("{:g} m puts the body's bottom {:.3g} m above the floor (bed "
-                                   "surface at {:.4g} m, body {:.3g} m tall); the deepest "
-                                   "placement is {:.4g} m",
+                       fmt::format("{:g} m puts the body's bottom at z = {:.3g} m, less than a "
+                                   "grain radius above the floor (bed surface at {:.4g} m, body "
+                                   "{:.3g} m tall); the deepest placement is {:.4g} m",
                                    *w.depth, floor_gap, st.surface_height, h,
                                    st.surface_height - h - e.max_radius()));
     con.line(fmt::format("Bed surface at {:.4g} m; body axis at {:.4g} m (top {:.4g} m deep)",
@@ -278,6 +278,11 @@ void SwimCoupling::record(io::H5mdFile& h5, std::int64_t step, double t) {
   const hsize_t nl = n;
   h5.append(g + "link_position", step, t, pos.data(), {nl, 3}, "m");
   h5.append(g + "link_velocity", step, t, vel.data(), {nl, 3}, "m s-1");
+  std::vector<double> om(n);
+  const auto nrm = sw_->plane_normal();
+  for (int k = 0; k < n; ++k)
+    om[k] = poses_[k].omega[0] * nrm[0] + poses_[k].omega[1] * nrm[1] + poses_[k].omega[2] * nrm[2];
+  h5.append(g + "link_omega", step, t, om.data(), {nl}, "rad s-1");
   h5.append(g + "segment_force", step, t, force.data(), {nl, 3}, "N");
   h5.append(g + "segment_torque", step, t, torque.data(), {nl, 3}, "N m");
   Instant m;

@@ -167,6 +167,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
     c.depth = num(*f, "depth");
     c.cycles = std::stoi(need(*f, "cycles").scalar);
     c.steps_per_cycle = std::stoi(need(*f, "steps_per_cycle").scalar);
+    if (f->find("kinematics")) c.kinematics = need(*f, "kinematics").scalar;
     for (int law = 0; law < 2; ++law) {
       const std::string key = law ? "head_law" : "body_law";
       auto& dst = law ? c.head_law : c.body_law;

@@ -61,6 +61,7 @@ struct RftCfg {
   std::string model = "3dof";
   double depth = 0.047;
   int cycles = 3, steps_per_cycle = 200;
+  std::string kinematics;  // a swim run's run.h5: RFT along its kinematics
   std::array<double, 4> body_law{5.57, 2.30, -1.74, 1.93}, head_law{19.52, 1.24, -0.99, 0.14};
 };
 

@@ -251,6 +251,10 @@ Field build_schema() {
                 f.range(8, 1000000);
                 return f;
               }(),
+              val("kinematics", Type::Path, "", "",
+                  "A swim run's run.h5: instead of swimming, evaluate the RFT forces segment by "
+                  "segment along that run's recorded kinematics and compare them with its DEM "
+                  "forces (paper Figs. 6-7; docs/rft.md)."),
               sec("body_law", "Body (long-face) coefficients; default Table 2 'body'.",
                   {num("C_S", "5.57", "N", "C_S."), num("C_F", "2.30", "N", "C_F."),
                    num("C_L", "-1.74", "N", "C_L."), num("gamma", "1.93", "", "gamma.")},
