@@ -109,9 +109,11 @@ TEST(GoodScenes, ShippedScenesAreValid) {
   for (const auto& entry : fs::directory_iterator(fs::path(kSrc) / "scenes")) {
     if (entry.path().extension() != ".yaml") continue;
     const std::string e = error_of(entry.path().string());
-    // Swimming scenes load a bed another scene prepares under runs/: valid
-    // apart from that file until it exists.
-    if (e.find("bed.file: file '../runs/") != std::string::npos) continue;
+    // Swimming and drag scenes load a bed (RFT-along scenes a swim run) that
+    // another scene writes under runs/: valid apart from that file until it exists.
+    if (e.find("bed.file: file '../runs/") != std::string::npos ||
+        e.find("rft.kinematics: file '../runs/") != std::string::npos)
+      continue;
     EXPECT_EQ(e, "(no error)") << entry.path();
     ++n;
   }
