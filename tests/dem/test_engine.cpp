@@ -63,16 +63,22 @@ std::uint64_t state_hash(const dem::Grains& g) {
   return h;
 }
 
-// A small poured bed, stepped `steps` times on `threads` threads.
-std::uint64_t poured_hash(int threads, int steps) {
-  omp_set_num_threads(threads);
+// 4,000 grains (above the engine's threshold for going parallel) on a
+// lattice in a 6 x 4 x 5 cm box, about to pour.
+dem::Engine pouring_engine() {
   dem::PourSpec spec;
-  spec.count = 4000;  // above the engine's threshold for going parallel
+  spec.count = 4000;
   spec.seed = 11;
   dem::EngineParams p;
   p.box = {0.06, 0.04, 0.05};
   p.dt = 5e-6;
-  dem::Engine e(p, dem::pour_lattice(spec, p.box));
+  return dem::Engine(p, dem::pour_lattice(spec, p.box));
+}
+
+// A small poured bed, stepped `steps` times on `threads` threads.
+std::uint64_t poured_hash(int threads, int steps) {
+  omp_set_num_threads(threads);
+  dem::Engine e = pouring_engine();
   for (int s = 0; s < steps; ++s) e.step();
   omp_set_num_threads(2);
   return state_hash(e.grains());
@@ -266,13 +272,7 @@ TEST(Determinism, BitIdenticalRunToRunAndAcrossThreadCounts) {
 // grains pour (many rebuilds, every code path of the region).
 TEST(ActiveRegion, CoveringEveryGrainIsBitIdentical) {
   const auto reference = poured_hash(2, 1500);
-  dem::PourSpec spec;
-  spec.count = 4000;
-  spec.seed = 11;
-  dem::EngineParams p;
-  p.box = {0.06, 0.04, 0.05};
-  p.dt = 5e-6;
-  dem::Engine e(p, dem::pour_lattice(spec, p.box));
+  dem::Engine e = pouring_engine();
   e.set_active_region(dem::Region{{-1, -1, -1}, {1, 1, 1}});
   for (int s = 0; s < 1500; ++s) e.step();
   EXPECT_EQ(e.active_count(), e.grains().size());
@@ -307,13 +307,7 @@ TEST(ActiveRegion, FrozenGrainsHoldStillAndCarryActiveOnes) {
 // A region over part of a poured bed: grains outside keep their positions
 // exactly and have zero velocity; the step lists only pairs with an active grain.
 TEST(ActiveRegion, GrainsOutsideAreFrozen) {
-  dem::PourSpec spec;
-  spec.count = 4000;
-  spec.seed = 11;
-  dem::EngineParams p;
-  p.box = {0.06, 0.04, 0.05};
-  p.dt = 5e-6;
-  dem::Engine e(p, dem::pour_lattice(spec, p.box));
+  dem::Engine e = pouring_engine();
   for (int s = 0; s < 500; ++s) e.step();
   e.set_active_region(dem::Region{{0.0, 0.0, 0.0}, {0.03, 0.04, 1.0}});
   e.invalidate();

@@ -25,6 +25,30 @@ dem::Region region_around(const std::vector<contact::SegmentPose>& poses, double
   return r;
 }
 
+std::size_t remove_overlapping(contact::BodyContactLayer& layer, dem::Engine& e,
+                               const std::vector<contact::SegmentPose>& poses) {
+  const auto inside = layer.overlapping(e, poses);
+  std::vector<char> keep(e.grains().size(), 1);
+  for (auto i : inside) keep[i] = 0;
+  auto& g = e.grains_mutable();
+  g.filter(keep);
+  g.renumber();
+  e.invalidate();
+  return inside.size();
+}
+
+void check_active_margin(const scene::Scene& s, const std::string& key, double margin,
+                         const dem::Engine& e) {
+  const double need = 2 * e.max_radius() + e.params().skin;
+  if (margin > 0 && margin < need)
+    throw SceneError(s.resolved.at_path(key)->mark, key,
+                     fmt::format("{:g} m is less than a grain diameter plus the skin ({:g} m): "
+                                 "grains touching the body would be frozen. Use at least {:g} m "
+                                 "(docs/stability.md measures the error), or 0 to integrate "
+                                 "every grain",
+                                 margin, need, need));
+}
+
 DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con) : s_(s), c_(*s.drag) {
   const body::SegmentedBody rod =
       body::segment_body(body::load_mesh(c_.mesh, c_.scale, 0.005, 1.0), 1, 1.0);
@@ -49,27 +73,14 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con) : s_(s), c
   layer_ = std::make_unique<contact::BodyContactLayer>(rod, s.material.k, s.material.G_n,
                                                        s.material.mu_bp, s.material.slip_kappa);
   set_pose(e.time());
-  const auto inside = layer_->overlapping(e, poses_);
-  std::vector<char> keep(e.grains().size(), 1);
-  for (auto i : inside) keep[i] = 0;
-  auto& g = e.grains_mutable();
-  g.filter(keep);
-  g.renumber();
-  e.invalidate();
+  const std::size_t removed = remove_overlapping(*layer_, e, poses_);
   con.line(fmt::format(
       "Rod {} ({:.3g} x {:.3g} x {:.3g} m) with its axis {:.4g} m deep (bed surface at {:.4g} "
       "m); {} grains overlapping it removed, {} left",
-      c_.rod, seg.length, seg.width, seg.height, c_.depth, st.surface_height, inside.size(),
-      g.size()));
-  if (c_.active_margin > 0) {
-    const double need = 2 * e.max_radius() + e.params().skin;
-    if (c_.active_margin < need)
-      throw SceneError(s.resolved.at_path("drag.active_margin")->mark, "drag.active_margin",
-                       fmt::format("{:g} m is less than a grain diameter plus the skin ({:g} m); "
-                                   "use at least that, or 0 to integrate every grain",
-                                   c_.active_margin, need));
-    e.set_active_region(region_around(poses_, reach_, c_.active_margin));
-  }
+      c_.rod, seg.length, seg.width, seg.height, c_.depth, st.surface_height, removed,
+      e.grains().size()));
+  check_active_margin(s, "drag.active_margin", c_.active_margin, e);
+  if (c_.active_margin > 0) e.set_active_region(region_around(poses_, reach_, c_.active_margin));
 }
 
 void DragRod::set_pose(double t) {

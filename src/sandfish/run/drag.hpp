@@ -23,6 +23,15 @@ namespace sandfish::run {
 dem::Region region_around(const std::vector<contact::SegmentPose>& poses, double reach,
                           double margin);
 
+// Remove the grains that overlap the bodies at `poses`; returns how many.
+std::size_t remove_overlapping(contact::BodyContactLayer& layer, dem::Engine& e,
+                               const std::vector<contact::SegmentPose>& poses);
+
+// Refuse an active margin (scene key `key`) that would freeze grains touching
+// the body: less than a grain diameter plus the skin. 0 (every grain) is fine.
+void check_active_margin(const scene::Scene& s, const std::string& key, double margin,
+                         const dem::Engine& e);
+
 class DragRod {
  public:
   DragRod(const scene::Scene& s, dem::Engine& engine, Console& con);

@@ -438,18 +438,23 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   const double loop0 = wall_seconds();
   const std::uint64_t step0 = engine.steps();
 
+  // A body driven through the grains (swimmer or rod) for time.duration,
+  // recording its series every output.observables_interval.
+  auto drive = [&](auto& body) {
+    rec.set_work_input(true);  // the body puts work in: no energy guard
+    const auto n_obs = every(s.output.observables_interval, ts.dt);
+    body.record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
+    while (engine.time() < s.time.duration - 0.5 * ts.dt) {
+      body.step(engine);
+      rec.after_step();
+      if (static_cast<std::int64_t>(engine.steps()) % n_obs == 0)
+        body.record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
+    }
+  };
   if (s.kind == "grains") {
     advance_until(engine, rec, s.time.duration);
   } else if (s.kind == "swim") {
-    rec.set_work_input(true);  // the motors put work in: no energy guard
-    const auto n_obs = every(s.output.observables_interval, ts.dt);
-    swim->record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
-    while (engine.time() < s.time.duration - 0.5 * ts.dt) {
-      swim->step(engine);
-      rec.after_step();
-      if (static_cast<std::int64_t>(engine.steps()) % n_obs == 0)
-        swim->record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
-    }
+    drive(*swim);
     summary["swim"] = swim->summary();
     const auto& sj = summary["swim"];
     if (sj.contains("mean_forward_speed_m_s")) {
@@ -471,15 +476,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
             sj["energy_balance_residual"].get<double>()));
     }
   } else if (s.kind == "drag") {
-    rec.set_work_input(true);  // the rod does work on the grains: no energy guard
-    const auto n_obs = every(s.output.observables_interval, ts.dt);
-    rod->record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
-    while (engine.time() < s.time.duration - 0.5 * ts.dt) {
-      rod->step(engine);
-      rec.after_step();
-      if (static_cast<std::int64_t>(engine.steps()) % n_obs == 0)
-        rod->record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
-    }
+    drive(*rod);
     summary["drag"] = rod->summary();
     const auto& dj = summary["drag"];
     if (dj.contains("drag_n"))

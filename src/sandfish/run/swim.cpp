@@ -46,18 +46,11 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
                                                        s.material.mu_bp, s.material.slip_kappa);
   sw_ = std::make_unique<swimmer::Swimmer>(cfg);
   refresh_poses();
-  // Remove the grains inside the body.
-  const auto inside = layer_->overlapping(e, poses_);
-  std::vector<char> keep(e.grains().size(), 1);
-  for (auto i : inside) keep[i] = 0;
-  auto& g = e.grains_mutable();
-  g.filter(keep);
-  g.renumber();
-  e.invalidate();
+  const std::size_t removed = remove_overlapping(*layer_, e, poses_);
   con.line(
       fmt::format("Swimmer placed: {} grains overlapping it removed, {} left; multibody "
                   "every {} DEM steps",
-                  inside.size(), g.size(), substeps_));
+                  removed, e.grains().size(), substeps_));
   acc_.assign(sw_->links(), contact::SegmentLoad{});
   loads_ = acc_;
   // Active region: the body's contacts must reach active grains only.
@@ -68,15 +61,8 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
     seg_izz_.push_back(seg.Izz);
   }
   snout_cap_offset_ = cfg.body.segments.back().x1 - cfg.body.segments.back().com[0];
+  check_active_margin(s, "swimmer.active_margin", margin_, e);
   if (margin_ > 0) {
-    const double need = 2 * e.max_radius() + e.params().skin;
-    if (margin_ < need)
-      throw SceneError(s.resolved.at_path("swimmer.active_margin")->mark, "swimmer.active_margin",
-                       fmt::format("{:g} m is less than a grain diameter plus the skin ({:g} m): "
-                                   "grains touching the body would be frozen. Use at least "
-                                   "{:g} m (docs/physics.md measures the error of 0.02-0.04 m), "
-                                   "or 0 to integrate every grain",
-                                   margin_, need, need));
     update_region(e);
     e.invalidate();
     con.line(fmt::format("Active region: {:g} m around the body", margin_));
