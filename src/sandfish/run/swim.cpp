@@ -375,12 +375,15 @@ json SwimCoupling::summary() const {
   j["mean_net_force_n"] = {net[0], net[1], net[2]};
   j["mean_net_forward_force_n"] = net[0] * ex[0] + net[1] * ex[1] + net[2] * ex[2];
   // Momentum balance of the body (internal joint forces cancel): the impulse of
-  // the in-plane grain forces equals the change of M v_com; relative to the
-  // head drag's impulse.
+  // the in-plane grain forces and gravity equals the change of M v_com;
+  // relative to the head drag's impulse.
   {
+    // Gravity's in-plane part (an inclined plane) adds M g_plane T.
+    const double gn = s_.gravity[0] * nrm[0] + s_.gravity[1] * nrm[1] + s_.gravity[2] * nrm[2];
     double r2 = 0;
     for (int d = 0; d < 3; ++d) {
-      const double imp = b.sums.net_impulse[d] - a.sums.net_impulse[d];
+      const double imp =
+          b.sums.net_impulse[d] - a.sums.net_impulse[d] + mass * (s_.gravity[d] - gn * nrm[d]) * T;
       const double dp = mass * (b.com_vel[d] - a.com_vel[d]);
       r2 += (imp - dp) * (imp - dp);
     }
