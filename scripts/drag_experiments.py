@@ -110,6 +110,15 @@ def laws(a):
         lines.append(f"| {law} (sandfish) | {v:g} | " + " | ".join(f"{x:.3g}" for x in c) + " |")
     for law, c in TABLE2.items():
         lines.append(f"| {law} (paper, Table 2) | | " + " | ".join(f"{x:.3g}" for x in c) + " |")
+    # With gamma sin(psi) << 1 (the head law) F_perp ~ C_S gamma sin(psi): only the
+    # product is measurable; C_F + C_L = F_par at psi = 0.
+    lines += ["", "Measurable combinations: C_S gamma (the slope of F_perp at small angles) "
+              "and C_F + C_L (F_par at psi = 0):", "",
+              "| law | C_S gamma (N) | C_F + C_L (N) |", "|---|---:|---:|"]
+    for (law, v), c in fits.items():
+        lines.append(f"| {law} (sandfish, {v:g} m/s) | {c[0] * c[3]:.3g} | {c[1] + c[2]:.3g} |")
+    for law, c in TABLE2.items():
+        lines.append(f"| {law} (paper) | {c[0] * c[3]:.3g} | {c[1] + c[2]:.3g} |")
     if len(speeds) >= 2:
         m0, m1 = R[:, 0] == speeds[0], R[:, 0] == speeds[-1]
         ratio = R[m1, 6] / R[m0, 6]
@@ -128,7 +137,7 @@ def laws(a):
         c = fits[(law, speeds[-1])]
         ax[k].plot(np.degrees(x), f_perp(x, c[0], c[3]), "-", label="fit F_perp")
         ax[k].plot(np.degrees(x), f_par(x, c[1], c[2]), "--", label="fit F_par")
-        ax[k].set_xlabel("psi (deg)")
+        ax[k].set_xlabel("psi (deg)" if law == "body" else "90 - psi (deg): the head law's angle")
         ax[k].set_ylabel("force (N)")
         ax[k].legend(fontsize=7)
     ax[0].set_title("long faces (body law)")
