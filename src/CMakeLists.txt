@@ -17,6 +17,7 @@ add_library(sandfish_lib
   sandfish/run/rft_run.cpp
   sandfish/run/swim.cpp
   sandfish/run/drag.cpp
+  sandfish/run/placement.cpp
   sandfish/body/mesh.cpp
   sandfish/body/segments.cpp
   sandfish/swimmer/gait.cpp

@@ -6,8 +6,8 @@
 
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
-#include "sandfish/run/drag.hpp"
 #include "sandfish/run/model.hpp"
+#include "sandfish/run/placement.hpp"
 #include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {

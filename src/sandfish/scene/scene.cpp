@@ -30,6 +30,11 @@ std::vector<Vec3> vec3s(const Value& v) {
   for (const auto& c : v.seq) out.push_back(vec3(c));
   return out;
 }
+// A section's `mesh` if given, else the shipped asset file of that name.
+std::string mesh_or_asset(const Value& section, const std::string& asset_file) {
+  return section.find("mesh") ? need(section, "mesh").scalar
+                              : std::string(SANDFISH_ASSET_DIR) + "/" + asset_file;
+}
 std::optional<double> auto_or(const Value& v) {
   if (v.scalar == "auto") return std::nullopt;
   return std::stod(v.scalar);
@@ -124,8 +129,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
   if (const Value* w = r.find("swimmer")) {
     SwimmerCfg c;
     c.body = need(*w, "body").scalar;
-    c.mesh = w->find("mesh") ? need(*w, "mesh").scalar
-                             : std::string(SANDFISH_ASSET_DIR) + "/" + c.body + "_body.obj";
+    c.mesh = mesh_or_asset(*w, c.body + "_body.obj");
     c.scale = num(*w, "scale");
     c.segments = std::stoi(need(*w, "segments").scalar);
     c.mass = num(*w, "mass");
@@ -179,8 +183,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
   if (const Value* d = r.find("drag")) {
     DragCfg c;
     c.rod = need(*d, "rod").scalar;
-    c.mesh = d->find("mesh") ? need(*d, "mesh").scalar
-                             : std::string(SANDFISH_ASSET_DIR) + "/rod_" + c.rod + ".obj";
+    c.mesh = mesh_or_asset(*d, "rod_" + c.rod + ".obj");
     c.scale = num(*d, "scale");
     c.depth = num(*d, "depth");
     c.position = vec3(need(*d, "position"));
