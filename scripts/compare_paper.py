@@ -16,9 +16,19 @@ def load(d):
         return json.load(f)
 
 
-def opt(s, key):
+def opt(s, key, form="{:.1e}"):
     """A value that runs of older versions may lack."""
-    return f"{s[key]:.1e}" if key in s else "(not in this run)"
+    return form.format(s[key]) if key in s else "(not in this run)"
+
+
+def body_residual(s):
+    """Runs before the whole-run balance called the body's energy_balance_residual."""
+    return s.get("body_energy_balance_residual", s["energy_balance_residual"])
+
+
+def whole_residual(s):
+    return opt(s, "energy_balance_residual") if "body_energy_balance_residual" in s \
+        else "(not in this run)"
 
 
 def main():
@@ -54,8 +64,13 @@ def main():
          f"{t['cost_of_transport_j_per_kg_m']:.0f}", "–"),
         ("cost of transport P/(m g v)", f"{u['cost_of_transport_dimensionless']:.1f}",
          f"{t['cost_of_transport_dimensionless']:.1f}", "–"),
-        ("energy balance residual", f"{u['energy_balance_residual']:.1e}",
-         f"{t['energy_balance_residual']:.1e}", "–"),
+        ("body energy balance residual", f"{body_residual(u):.1e}", f"{body_residual(t):.1e}",
+         "–"),
+        ("whole-run energy balance residual (body and grains)", whole_residual(u),
+         whole_residual(t), "–"),
+        ("share of the actuator work dissipated in the contacts",
+         opt(u, "dissipated_share_of_actuator_work", "{:.3f}"),
+         opt(t, "dissipated_share_of_actuator_work", "{:.3f}"), "–"),
         ("momentum balance residual", opt(u, "momentum_balance_residual"),
          opt(t, "momentum_balance_residual"), "–"),
         ("largest body overlap / grain diameter", f"{u['max_body_overlap_over_diameter']:.4f}",

@@ -77,7 +77,7 @@ def run_case(a, bed_file, name, sets, swim_time):
                    body_overlap=sw.get("max_body_overlap_over_diameter"),
                    steps_per_contact=s["error"]["steps_per_contact"],
                    tracking=sw.get("max_tracking_error_rad"),
-                   energy=sw.get("energy_balance_residual"),
+                   energy=s["error"].get("energy_balance_residual"),
                    momentum=sw.get("momentum_balance_residual"),
                    speed=sw.get("mean_forward_speed_m_s"))
     elif p.returncode == 65:

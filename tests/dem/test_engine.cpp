@@ -336,3 +336,104 @@ TEST(ActiveRegion, GrainsOutsideAreFrozen) {
   }
   EXPECT_GT(kept, 1000u);
 }
+
+// The energy account (dem::Ledger): input work = change of kinetic +
+// potential + elastic energy + dissipation - active-region exchange.
+namespace {
+
+// Relative misfit of the account between two ledger states, no input work.
+double ledger_residual(const dem::Ledger& a, const dem::Ledger& b) {
+  const double dE = b.energy() - a.energy(), D = b.dissipated - a.dissipated;
+  const double X = b.exchanged - a.exchanged;
+  return (b.input_work - a.input_work - dE - D + X) / std::max(std::abs(D), std::abs(dE));
+}
+
+// A damped, frictional cloud of 60 grains bouncing in a 2 cm box for 0.1 s at
+// `spc` steps per 1 m/s contact; returns the ledger residual.
+double cloud_residual(double spc, double* dissipated = nullptr) {
+  dem::EngineParams p;
+  p.mu_pp = p.mu_pw = 0.3;
+  p.box = {0.02, 0.02, 0.02};
+  const double m = test::grain_mass(1.5e-3);
+  p.dt = contact::hertz_contact_time(0.5 * m, p.k, 1.0) / spc;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  dem::PourSpec spec;
+  spec.count = 60;
+  spec.spacing = 1.4;
+  spec.seed = 3;
+  dem::Grains g = dem::pour_lattice(spec, p.box);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.vx[i] = u(rng), g.vy[i] = u(rng), g.vz[i] = u(rng);
+    g.wx[i] = 200 * u(rng), g.wz[i] = 200 * u(rng);
+  }
+  dem::Engine e(p, g);
+  e.compute_forces();
+  const dem::Ledger a = e.ledger();
+  while (e.time() < 0.1) e.step();
+  const dem::Ledger b = e.ledger();
+  if (dissipated) *dissipated = (b.dissipated - a.dissipated) / a.energy();
+  return ledger_residual(a, b);
+}
+
+}  // namespace
+
+// Head-on impact of two 3.0 mm grains at 0.1 m/s: the dissipation the
+// account integrates equals the kinetic energy an independent RK4
+// integration of the contact law loses, (1 - e^2) m* v^2 / 2.
+TEST(EnergyLedger, HeadOnImpactDissipatesWhatTheReferenceLoses) {
+  const double r = 1.5e-3, m = test::grain_mass(r), v = 0.1;
+  dem::EngineParams p = test::free_space(contact::hertz_contact_time(0.5 * m, 2e6, v) / 200);
+  dem::Grains g;
+  g.add(0.0, 0.0, 0.0, r);
+  g.add(2 * r + 1e-7, 0.0, 0.0, r);
+  g.vx = {0.5 * v, -0.5 * v};
+  dem::Engine e(p, g);
+  const test::Impact ref = test::reference_impact(0.5 * m, p.k, p.G_n, v);
+  const double lost = (1 - ref.restitution * ref.restitution) * 0.25 * m * v * v;
+  while (e.time() < 3 * ref.duration) e.step();
+  const dem::Ledger l = e.ledger();
+  std::printf("dissipated %.6e J, reference loses %.6e J\n", l.dissipated, lost);
+  EXPECT_NEAR(l.dissipated / lost, 1.0, 0.01);
+}
+
+// A frictional, damped, spinning cloud: the account closes to a residual
+// that is first order in dt (the force pass sees the half-step velocity, and
+// the regularised friction's stick phase spans a fixed number of steps).
+// Measured: 2.0, 1.2, 0.67, 0.35, 0.18 % at 25, 50, 100, 200, 400 steps per
+// contact (observed order 0.72, 0.84, 0.94, 0.93: it tends to 1).
+TEST(EnergyLedger, FrictionalCloudClosesAtFirstOrderInDt) {
+  double share = 0;
+  const double r100 = cloud_residual(100, &share), r200 = cloud_residual(200);
+  std::printf("residual %.3e at 100 and %.3e at 200 steps per contact; dissipated %.2f of E0\n",
+              r100, r200, share);
+  EXPECT_GT(share, 0.05);  // collisions dissipated a good part of the energy
+  EXPECT_LT(std::abs(r100), 0.01);
+  const double order = std::log2(r100 / r200);
+  EXPECT_GT(order, 0.8);
+  EXPECT_LT(order, 1.2);
+}
+
+// An active region sliding over a pouring bed: grains it leaves behind are
+// frozen (their kinetic energy and the elastic energy of contacts among
+// frozen grains leave the account) and grains it reaches are thawed; with
+// that exchange counted the account still closes.
+TEST(EnergyLedger, ActiveRegionExchangeKeepsTheAccountClosed) {
+  dem::Engine e = pouring_engine();
+  for (int s = 0; s < 6000; ++s) e.step();  // falling onto the floor and each other
+  const dem::Ledger a = e.ledger();
+  for (int s = 0; s < 6000; ++s) {
+    const double x0 = 0.01 + 2.0 * s / 6000 * 0.01;
+    e.set_active_region(dem::Region{{x0, -1, -1}, {x0 + 0.025, 1, 1}});
+    e.step();
+  }
+  const dem::Ledger b = e.ledger();
+  const double res = ledger_residual(a, b), X = b.exchanged - a.exchanged;
+  std::printf("exchanged %.3e J, dissipated %.3e J, energy change %.3e J, residual %.2e\n", X,
+              b.dissipated - a.dissipated, b.energy() - a.energy(), res);
+  EXPECT_LT(X, 0);  // freezing removes energy
+  const double scale =
+      std::max(std::abs(b.dissipated - a.dissipated), std::abs(b.energy() - a.energy()));
+  EXPECT_GT(std::abs(X), 0.05 * scale);  // a term the account would miss
+  EXPECT_LT(std::abs(res), 5e-3);
+}

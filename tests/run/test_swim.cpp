@@ -61,12 +61,20 @@ void check_physics(const json& sw) {
   const auto& net = sw["mean_net_force_n"];
   EXPECT_LT(std::hypot(net[0].get<double>(), net[1].get<double>(), net[2].get<double>()),
             0.05 * get("mean_head_drag_n"));
-  // Energy: actuator work = work on the grains + change of the body's kinetic
-  // energy. The torques and rates come from Bullet's first-order step
-  // (vacuum balance 1.0 % -> 0.5 % at 1000 -> 2000 steps per cycle,
-  // docs/swimmer.md); this run takes ~16,000 steps per cycle and measured
-  // 6e-4; bound 1 %.
-  EXPECT_LT(std::abs(get("energy_balance_residual")), 0.01);
+  // Energy of the body: actuator work = work on the grains + change of the
+  // body's kinetic energy. The torques and rates come from Bullet's
+  // first-order step (vacuum balance 1.0 % -> 0.5 % at 1000 -> 2000 steps per
+  // cycle, docs/swimmer.md); this run takes ~16,000 steps per cycle and
+  // measured 6e-4; bound 1 %.
+  EXPECT_LT(std::abs(get("body_energy_balance_residual")), 0.01);
+  // The whole run: actuator work = change of the body's and the grains'
+  // energy + dissipation in every contact - active-region exchange. The DEM
+  // side adds its first-order error (tests/dem: 0.2-1 % at 50 steps per
+  // contact); measured 0.55 % at this run's 25; bound 2 %. Most of the work
+  // is dissipated (measured 89 %).
+  EXPECT_LT(std::abs(get("energy_balance_residual")), 0.02);
+  EXPECT_GT(get("dissipated_share_of_actuator_work"), 0.5);
+  EXPECT_LT(get("dissipated_share_of_actuator_work"), 1.0);
   EXPECT_GT(get("mean_actuator_power_w"), 0);
   EXPECT_GT(get("head_power_share"), 0);
   EXPECT_LT(get("head_power_share"), 1);

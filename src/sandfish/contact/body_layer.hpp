@@ -35,6 +35,9 @@ struct SegmentLoad {
 struct BodyContactStats {
   int contacts = 0;
   double max_overlap = 0;  // overlap over grain diameter
+  double power_in = 0;     // W, power the body delivers at its contacts, F . v_body
+  double dissipation = 0;  // W, damping and friction in the body-grain contacts
+  double elastic = 0;      // J, (2/5) k d^{5/2} summed over them
 };
 
 class BodyContactLayer {
@@ -42,7 +45,8 @@ class BodyContactLayer {
   BodyContactLayer(const body::SegmentedBody& body, double k, double G_n, double mu, double kappa);
 
   // Add the grain-segment forces to the engine's wrenches (call between
-  // Engine::compute_forces() and Engine::finish_step()) and return each
+  // Engine::compute_forces() and Engine::finish_step()), report the contacts'
+  // power and energy to the engine's energy account, and return each
   // segment's load.
   BodyContactStats apply(dem::Engine& engine, const std::vector<SegmentPose>& poses,
                          std::vector<SegmentLoad>& loads);

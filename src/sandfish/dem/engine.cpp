@@ -20,6 +20,7 @@ Engine::Engine(const EngineParams& params, Grains grains) : p_(params), g_(std::
 
 void Engine::invalidate() {
   dirty_ = true;
+  regrained_ = true;
   forces_valid_ = false;
   const std::size_t n = g_.size();
   wrench.assign(n, Wrench{});
@@ -46,6 +47,12 @@ void Engine::refresh_mass() {
 void Engine::rebuild() {
   const std::size_t n = g_.size();
   ++rebuilds_;
+  // Energy moved in or out of the account by active-region changes: the
+  // tracked energy just before (old list and flags) and after this rebuild,
+  // at the same positions. Without grains changed from outside, the old list
+  // holds every contact (no grain has moved more than half a skin).
+  const bool account = !regrained_ && (region_ || region_at_build_);
+  const double e_before = account ? tracked_energy() : 0.0;
   // Grid over the grains' bounding box; cells at least one cutoff wide.
   const double cell = 2.0 * r_max_ + p_.skin;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -182,8 +189,57 @@ void Engine::rebuild() {
   z0_ = g_.z;
   slab_elastic_.assign(nc[0], 0.0);
   slab_overlap_.assign(nc[0], 0.0);
+  slab_dissipation_.assign(nc[0], 0.0);
   slab_contacts_.assign(nc[0], 0);
   dirty_ = false;
+  regrained_ = false;
+  region_at_build_ = region_.has_value();
+  if (account) exchanged_ += tracked_energy() - e_before;
+}
+
+double Engine::tracked_energy() const {
+  const std::size_t n = g_.size();
+  double E = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = mass[i], I = 1.0 / inv_inertia[i];
+    E += 0.5 * m * (g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i]) +
+         0.5 * I * (g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i] + g_.wz[i] * g_.wz[i]) -
+         m * (p_.gravity[0] * g_.x[i] + p_.gravity[1] * g_.y[i] + p_.gravity[2] * g_.z[i]);
+  }
+  auto hertz = [k = p_.k](double d) { return d > 0 ? 0.4 * k * d * d * std::sqrt(d) : 0.0; };
+  if (nbr_start_.size() == n + 1)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t q = nbr_start_[i]; q < nbr_start_[i + 1]; ++q) {
+        const std::uint32_t j = nbr_[q];
+        const double dx = g_.x[i] - g_.x[j], dy = g_.y[i] - g_.y[j], dz = g_.z[i] - g_.z[j];
+        E += hertz(g_.r[i] + g_.r[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
+      }
+  if (p_.walls && active_.size() == n)
+    for (std::size_t i = 0; i < n; ++i)
+      if (active_[i]) {
+        const double r = g_.r[i];
+        E += hertz(r - g_.z[i]) + hertz(r - g_.x[i]) + hertz(r - (p_.box[0] - g_.x[i])) +
+             hertz(r - g_.y[i]) + hertz(r - (p_.box[1] - g_.y[i]));
+      }
+  return E;
+}
+
+void Engine::add_external_contacts(double power_in, double dissipation, double elastic) {
+  ext_power_ += power_in;
+  ext_dissipation_ += dissipation;
+  ext_elastic_ += elastic;
+}
+
+Ledger Engine::ledger() const {
+  const Thermo t = thermo();
+  Ledger l;
+  l.kinetic = t.kinetic;
+  l.potential = t.potential;
+  l.elastic = t.elastic + ext_elastic_;
+  l.dissipated = dissipated_;
+  l.input_work = input_work_;
+  l.exchanged = exchanged_;
+  return l;
 }
 
 void Engine::set_active_region(const std::optional<Region>& r) {
@@ -309,9 +365,10 @@ void Engine::pair_forces() {
 #pragma omp parallel for schedule(dynamic, \
                                   1) if (static_cast <std::int64_t>(g_.size()) >= kParallelMin)
     for (int s = colour; s < nslab; s += 2) {
-      double elastic = 0, overlap = 0;
+      double elastic = 0, overlap = 0, dissipation = 0;
       std::size_t contacts = 0;
-      alignas(64) double bf[3][kChunk], bt[3][kChunk], bd[kChunk], bai[kChunk], baj[kChunk];
+      alignas(64) double bf[3][kChunk], bt[3][kChunk], bd[kChunk], bai[kChunk], baj[kChunk],
+          bp[kChunk];
       const std::uint32_t p0 = start[slab_start_[s]], p1 = start[slab_start_[s + 1]];
       for (std::uint32_t c0 = p0; c0 < p1; c0 += kChunk) {
         const int m = static_cast<int>(std::min<std::uint32_t>(kChunk, p1 - c0));
@@ -347,6 +404,10 @@ void Engine::pair_forces() {
           bd[q] = delta;
           bai[q] = ai;
           baj[q] = aj;
+          // Dissipated power: the elastic power k d^{3/2} v_n less the power
+          // f . v the contact gives the pair (zero when not touching).
+          const double vn = vx * nx + vy * ny + vz * nz;
+          bp[q] = k * delta * std::sqrt(delta) * vn - (fx * vx + fy * vy + fz * vz);
         }
         for (int q = 0; q < m; ++q) {
           const double delta = bd[q];
@@ -363,11 +424,13 @@ void Engine::pair_forces() {
           ++NC[i];
           ++NC[j];
           elastic += 0.4 * k * delta * delta * std::sqrt(delta);
+          dissipation += bp[q];
           overlap = std::max(overlap, delta / (sph[i].r + sph[j].r));
           ++contacts;
         }
       }
       slab_elastic_[s] = elastic;
+      slab_dissipation_[s] = dissipation;
       slab_overlap_[s] = overlap;
       slab_contacts_[s] = contacts;
     }
@@ -380,10 +443,10 @@ void Engine::wall_forces() {
   const double L[3] = {p_.box[0], p_.box[1], p_.box[2]};
   const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
   const contact::LawParams base{p_.k, p_.G_n, p_.mu_pw, 0};
-  double elastic = 0, overlap = 0;
+  double elastic = 0, overlap = 0, dissipation = 0;
   std::size_t contacts = 0;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(+ : elastic, contacts) \
-    reduction(max : overlap)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) \
+    reduction(+ : elastic, contacts, dissipation) reduction(max : overlap)
   for (std::int64_t q = 0; q < n; ++q) {
     const std::uint32_t i = near_wall_[q];
     const Sphere& s = sph_[i];
@@ -416,11 +479,15 @@ void Engine::wall_forces() {
       W.t[2] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
       ++ncontact[i];
       elastic += 0.4 * p_.k * delta * delta * std::sqrt(delta);
+      dissipation +=
+          p_.k * delta * std::sqrt(delta) * (v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2]) -
+          (f[0] * v[0] + f[1] * v[1] + f[2] * v[2]);
       overlap = std::max(overlap, delta / (2 * r));
       ++contacts;
     }
   }
   wall_elastic_ = elastic;
+  wall_dissipation_ = dissipation;
   wall_overlap_ = overlap;
   wall_contacts_ = contacts;
 }
@@ -474,7 +541,9 @@ void Engine::compute_forces() {
   pair_forces();
   const double t1 = wall_seconds();
   times_.pair += t1 - t0;
+  wall_elastic_ = wall_dissipation_ = 0;
   if (p_.walls) wall_forces();
+  ext_power_ = ext_dissipation_ = ext_elastic_ = 0;
   times_.wall += wall_seconds() - t1;
   forces_valid_ = true;
 }
@@ -488,6 +557,11 @@ void Engine::finish_step() {
   const std::uint32_t* idx = active_idx_.data();
 #pragma omp parallel for schedule(static) if (na >= kParallelMin)
   for (std::int64_t q = 0; q < na; ++q) half_kick(all ? q : idx[q], h);
+  // The energy account: the powers of this step's force pass over the step.
+  double diss = wall_dissipation_ + ext_dissipation_;
+  for (const double d : slab_dissipation_) diss += d;
+  dissipated_ += p_.dt * diss;
+  input_work_ += p_.dt * ext_power_;
   time_ += p_.dt;
   ++steps_;
   times_.integrate += wall_seconds() - t0;

@@ -60,6 +60,22 @@ struct Thermo {
   std::array<double, 3> angular_momentum{0, 0, 0};  // kg m^2/s about the origin
 };
 
+// The medium's energy account (docs/physics.md, "Energy balance"), running
+// sums since the engine was made. Over any interval
+//   input_work = change of (kinetic + potential + elastic energy)
+//                + dissipated - exchanged
+// up to the integrator's error, which is what the summaries report.
+struct Ledger {
+  double kinetic = 0, potential = 0;  // J, grains (kinetic includes rotation)
+  double elastic = 0;                 // J, grain-grain, grain-wall and external contacts
+  double dissipated = 0;              // J, damping and friction, all contacts
+  double input_work = 0;              // J, work of external contact layers on the medium
+  // J, energy added by active-region changes (negative: frozen grains'
+  // kinetic energy and the elastic energy of contacts no longer evaluated).
+  double exchanged = 0;
+  double energy() const { return kinetic + potential + elastic; }
+};
+
 // Force and torque on one grain, one cache line.
 struct alignas(64) Wrench {
   double f[3];  // N
@@ -132,6 +148,14 @@ class Engine {
   // Number of contacts of each grain in the last force pass (grains and walls).
   std::vector<std::uint16_t> ncontact;
 
+  // An external contact layer (a body) reports its contacts of this force
+  // pass: the power it delivers to the medium (W), the power its contacts
+  // dissipate (W) and their elastic energy (J). Call after compute_forces();
+  // finish_step() integrates the powers over the step.
+  void add_external_contacts(double power_in, double dissipation, double elastic);
+  // Energy account of the current state (O(N)).
+  Ledger ledger() const;
+
  private:
   void rebuild();
   void for_each_contact_impl(
@@ -140,6 +164,10 @@ class Engine {
   void pack();
   void mark_active();
   void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
+  // Kinetic + potential energy of all grains plus the elastic energy of the
+  // listed pairs and of the active grains' wall contacts, at the current
+  // positions (serial; at active-region rebuilds).
+  double tracked_energy() const;
   void pair_forces();
   void wall_forces();
 
@@ -148,6 +176,7 @@ class Engine {
   double time_ = 0;
   std::uint64_t steps_ = 0, rebuilds_ = 0;
   bool dirty_ = true;          // neighbour list out of date
+  bool regrained_ = true;      // grains added, removed or moved since the last rebuild
   bool forces_valid_ = false;  // wrench holds F(t) of the current state
   PhaseTimes times_;
   // Packed copies of the grain state read by the force kernels (one or two
@@ -175,13 +204,17 @@ class Engine {
   // Active region: per grain 1 = integrated (all 1 without a region), the
   // active grains, and the frozen grains that share a pair with one.
   std::optional<Region> region_;
+  bool region_at_build_ = false;  // the last rebuild had a region
   std::vector<std::uint8_t> active_;
   std::vector<std::uint32_t> active_idx_, halo_;
   bool full_pack_ = true;  // frozen grains' packed copies are stale
   // Per-slab sums from the last force pass (summed in slab order: deterministic).
-  std::vector<double> slab_elastic_, slab_overlap_;
+  std::vector<double> slab_elastic_, slab_overlap_, slab_dissipation_;
   std::vector<std::size_t> slab_contacts_;
-  double wall_elastic_ = 0, wall_overlap_ = 0;
+  double wall_elastic_ = 0, wall_overlap_ = 0, wall_dissipation_ = 0;
+  // External contacts of the last force pass, and the running sums.
+  double ext_power_ = 0, ext_dissipation_ = 0, ext_elastic_ = 0;
+  double dissipated_ = 0, input_work_ = 0, exchanged_ = 0;
   std::size_t wall_contacts_ = 0;
 };
 

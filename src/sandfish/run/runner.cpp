@@ -18,6 +18,7 @@
 #include "sandfish/io/xdmf.hpp"
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/drag.hpp"
+#include "sandfish/run/ledger.hpp"
 #include "sandfish/run/model.hpp"
 #include "sandfish/run/rft_run.hpp"
 #include "sandfish/run/swim.hpp"
@@ -437,6 +438,13 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   summary["sandfish_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
   const double loop0 = wall_seconds();
   const std::uint64_t step0 = engine.steps();
+  // The medium's energy account from here (after a bed's trim: from there).
+  auto ledger_now = [&engine] {
+    engine.compute_forces();  // the elastic energy of the current state
+    return engine.ledger();
+  };
+  dem::Ledger ledger0 = ledger_now();
+  double ledger_from = engine.time();
 
   // A body driven through the grains (swimmer or rod) for time.duration,
   // recording its series every output.observables_interval.
@@ -542,6 +550,8 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
         engine.invalidate();
         con.line(fmt::format("Removed {} grains above {:g} m", removed, *p.target_height));
         summary["bed"]["removed_grains"] = removed;
+        ledger0 = ledger_now();
+        ledger_from = engine.time();
       }
     }
     rec.set_phase("relax");
@@ -586,6 +596,9 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   }
   const double loop = wall_seconds() - loop0;
   const std::uint64_t steps = engine.steps() - step0;
+  // Energy balance of the medium over the run (a resumed run: since the resume).
+  summary["energy"] = medium_balance(ledger0, engine.ledger());
+  summary["energy"]["from_time_s"] = ledger_from;
 
   // Final state.
   rec.observe();
@@ -615,6 +628,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
       {"phases_s", phase_json(engine.times())}};
   summary["error"] = {{"max_overlap_over_diameter", rec.max_overlap()},
                       {"steps_per_contact", ts.steps_per_contact},
+                      {"energy_balance_residual", summary["energy"]["residual"]},
                       {"guards_fired", json::array()}};
   summary["final"] = {{"kinetic_energy_J", th.kinetic},
                       {"potential_energy_J", th.potential},
@@ -628,7 +642,9 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
     json& e = summary["error"];
     e["max_body_overlap_over_diameter"] = sw["max_body_overlap_over_diameter"];
     e["max_tracking_error_rad"] = sw["max_tracking_error_rad"];
-    for (const char* k : {"energy_balance_residual", "momentum_balance_residual"})
+    // The whole run's balance (body and grains) over the measured cycles.
+    for (const char* k :
+         {"energy_balance_residual", "body_energy_balance_residual", "momentum_balance_residual"})
       if (sw.contains(k)) e[k] = sw[k];
   }
   if (summary.contains("drag"))

@@ -6,6 +6,7 @@
 
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
+#include "sandfish/run/ledger.hpp"
 #include "sandfish/run/model.hpp"
 #include "sandfish/run/placement.hpp"
 #include "sandfish/wall_clock.hpp"
@@ -224,6 +225,7 @@ void SwimCoupling::measure(const dem::Engine& e, bool stepped) {
     k.com_vel = sw_->com_velocity();
     k.sums = acc_sum_;
     k.body_energy = body_energy();
+    k.medium = e.ledger();
     marks_.push_back(k);
   }
   if (stepped) {
@@ -402,8 +404,25 @@ json SwimCoupling::summary() const {
   // Energy balance of the body: actuator work = work on the grains + change of
   // the body's kinetic and potential energy.
   j["body_energy_change_j"] = dE;
-  j["energy_balance_residual"] = W_act != 0 ? (W_act - W_med - dE) / W_act : 0.0;
+  j["body_energy_balance_residual"] = W_act != 0 ? (W_act - W_med - dE) / W_act : 0.0;
+  energy_summary(j, a, b, W_act);
   return j;
+}
+
+// The whole run's energy balance over the measured cycles: actuator work =
+// change of the body's energy + change of the grains' kinetic, potential and
+// elastic energy (body contacts included) + dissipation in every contact -
+// energy moved in by active-region changes.
+void SwimCoupling::energy_summary(json& j, const Mark& a, const Mark& b, double W_act) const {
+  const json m = medium_balance(a.medium, b.medium);
+  j["medium_energy_balance"] = m;
+  const double dE_body = b.body_energy - a.body_energy;
+  const double rest = dE_body + m["medium_energy_change_j"].get<double>() +
+                      m["dissipated_j"].get<double>() - m["region_exchange_j"].get<double>();
+  j["dissipated_j"] = m["dissipated_j"];
+  j["dissipated_share_of_actuator_work"] =
+      W_act != 0 ? m["dissipated_j"].get<double>() / W_act : 0.0;
+  j["energy_balance_residual"] = W_act != 0 ? (W_act - rest) / W_act : 0.0;
 }
 
 }  // namespace sandfish::run

@@ -66,6 +66,7 @@ class SwimCoupling {
   };
   struct Mark {  // state at a cycle boundary
     double t = 0, body_energy = 0;
+    dem::Ledger medium;  // the grains' energy account
     contact::V3 com{0, 0, 0}, com_vel{0, 0, 0};
     Sums sums;
   };
@@ -75,6 +76,7 @@ class SwimCoupling {
   };
   void instant(Instant& m) const;
   void measure(const dem::Engine& e, bool stepped);
+  void energy_summary(nlohmann::json& j, const Mark& a, const Mark& b, double W_act) const;
   double body_energy() const;
   std::vector<double> seg_mass_, seg_izz_;
   double snout_cap_offset_ = 0;  // m, snout segment's COM to its end cap
