@@ -117,6 +117,11 @@ class Recorder {
     put("potential_energy", th.potential, "J");
     put("elastic_energy", th.elastic, "J");
     put("total_energy", th.kinetic + th.potential + th.elastic, "J");
+    // The energy account's running sums (docs/physics.md, "Energy balance").
+    const dem::Ledger led = e_.ledger();
+    put("dissipated_energy", led.dissipated, "J");
+    put("input_work", led.input_work, "J");
+    put("region_exchange", led.exchanged, "J");
     put("max_speed", th.max_speed, "m s-1");
     put("max_overlap_over_diameter", th.max_overlap, "");
     put("contacts", static_cast<double>(th.contacts), "");
