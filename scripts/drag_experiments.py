@@ -2,7 +2,7 @@
 """The paper's rod-drag experiments (Figs. 2 and 8, Table 2) with kind `drag`.
 
     /usr/bin/python3 scripts/drag_experiments.py laws [--angles 0,15,30,45,60,75,90]
-        [--speeds 0.05,0.1] [--depth 0.076] [common options]
+        [--speeds 0.05,0.1] [--check-angles 0,45,90] [--depth 0.076] [common options]
     /usr/bin/python3 scripts/drag_experiments.py depth [--depths 0.03,0.05,0.076]
         [--rods square_4cm,cylinder_4cm] [common options]
     /usr/bin/python3 scripts/drag_experiments.py oscillate
@@ -12,9 +12,9 @@ common options: --bed BED.h5 (default runs/bed_paper/bed.h5), --out DIR,
 --sandfish build/sandfish, --threads N, --set key=value (passed to every run),
 --rerun (run again even where a summary exists).
 
-laws: drags the square rod (scenes/drag_rod.yaml) at each angle psi and
-speed, takes the steady F_perp and F_par of the long faces (the body law) and
-of the end caps (the head law: its "perpendicular" is the rod's axis, its
+laws: drags the square rod (scenes/drag_rod.yaml) at each angle psi at the
+last speed (and at --check-angles at the other speeds), takes the steady
+F_perp and F_par of the long faces (the body law) and of the end caps (the head law: its "perpendicular" is the rod's axis, its
 angle 90 deg - psi), fits paper eq. 3 (C_S, C_F, C_L, gamma) to each and
 prints them beside Table 2; writes laws.md and laws.png (Fig. 2).
 depth: broadside drag against depth with a linear fit per rod; depth.md,
@@ -79,9 +79,10 @@ def laws(a):
     angles = [float(x) for x in a.angles.split(",")]
     speeds = [float(x) for x in a.speeds.split(",")]
     rows = []
+    check = [float(x) for x in a.check_angles.split(",")] if a.check_angles else angles
     for v in speeds:
         dur = 0.02 + a.distance / v
-        for psi in angles:
+        for psi in (angles if v == speeds[-1] else check):
             s, _ = run(a, "scenes/drag_rod.yaml", f"v{v:g}_psi{psi:g}",
                        [f"drag.angle_deg={psi}", f"drag.speed={v}", f"drag.depth={a.depth}",
                         f"time.duration={dur}"])
@@ -100,6 +101,8 @@ def laws(a):
     fits = {}
     for v in speeds:
         m = R[:, 0] == v
+        if m.sum() < 4:  # a speed-dependence check at a few angles: no fit
+            continue
         psi = np.radians(R[m, 1])
         fits[("body", v)] = fit(psi, R[m, 2], R[m, 3])
         # Head law: perpendicular = along the rod's axis, angle 90 - psi.
@@ -120,10 +123,14 @@ def laws(a):
     for law, c in TABLE2.items():
         lines.append(f"| {law} (paper) | {c[0] * c[3]:.3g} | {c[1] + c[2]:.3g} |")
     if len(speeds) >= 2:
-        m0, m1 = R[:, 0] == speeds[0], R[:, 0] == speeds[-1]
-        ratio = R[m1, 6] / R[m0, 6]
+        # At the angles run at both the slowest and the fastest speed.
+        both = [p for p in angles if any((R[:, 0] == speeds[0]) & (R[:, 1] == p)) and
+                any((R[:, 0] == speeds[-1]) & (R[:, 1] == p))]
+        at = {(r[0], r[1]): r[6] for r in R}
+        ratio = [at[(speeds[-1], p)] / at[(speeds[0], p)] for p in both]
         lines += ["", f"Speed dependence: drag at {speeds[-1]:g} m/s over drag at {speeds[0]:g} "
-                  f"m/s: {', '.join(f'{x:.3f}' for x in ratio)} (psi = {', '.join(f'{x:g}' for x in R[m0, 1])})"]
+                  f"m/s: {', '.join(f'{x:.3f}' for x in ratio)} (psi = "
+                  f"{', '.join(f'{p:g}' for p in both)} deg)"]
     write(os.path.join(a.out, "laws.md"), "\n".join(lines) + "\n")
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     for v in speeds:
@@ -217,7 +224,9 @@ def main():
     ap.add_argument("--set", action="append")
     ap.add_argument("--rerun", action="store_true")
     ap.add_argument("--angles", default="0,15,30,45,60,75,90")
-    ap.add_argument("--speeds", default="0.05,0.1")
+    ap.add_argument("--speeds", default="0.05,0.1", help="the last is fitted")
+    ap.add_argument("--check-angles", default="0,45,90",
+                    help="angles run at the other speeds (the speed-dependence check)")
     ap.add_argument("--depth", type=float, default=0.076)
     ap.add_argument("--distance", type=float, default=0.02, help="m dragged (constant motion)")
     ap.add_argument("--depths", default="0.03,0.05,0.076")
