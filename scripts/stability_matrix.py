@@ -77,7 +77,8 @@ def run_case(a, bed_file, name, sets, swim_time):
                    body_overlap=sw.get("max_body_overlap_over_diameter"),
                    steps_per_contact=s["error"]["steps_per_contact"],
                    tracking=sw.get("max_tracking_error_rad"),
-                   energy=s["error"].get("energy_balance_residual"),
+                   energy=sw.get("energy_balance_residual"),
+                   medium=s.get("energy", {}).get("residual"),
                    momentum=sw.get("momentum_balance_residual"),
                    speed=sw.get("mean_forward_speed_m_s"))
     elif p.returncode == 65:
@@ -122,7 +123,8 @@ def main():
         json.dump(rows, f, indent=1)
     os.replace(saved + ".partial", saved)
     lines = ["| case | what | outcome | wall (s) | steps/contact | max overlap/d (grains, body) | "
-             "tracking (rad) | energy residual | momentum residual | message |",
+             "tracking (rad) | energy residual: whole run, grains only | momentum residual | "
+             "message |",
              "|---|---|---|---:|---:|---|---:|---:|---:|---|"]
     for r in rows:
         msg = r["message"].replace("|", "/") if r["status"] != "ran" else ""
@@ -130,7 +132,8 @@ def main():
             f"| {r['name']} | {r['what']} | {r['status']} | {r['wall_s']:.1f} | "
             f"{fmt(r.get('steps_per_contact'), '{:.0f}')} | "
             f"{fmt(r.get('overlap'), '{:.4f}')}, {fmt(r.get('body_overlap'), '{:.4f}')} | "
-            f"{fmt(r.get('tracking'))} | {fmt(r.get('energy'))} | {fmt(r.get('momentum'))} | "
+            f"{fmt(r.get('tracking'))} | {fmt(r.get('energy'))}, {fmt(r.get('medium'))} | "
+            f"{fmt(r.get('momentum'))} | "
             f"{msg} |")
     table = "\n".join(lines)
     doc = open(a.doc).read()
