@@ -47,6 +47,28 @@ dem::Grains oblique_impact(double vn, double vt, double mu) {
   return e.grains();
 }
 
+// 60 grains of 3.0 mm on a lattice in a 2 cm box, velocities uniform in
+// +-0.5 m/s (spins in +-spin/2 rad/s about x and z), dt at `spc` steps per
+// 1 m/s contact; forces of the initial state computed.
+dem::Engine gas_in_box(dem::EngineParams p, double spc, double spin) {
+  p.box = {0.02, 0.02, 0.02};
+  p.dt = contact::hertz_contact_time(0.5 * test::grain_mass(1.5e-3), p.k, 1.0) / spc;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  dem::PourSpec spec;
+  spec.count = 60;
+  spec.spacing = 1.4;
+  spec.seed = 3;
+  dem::Grains g = dem::pour_lattice(spec, p.box);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.vx[i] = u(rng), g.vy[i] = u(rng), g.vz[i] = u(rng);
+    if (spin > 0) g.wx[i] = spin * u(rng), g.wz[i] = spin * u(rng);
+  }
+  dem::Engine e(p, g);
+  e.compute_forces();
+  return e;
+}
+
 std::uint64_t state_hash(const dem::Grains& g) {
   // FNV-1a over the bits of positions and velocities, in grain-id order.
   std::vector<std::size_t> order(g.size());
@@ -142,19 +164,7 @@ TEST(Conservation, ElasticFrictionlessGasConservesEnergy) {
   dem::EngineParams p;
   p.G_n = 0;
   p.mu_pp = p.mu_pw = 0;
-  p.box = {0.02, 0.02, 0.02};
-  const double m = test::grain_mass(1.5e-3);
-  p.dt = contact::hertz_contact_time(0.5 * m, p.k, 1.0) / 50;
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-0.5, 0.5);
-  dem::PourSpec spec;
-  spec.count = 60;
-  spec.spacing = 1.4;
-  spec.seed = 3;
-  dem::Grains g = dem::pour_lattice(spec, p.box);
-  for (std::size_t i = 0; i < g.size(); ++i) g.vx[i] = u(rng), g.vy[i] = u(rng), g.vz[i] = u(rng);
-  dem::Engine e(p, g);
-  e.compute_forces();
+  dem::Engine e = gas_in_box(p, 50, 0);
   auto energy = [&] {
     const auto t = e.thermo();
     return t.kinetic + t.potential + t.elastic;
@@ -169,7 +179,7 @@ TEST(Conservation, ElasticFrictionlessGasConservesEnergy) {
   }
   std::cout << "largest relative energy error " << worst << " over " << e.steps() << " steps\n";
   EXPECT_GT(collisions, 1000u);  // steps spent in grain-grain contact: many collisions
-  // Measured 3.7e-5 at 50 steps per contact; the bound leaves a factor ~5 for other seeds.
+  // Measured 5.8e-5 at 50 steps per contact; the bound leaves a factor ~3 for other seeds.
   EXPECT_LT(worst, 2e-4) << "largest relative energy error " << worst;
 }
 
@@ -353,22 +363,7 @@ double ledger_residual(const dem::Ledger& a, const dem::Ledger& b) {
 double cloud_residual(double spc, double* dissipated = nullptr) {
   dem::EngineParams p;
   p.mu_pp = p.mu_pw = 0.3;
-  p.box = {0.02, 0.02, 0.02};
-  const double m = test::grain_mass(1.5e-3);
-  p.dt = contact::hertz_contact_time(0.5 * m, p.k, 1.0) / spc;
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-0.5, 0.5);
-  dem::PourSpec spec;
-  spec.count = 60;
-  spec.spacing = 1.4;
-  spec.seed = 3;
-  dem::Grains g = dem::pour_lattice(spec, p.box);
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    g.vx[i] = u(rng), g.vy[i] = u(rng), g.vz[i] = u(rng);
-    g.wx[i] = 200 * u(rng), g.wz[i] = 200 * u(rng);
-  }
-  dem::Engine e(p, g);
-  e.compute_forces();
+  dem::Engine e = gas_in_box(p, spc, 200);
   const dem::Ledger a = e.ledger();
   while (e.time() < 0.1) e.step();
   const dem::Ledger b = e.ledger();
