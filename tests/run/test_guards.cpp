@@ -101,6 +101,36 @@ output: {observables_interval: 4e-5}
   EXPECT_NE(e.find("total energy rose"), std::string::npos) << e;
 }
 
+TEST(Guards, EnergyGainedBeyondTheBodysWorkIsStopped) {
+  // A rod in a small bed (665 grains of 4 mm) made elastic and frictionless,
+  // at a time step that resolves contacts with ~1.6 steps: the grains gain
+  // energy no work paid for. With a body working on the grains the guard
+  // watches the medium's energy account (docs/physics.md, "Energy balance").
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/guard_account_bed";
+  fs::remove_all(opt.out_dir);
+  run::run_scene(scene::scene_from_text(R"(
+kind: bed
+time: {impact_speed: 0.5, steps_per_contact: 25}
+container: {size: [0.05, 0.03, 0.03]}
+pour: {diameters: [4.0e-3, 4.5e-3], settle_speed: 0.05, relax_time: 0.005}
+)",
+                                        "bed"),
+                 opt);
+  const std::string e = instability(R"(
+kind: drag
+time: {duration: 0.1, dt: 1.2e-4, impact_speed: 0.001, min_steps_per_contact: 2}
+material: {G_n: 0, mu_pp: 0, mu_pw: 0, mu_bp: 0}
+bed: {file: )" + opt.out_dir + R"(/bed.h5}
+drag: {scale: 0.0005, position: [0.02, 0.015, 0], speed: 0.1, depth: 0.012, start_time: 0.01}
+output: {observables_interval: 1.2e-4}
+)",
+                                    "account");
+  EXPECT_NE(e.find("more than the body's work on them less their dissipation"), std::string::npos)
+      << e;
+}
+
 TEST(Guards, TrackingErrorBeyondTheBoundIsStopped) {
   const auto s =
       scene::load_scene(std::string(SANDFISH_SOURCE_DIR) + "/scenes/vacuum_tapered.yaml",

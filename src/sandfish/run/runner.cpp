@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
@@ -78,7 +79,9 @@ class Recorder {
 
   void set_end(double t) { end_ = t; }
   void set_phase(const std::string& p) { phase_ = p; }
-  void set_work_input(bool on) { work_input_ = on; }
+  // A body puts work in from the account state `base` on: the energy guard
+  // then checks the medium's account instead of its total energy.
+  void set_work_input(const dem::Ledger& base) { base_ = base; }
   void enable_snapshots(bool on) { snapshots_ = on; }
 
   void header() {
@@ -243,13 +246,30 @@ class Recorder {
     const double E = th.kinetic + th.potential + th.elastic;
     scale_ = std::max(scale_, th.kinetic + th.elastic);
     e_min_ = std::min(e_min_, E);
-    if (!work_input_ && E - e_min_ > 0.01 * scale_ + 1e-15)
+    if (!base_ && E - e_min_ > 0.01 * scale_ + 1e-15)
       fail("energy growth",
            fmt::format(
                "the total energy rose by {:.3g} J since its minimum ({:.1f}% of the motion's "
                "energy scale {:.3g} J) with no work put in: the integration is unstable; "
                "lower time.dt or raise time.steps_per_contact",
                E - e_min_, 100 * (E - e_min_) / scale_, scale_));
+    // With a body working on the grains: the grains may not gain more than its
+    // work less their dissipation (the account's first-order error runs this
+    // way, 0.2-2 % at 25-50 steps per contact: bound 10 %).
+    if (base_) {
+      const dem::Ledger l = e_.ledger();
+      const double W = l.input_work - base_->input_work, D = l.dissipated - base_->dissipated;
+      const double created =
+          l.energy() - base_->energy() + D - (l.exchanged - base_->exchanged) - W;
+      const double scale = std::max({std::abs(W), std::abs(D), scale_});
+      if (created > 0.1 * scale + 1e-15)
+        fail("energy growth",
+             fmt::format("the grains gained {:.3g} J more than the body's work on them less "
+                         "their dissipation ({:.1f}% of the energy scale {:.3g} J): the "
+                         "integration is unstable; lower time.dt or raise "
+                         "time.steps_per_contact",
+                         created, 100 * created / scale, scale));
+    }
     last_good_ = g;
     last_good_time_ = e_.time();
     last_good_step_ = e_.steps();
@@ -287,7 +307,7 @@ class Recorder {
   std::vector<double> snap_times_;
   size_t snap_n_ = 0;
   double scale_ = 0, e_min_ = 1e300;  // energy guard
-  bool work_input_ = false;           // a swimmer puts work in: no energy guard
+  std::optional<dem::Ledger> base_;   // a body's work input: the account from here
   dem::Grains last_good_;             // the last sampled state that passed the guards
   double last_good_time_ = 0;
   std::uint64_t last_good_step_ = 0;
@@ -454,7 +474,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   // A body driven through the grains (swimmer or rod) for time.duration,
   // recording its series every output.observables_interval.
   auto drive = [&](auto& body) {
-    rec.set_work_input(true);  // the body puts work in: no energy guard
+    rec.set_work_input(ledger0);  // the body puts work in: guard the account
     const auto n_obs = every(s.output.observables_interval, ts.dt);
     body.record(h5, static_cast<std::int64_t>(engine.steps()), engine.time());
     while (engine.time() < s.time.duration - 0.5 * ts.dt) {
