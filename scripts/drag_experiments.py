@@ -144,6 +144,11 @@ def laws(a):
         c = fits[(law, speeds[-1])]
         ax[k].plot(np.degrees(x), f_perp(x, c[0], c[3]), "-", label="fit F_perp")
         ax[k].plot(np.degrees(x), f_par(x, c[1], c[2]), "--", label="fit F_par")
+        P = TABLE2[law]
+        ax[k].plot(np.degrees(x), f_perp(x, P[0], P[3]), ":", color="0.4",
+                   label="Table 2 F_perp")
+        ax[k].plot(np.degrees(x), f_par(x, P[1], P[2]), "-.", color="0.6",
+                   label="Table 2 F_par")
         ax[k].set_xlabel("psi (deg)" if law == "body" else "90 - psi (deg): the head law's angle")
         ax[k].set_ylabel("force (N)")
         ax[k].legend(fontsize=7)
