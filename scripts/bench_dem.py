@@ -9,6 +9,7 @@ the memory-traffic bound. Writes the table as Markdown to --table.
 
 usage: /usr/bin/python3 scripts/bench_dem.py BED.h5 [--sizes 20000,50000,181469]
        [--steps 400] [--work bench/work] [--table docs/benchmark-table.md]
+       [--no-lammps] [--sandfish build/sandfish]
 
 The LAMMPS input reproduces sandfish's law exactly for the normal force
 (hertz with k_n = k / sqrt(R_eff); viscoelastic damping with
@@ -33,7 +34,7 @@ import numpy as np
 
 K, GN, MU_PP, MU_PW, RHO, KAPPA = 2e6, 15.0, 0.10, 0.10, 2470.0, 0.1
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXE = os.path.join(ROOT, "build", "sandfish")
+EXE = [os.path.join(ROOT, "build", "sandfish")]  # --sandfish replaces it
 
 
 def load_bed(path):
@@ -146,7 +147,7 @@ def run_sandfish(bed_path, dt, steps, threads, work):
                 f"bed: {{file: {os.path.abspath(bed_path)}}}\n"
                 "output: {thermo_interval: 1000, observables_interval: 1000, checkpoint_interval: 0}\n")
     out = os.path.join(work, f"run_t{threads}")
-    p = subprocess.run([EXE, "run", scene, "-o", out, "-q"], capture_output=True, text=True)
+    p = subprocess.run([EXE[0], "run", scene, "-o", out, "-q"], capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit("sandfish failed:\n" + p.stderr)
     s = json.load(open(os.path.join(out, "summary.json")))
@@ -173,8 +174,10 @@ def main():
     ap.add_argument("--work", default=os.path.join(ROOT, "bench", "work"))
     ap.add_argument("--table", default="")
     ap.add_argument("--no-lammps", action="store_true")
+    ap.add_argument("--sandfish", default=EXE[0], help="the sandfish executable to time")
     ap.add_argument("--repeat", type=int, default=3, help="runs per configuration; the fastest counts")
     a = ap.parse_args()
+    EXE[0] = os.path.abspath(a.sandfish)
     full = load_bed(a.bed)
     os.makedirs(a.work, exist_ok=True)
     dt = contact_time(full["r"].min()) / 50
