@@ -187,7 +187,12 @@ def depth(a):
 
 
 def oscillate(a):
+    # The empirical law's broadside force on the 10 cm rod: Table 2's body law
+    # (measured on the 4 cm rod at this depth) scaled by the long faces' area.
+    C_S, _, _, gamma = TABLE2["body"]
+    law = f_perp(np.pi / 2, C_S, gamma) * 0.10 / 0.04
     lines = ["# Oscillating rod (10 cm, broadside)", "",
+             f"Empirical law (Table 2 body law, broadside, scaled 10/4 by area): {law:.3g} N", "",
              "| f (Hz) | A (m) | half-cycles | steady force (N) | rise fraction (mean) | "
              "rise fractions | wall (s) |", "|---:|---:|---:|---:|---:|---|---:|"]
     cases = [tuple(float(x) for x in c.split(":")) for c in a.cases.split(",")]
@@ -209,7 +214,9 @@ def oscillate(a):
             v = h["observables/rod/velocity/value"][:, 1]
         x = ax[k][0]
         x.plot(t, F, lw=0.8, label="DEM lateral force")
-        x.plot(t, steady * np.sign(v), "k--", lw=1, label="empirical law (square wave)")
+        x.plot(t, steady * np.sign(v), "k--", lw=1, label="square wave at the DEM's steady force")
+        x.plot(t, law * np.sign(v), ":", color="0.5", lw=1,
+               label="empirical law (Table 2, scaled to 10 cm)")
         x.set_ylabel("force (N)")
         x.set_title(f"f = {f:g} Hz, A = {100 * A:g} cm", fontsize=9)
         x.legend(fontsize=7)
