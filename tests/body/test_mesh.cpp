@@ -9,6 +9,7 @@
 
 #include "sandfish/body/mesh.hpp"
 #include "sandfish/body/segments.hpp"
+#include "sandfish/contact/prism.hpp"
 #include "sandfish/errors.hpp"
 
 using namespace sandfish;
@@ -66,6 +67,21 @@ TEST(Mesh, CylinderSectionIsACircle) {
   const double gon = 32 * 0.008 * 0.008 * std::sin(2 * std::numbers::pi / 64);
   EXPECT_NEAR(c.area, gon, 1e-6 * gon);
   EXPECT_NEAR(c.area / (std::numbers::pi * 0.008 * 0.008), 1.0, 2e-3);
+}
+
+// Every rod of the drag kind is one prism segment: the same outline at both
+// ends (the cylinder's 64-gon, the squares' 4 corners), whatever rounding
+// the slices just inside its end caps meet.
+TEST(Segments, EveryRodIsOnePrism) {
+  for (const auto& [name, corners] :
+       {std::pair{"rod_square_4cm", 4}, {"rod_square_10cm", 4}, {"rod_cylinder_4cm", 64}}) {
+    const auto rod =
+        body::segment_body(body::load_mesh(kAssets + name + ".obj", 1e-3, 0.005, 1.0), 1, 1.0);
+    const auto& s = rod.segments[0];
+    EXPECT_EQ(s.end0.polygon.size(), static_cast<size_t>(corners)) << name;
+    EXPECT_EQ(s.end1.polygon.size(), static_cast<size_t>(corners)) << name;
+    EXPECT_NO_THROW(contact::segment_prism(rod, 0)) << name;
+  }
 }
 
 TEST(Mesh, BadMeshesAreRefusedClearly) {

@@ -92,17 +92,25 @@ Section polygon_properties(std::vector<V2> pts) {
                         }),
             pts.end());
   if (pts.size() < 3) return s;
+  // Points within rounding of a hull edge are dropped, not kept as extra
+  // corners: a slice just inside an end cap crosses the side triangles'
+  // diagonals next to their corners, on the outline's edges to within
+  // rounding. tol is far below any genuine corner's turn (a 64-gon's is
+  // ~4e-6 of its size squared).
+  double ext = 0;
+  for (const auto& p : pts) ext = std::max({ext, std::abs(p[0]), std::abs(p[1])});
+  const double tol = 1e-10 * ext * ext;
   auto cross = [](const V2& o, const V2& a, const V2& b) {
     return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
   };
   std::vector<V2> h(2 * pts.size());
   size_t k = 0;
   for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= tol) --k;
     h[k++] = pts[i];
   }
   for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= tol) --k;
     h[k++] = pts[i - 1];
   }
   h.resize(k - 1);
