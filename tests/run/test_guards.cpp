@@ -101,14 +101,12 @@ output: {observables_interval: 4e-5}
   EXPECT_NE(e.find("total energy rose"), std::string::npos) << e;
 }
 
-TEST(Guards, EnergyGainedBeyondTheBodysWorkIsStopped) {
-  // A rod in a small bed (665 grains of 4 mm) made elastic and frictionless,
-  // at a time step that resolves contacts with ~1.6 steps: the grains gain
-  // energy no work paid for. With a body working on the grains the guard
-  // watches the medium's energy account (docs/physics.md, "Energy balance").
+namespace {
+// A 665-grain bed of 4 mm grains, prepared once per test that needs it.
+std::string small_bed(const std::string& name) {
   run::RunOptions opt;
   opt.quiet = true;
-  opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/guard_account_bed";
+  opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/" + name;
   fs::remove_all(opt.out_dir);
   run::run_scene(scene::scene_from_text(R"(
 kind: bed
@@ -118,11 +116,36 @@ pour: {diameters: [4.0e-3, 4.5e-3], settle_speed: 0.05, relax_time: 0.005}
 )",
                                         "bed"),
                  opt);
+  return opt.out_dir + "/bed.h5";
+}
+}  // namespace
+
+// A settled bed loaded from its file holds elastic energy in its contacts
+// from the first step: the guard's first sample must count it (it once saw
+// 0 there and took the bed's own elastic energy for a 100 % rise).
+TEST(Guards, SettledBedFromItsFileRunsThrough) {
+  const std::string bed = small_bed("guard_rest_bed");
+  EXPECT_EQ(instability(R"(
+kind: grains
+time: {duration: 0.001}
+bed: {file: )" + bed + R"(}
+output: {observables_interval: 1, thermo_interval: 1}
+)",
+                        "rest"),
+            "");
+}
+
+TEST(Guards, EnergyGainedBeyondTheBodysWorkIsStopped) {
+  // A rod in a small bed (665 grains of 4 mm) made elastic and frictionless,
+  // at a time step that resolves contacts with ~1.6 steps: the grains gain
+  // energy no work paid for. With a body working on the grains the guard
+  // watches the medium's energy account (docs/physics.md, "Energy balance").
+  const std::string bed = small_bed("guard_account_bed");
   const std::string e = instability(R"(
 kind: drag
 time: {duration: 0.1, dt: 1.2e-4, impact_speed: 0.001, min_steps_per_contact: 2}
 material: {G_n: 0, mu_pp: 0, mu_pw: 0, mu_bp: 0}
-bed: {file: )" + opt.out_dir + R"(/bed.h5}
+bed: {file: )" + bed + R"(}
 drag: {scale: 0.0005, position: [0.02, 0.015, 0], speed: 0.1, depth: 0.012, start_time: 0.01}
 output: {observables_interval: 1.2e-4}
 )",

@@ -449,6 +449,10 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   io::H5mdFile h5(dir + "/run.h5", info);
   const double end = s.kind == "bed" ? s.pour->settle_time_max : s.time.duration;
   Recorder rec(s, con, h5, engine, dir, end);
+  // The force pass of the initial state: its elastic energy is part of the
+  // first observation (a bed loaded from its file holds it from step 0), and
+  // the first half-kick needs it anyway.
+  engine.compute_forces();
   rec.header();
   if (resume_phase.empty()) {
     rec.observe();
