@@ -40,7 +40,6 @@ output: {{observables_interval: 0.01, thermo_interval: 0.1}}
   opt.out_dir = fmt::format("{}/drag_{}_{}", out, angle, depth);
   const json sum = run::run_scene(s, opt).summary;
   json d = sum["drag"];
-  d["energy"] = sum["energy"];
   std::printf("energy: %s\n", sum["energy"].dump().c_str());
   // The rod's work goes into the medium's energy and its dissipation: the
   // account closes to the integrator's first-order error (measured 0.24-0.32 %

@@ -98,14 +98,13 @@ BodyContactStats BodyContactLayer::apply(dem::Engine& e, const std::vector<Segme
       ++loads[s].contacts;
       ++st.contacts;
       st.max_overlap = std::max(st.max_overlap, delta / (2 * r));
-      // Energy (as in the grain-grain kernel): v is the grain's contact point
-      // relative to the segment's, F the force on the grain.
-      const double vn = v[0] * nn[0] + v[1] * nn[1] + v[2] * nn[2];
-      const double fv = F[0] * v[0] + F[1] * v[1] + F[2] * v[2];
+      // Energy: v is the grain's contact point relative to the segment's, F
+      // the force on the grain.
       st.power_in +=
           F[0] * (p.vel[0] + ws_r[0]) + F[1] * (p.vel[1] + ws_r[1]) + F[2] * (p.vel[2] + ws_r[2]);
-      st.dissipation += k_ * delta * std::sqrt(delta) * vn - fv;
-      st.elastic += 0.4 * k_ * delta * delta * std::sqrt(delta);
+      st.dissipation += dissipated_power(k_, delta, v[0] * nn[0] + v[1] * nn[1] + v[2] * nn[2],
+                                         F[0] * v[0] + F[1] * v[1] + F[2] * v[2]);
+      st.elastic += elastic_energy(k_, delta);
     }
   }
   e.add_external_contacts(st.power_in, st.dissipation, st.elastic);

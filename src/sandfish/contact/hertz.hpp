@@ -61,6 +61,17 @@ inline double contact_force(const LawParams& p, double d, const double n[3], con
                        f[2]);
 }
 
+// Elastic energy stored in a contact of overlap d >= 0: (2/5) k d^{5/2}.
+inline double elastic_energy(double k, double d) { return 0.4 * k * d * d * std::sqrt(d); }
+
+// Power a contact dissipates (damping and friction): the elastic power
+// k d^{3/2} v_n less the power f . v its force gives the pair (v the relative
+// velocity of the contact points, v_n = v . n > 0 separating, f the force on
+// the body that v belongs to). Zero when not touching (d = 0, f = 0).
+inline double dissipated_power(double k, double d, double v_n, double f_dot_v) {
+  return k * d * std::sqrt(d) * v_n - f_dot_v;
+}
+
 // Hertz contact duration for F = k d^{3/2} (G_n = 0) at impact speed v and
 // reduced mass m: t_c = 3.21807 (m/k)^{2/5} v^{-1/5}. The viscous term
 // shortens it by a few percent at the paper's G_n.

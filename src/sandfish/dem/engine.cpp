@@ -199,14 +199,9 @@ void Engine::rebuild() {
 
 double Engine::tracked_energy() const {
   const std::size_t n = g_.size();
-  double E = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double m = mass[i], I = 1.0 / inv_inertia[i];
-    E += 0.5 * m * (g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i]) +
-         0.5 * I * (g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i] + g_.wz[i] * g_.wz[i]) -
-         m * (p_.gravity[0] * g_.x[i] + p_.gravity[1] * g_.y[i] + p_.gravity[2] * g_.z[i]);
-  }
-  auto hertz = [k = p_.k](double d) { return d > 0 ? 0.4 * k * d * d * std::sqrt(d) : 0.0; };
+  const Thermo t = thermo();
+  double E = t.kinetic + t.potential;
+  auto hertz = [k = p_.k](double d) { return d > 0 ? contact::elastic_energy(k, d) : 0.0; };
   if (nbr_start_.size() == n + 1)
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t q = nbr_start_[i]; q < nbr_start_[i + 1]; ++q) {
@@ -230,8 +225,7 @@ void Engine::add_external_contacts(double power_in, double dissipation, double e
   ext_elastic_ += elastic;
 }
 
-Ledger Engine::ledger() const {
-  const Thermo t = thermo();
+Ledger Engine::ledger(const Thermo& t) const {
   Ledger l;
   l.kinetic = t.kinetic;
   l.potential = t.potential;
@@ -404,10 +398,8 @@ void Engine::pair_forces() {
           bd[q] = delta;
           bai[q] = ai;
           baj[q] = aj;
-          // Dissipated power: the elastic power k d^{3/2} v_n less the power
-          // f . v the contact gives the pair (zero when not touching).
-          const double vn = vx * nx + vy * ny + vz * nz;
-          bp[q] = k * delta * std::sqrt(delta) * vn - (fx * vx + fy * vy + fz * vz);
+          bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
+                                            fx * vx + fy * vy + fz * vz);
         }
         for (int q = 0; q < m; ++q) {
           const double delta = bd[q];
@@ -423,7 +415,7 @@ void Engine::pair_forces() {
           }
           ++NC[i];
           ++NC[j];
-          elastic += 0.4 * k * delta * delta * std::sqrt(delta);
+          elastic += contact::elastic_energy(k, delta);
           dissipation += bp[q];
           overlap = std::max(overlap, delta / (sph[i].r + sph[j].r));
           ++contacts;
@@ -478,10 +470,10 @@ void Engine::wall_forces() {
       W.t[1] -= a * (nrm[2] * f[0] - nrm[0] * f[2]);
       W.t[2] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
       ++ncontact[i];
-      elastic += 0.4 * p_.k * delta * delta * std::sqrt(delta);
+      elastic += contact::elastic_energy(p_.k, delta);
       dissipation +=
-          p_.k * delta * std::sqrt(delta) * (v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2]) -
-          (f[0] * v[0] + f[1] * v[1] + f[2] * v[2]);
+          contact::dissipated_power(p_.k, delta, v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2],
+                                    f[0] * v[0] + f[1] * v[1] + f[2] * v[2]);
       overlap = std::max(overlap, delta / (2 * r));
       ++contacts;
     }

@@ -153,8 +153,10 @@ class Engine {
   // dissipate (W) and their elastic energy (J). Call after compute_forces();
   // finish_step() integrates the powers over the step.
   void add_external_contacts(double power_in, double dissipation, double elastic);
-  // Energy account of the current state (O(N)).
-  Ledger ledger() const;
+  // Energy account of the current state (O(N)); from a thermo of the
+  // current state when the caller has one.
+  Ledger ledger(const Thermo& t) const;
+  Ledger ledger() const { return ledger(thermo()); }
 
  private:
   void rebuild();

@@ -9,17 +9,30 @@
 
 namespace sandfish::run {
 
-// input work = change of the medium's energy + dissipation - region exchange;
-// the residual is the misfit over the largest of those terms.
-inline nlohmann::json medium_balance(const dem::Ledger& a, const dem::Ledger& b) {
-  const double W = b.input_work - a.input_work, dE = b.energy() - a.energy();
-  const double D = b.dissipated - a.dissipated, X = b.exchanged - a.exchanged;
-  const double scale = std::max({std::abs(W), std::abs(D), std::abs(dE), std::abs(X)});
-  return {{"input_work_j", W},
-          {"medium_energy_change_j", dE},
-          {"dissipated_j", D},
-          {"region_exchange_j", X},
-          {"residual", scale > 0 ? (W - dE - D + X) / scale : 0.0}};
+// The account's terms between two states, J.
+struct MediumBalance {
+  double input_work = 0, energy_change = 0, dissipated = 0, exchanged = 0;
+  // input work - (energy change + dissipation - region exchange): zero up to
+  // the integrator's error; negative when the grains gained energy unpaid.
+  double misfit() const { return input_work - energy_change - dissipated + exchanged; }
+  // The misfit over the largest of the terms.
+  double residual() const {
+    const double scale = std::max(
+        {std::abs(input_work), std::abs(dissipated), std::abs(energy_change), std::abs(exchanged)});
+    return scale > 0 ? misfit() / scale : 0.0;
+  }
+  nlohmann::json json() const {
+    return {{"input_work_j", input_work},
+            {"medium_energy_change_j", energy_change},
+            {"dissipated_j", dissipated},
+            {"region_exchange_j", exchanged},
+            {"residual", residual()}};
+  }
+};
+
+inline MediumBalance medium_balance(const dem::Ledger& a, const dem::Ledger& b) {
+  return {b.input_work - a.input_work, b.energy() - a.energy(), b.dissipated - a.dissipated,
+          b.exchanged - a.exchanged};
 }
 
 }  // namespace sandfish::run

@@ -121,7 +121,7 @@ class Recorder {
     put("elastic_energy", th.elastic, "J");
     put("total_energy", th.kinetic + th.potential + th.elastic, "J");
     // The energy account's running sums (docs/physics.md, "Energy balance").
-    const dem::Ledger led = e_.ledger();
+    const dem::Ledger led = e_.ledger(th);
     put("dissipated_energy", led.dissipated, "J");
     put("input_work", led.input_work, "J");
     put("region_exchange", led.exchanged, "J");
@@ -257,11 +257,9 @@ class Recorder {
     // work less their dissipation (the account's first-order error runs this
     // way, 0.2-2 % at 25-50 steps per contact: bound 10 %).
     if (base_) {
-      const dem::Ledger l = e_.ledger();
-      const double W = l.input_work - base_->input_work, D = l.dissipated - base_->dissipated;
-      const double created =
-          l.energy() - base_->energy() + D - (l.exchanged - base_->exchanged) - W;
-      const double scale = std::max({std::abs(W), std::abs(D), scale_});
+      const MediumBalance b = medium_balance(*base_, e_.ledger(th));
+      const double created = -b.misfit();
+      const double scale = std::max({std::abs(b.input_work), std::abs(b.dissipated), scale_});
       if (created > 0.1 * scale + 1e-15)
         fail("energy growth",
              fmt::format("the grains gained {:.3g} J more than the body's work on them less "
@@ -467,12 +465,9 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   summary["sandfish_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
   const double loop0 = wall_seconds();
   const std::uint64_t step0 = engine.steps();
-  // The medium's energy account from here (after a bed's trim: from there).
-  auto ledger_now = [&engine] {
-    engine.compute_forces();  // the elastic energy of the current state
-    return engine.ledger();
-  };
-  dem::Ledger ledger0 = ledger_now();
+  // The medium's energy account from here (after a bed's trim: from there);
+  // the force pass above gave the current state's elastic energy.
+  dem::Ledger ledger0 = engine.ledger();
   double ledger_from = engine.time();
 
   // A body driven through the grains (swimmer or rod) for time.duration,
@@ -579,7 +574,8 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
         engine.invalidate();
         con.line(fmt::format("Removed {} grains above {:g} m", removed, *p.target_height));
         summary["bed"]["removed_grains"] = removed;
-        ledger0 = ledger_now();
+        engine.compute_forces();  // the trimmed bed's elastic energy
+        ledger0 = engine.ledger();
         ledger_from = engine.time();
       }
     }
@@ -626,7 +622,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   const double loop = wall_seconds() - loop0;
   const std::uint64_t steps = engine.steps() - step0;
   // Energy balance of the medium over the run (a resumed run: since the resume).
-  summary["energy"] = medium_balance(ledger0, engine.ledger());
+  summary["energy"] = medium_balance(ledger0, engine.ledger()).json();
   summary["energy"]["from_time_s"] = ledger_from;
 
   // Final state.

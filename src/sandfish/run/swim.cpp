@@ -414,14 +414,11 @@ json SwimCoupling::summary() const {
 // elastic energy (body contacts included) + dissipation in every contact -
 // energy moved in by active-region changes.
 void SwimCoupling::energy_summary(json& j, const Mark& a, const Mark& b, double W_act) const {
-  const json m = medium_balance(a.medium, b.medium);
-  j["medium_energy_balance"] = m;
-  const double dE_body = b.body_energy - a.body_energy;
-  const double rest = dE_body + m["medium_energy_change_j"].get<double>() +
-                      m["dissipated_j"].get<double>() - m["region_exchange_j"].get<double>();
-  j["dissipated_j"] = m["dissipated_j"];
-  j["dissipated_share_of_actuator_work"] =
-      W_act != 0 ? m["dissipated_j"].get<double>() / W_act : 0.0;
+  const MediumBalance m = medium_balance(a.medium, b.medium);
+  j["medium_energy_balance"] = m.json();
+  const double rest = b.body_energy - a.body_energy + m.energy_change + m.dissipated - m.exchanged;
+  j["dissipated_j"] = m.dissipated;
+  j["dissipated_share_of_actuator_work"] = W_act != 0 ? m.dissipated / W_act : 0.0;
   j["energy_balance_residual"] = W_act != 0 ? (W_act - rest) / W_act : 0.0;
 }
 
