@@ -94,7 +94,6 @@ BodyContactStats BodyContactLayer::apply(dem::Engine& e, const std::vector<Segme
         loads[s].torque[d] -= ts[d];
         loads[s].by_face[static_cast<int>(c.kind)][d] -= F[d];
       }
-      ++e.ncontact[i];
       ++loads[s].contacts;
       ++st.contacts;
       st.max_overlap = std::max(st.max_overlap, delta / (2 * r));

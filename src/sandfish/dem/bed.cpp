@@ -114,16 +114,17 @@ BedStats measure_bed(Engine& engine, double bin) {
     }
     st.volume_fraction = z1 > z0 ? v / (area * (z1 - z0)) : 0;
   }
-  // Coordination from the last force pass (ncontact counts walls too; subtract them).
+  // Coordination: grain-grain contacts per grain (walls not counted).
   {
+    std::vector<std::uint32_t> count(n, 0);
+    engine.for_each_contact([&](std::uint32_t i, std::uint32_t j, const double*, const double*) {
+      ++count[i];
+      ++count[j];
+    });
     double sum = 0, sum_nr = 0;
     size_t nr = 0;
-    const double L[3] = {P.box[0], P.box[1], P.box[2]};
     for (size_t i = 0; i < n; ++i) {
-      int walls = 0;
-      const double gap[5] = {g.z[i], g.x[i], L[0] - g.x[i], g.y[i], L[1] - g.y[i]};
-      for (double gp : gap) walls += (gp < g.r[i]) ? 1 : 0;
-      const int c = std::max(0, static_cast<int>(engine.ncontact[i]) - walls);
+      const double c = count[i];
       sum += c;
       if (c >= 2) {
         sum_nr += c;

@@ -22,9 +22,9 @@ void Engine::invalidate() {
   dirty_ = true;
   regrained_ = true;
   forces_valid_ = false;
+  packed_ = false;
   const std::size_t n = g_.size();
   wrench.assign(n, Wrench{});
-  ncontact.assign(n, 0);
   refresh_mass();
 }
 
@@ -184,6 +184,7 @@ void Engine::rebuild() {
       if (in_halo[i]) halo_.push_back(static_cast<std::uint32_t>(i));
   }
   full_pack_ = true;
+  packed_ = false;
   x0_ = g_.x;
   y0_ = g_.y;
   z0_ = g_.z;
@@ -295,31 +296,34 @@ inline bool pair_contact(const S* sph, const M* mot, contact::LawParams& law, do
 }
 }  // namespace
 
+inline void Engine::pack_one(std::int64_t i) {
+  const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
+  sph_[i] = {g_.x[i], g_.y[i], g_.z[i], g_.r[i]};
+  mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], mass[i], g_.wx[i], g_.wy[i], g_.wz[i]};
+  wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
+}
+
 void Engine::pack() {
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
-  sph_.resize(n);
-  mot_.resize(n);
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
-  auto one = [&](std::int64_t i) {
-    sph_[i] = {g_.x[i], g_.y[i], g_.z[i], g_.r[i]};
-    mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], mass[i], g_.wx[i], g_.wy[i], g_.wz[i]};
-    wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
-    ncontact[i] = 0;
-  };
-  if (!region_ || full_pack_) {
+  if (!packed_) {
+    sph_.resize(n);
+    mot_.resize(n);
+    if (!region_ || full_pack_) {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (std::int64_t i = 0; i < n; ++i) one(i);
-    full_pack_ = false;
-    return;
-  }
-  // Frozen grains do not move: only the active ones and the forces on their
-  // frozen neighbours need refreshing.
-  const std::int64_t na = static_cast<std::int64_t>(active_idx_.size());
+      for (std::int64_t i = 0; i < n; ++i) pack_one(i);
+      full_pack_ = false;
+      return;
+    }
+    // Frozen grains do not move: only the active ones and the forces on their
+    // frozen neighbours need refreshing.
+    const std::int64_t na = static_cast<std::int64_t>(active_idx_.size());
 #pragma omp parallel for schedule(static) if (na >= kParallelMin)
-  for (std::int64_t q = 0; q < na; ++q) one(active_idx_[q]);
+    for (std::int64_t q = 0; q < na; ++q) pack_one(active_idx_[q]);
+  }
+  packed_ = false;  // begin_step() packed the moving grains as it moved them
   for (const std::uint32_t i : halo_) {
     wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
-    ncontact[i] = 0;
   }
 }
 
@@ -343,8 +347,10 @@ void Engine::for_each_contact_impl(
 void Engine::pair_forces() {
   const Sphere* sph = sph_.data();
   const Motion* mot = mot_.data();
+  static_assert(sizeof(Sphere) == 4 * sizeof(double) && sizeof(Motion) == 8 * sizeof(double));
+  const double* S = &sph->x;  // grain i's sphere at S[4 i], its motion at M[8 i]
+  const double* M = &mot->vx;
   Wrench* W = wrench.data();
-  std::uint16_t* NC = ncontact.data();
   const std::uint32_t* start = nbr_start_.data();
   const std::uint32_t* nbr = nbr_.data();
   const std::uint32_t* own = owner_.data();
@@ -355,77 +361,98 @@ void Engine::pair_forces() {
   // pair of the chunk (reads only, so it vectorises), then the forces are
   // added to both grains in list order (so the sums do not depend on threads).
   constexpr int kChunk = 256;
+  auto slab = [&](int s) {
+    double elastic = 0, overlap = 0, dissipation = 0;
+    std::size_t contacts = 0;
+    alignas(64) double bf[3][kChunk], bt[3][kChunk], bd[kChunk], bai[kChunk], baj[kChunk],
+        bp[kChunk], be[kChunk], bo[kChunk];
+    std::uint16_t touch[kChunk];
+    const std::uint32_t p0 = start[slab_start_[s]], p1 = start[slab_start_[s + 1]];
+    for (std::uint32_t c0 = p0; c0 < p1; c0 += kChunk) {
+      const int m = static_cast<int>(std::min<std::uint32_t>(kChunk, p1 - c0));
+      // Partners' data for the next chunk, into L2 while this one computes:
+      // the hardware prefetchers miss these first touches.
+      for (std::uint32_t q = c0 + kChunk; q < std::min(p1, c0 + 2 * kChunk); ++q) {
+        const std::uint32_t j = nbr[q];
+        __builtin_prefetch(&sph[j], 0, 2);
+        __builtin_prefetch(&mot[j], 0, 2);
+        __builtin_prefetch(&W[j], 1, 2);
+      }
+      // Pointers, not own[c0 + q]: an unsigned sum may wrap, so it would not vectorise.
+      const std::uint32_t* oc = own + c0;
+      const std::uint32_t* nc = nbr + c0;
+#pragma omp simd
+      for (int q = 0; q < m; ++q) {
+        // Flat double views with signed offsets: GCC vectorises these loads
+        // into hardware gathers (not struct members, not unsigned indices).
+        const int i = static_cast<int>(oc[q]), j = static_cast<int>(nc[q]);
+        const int si = 4 * i, sj = 4 * j, mi = 8 * i, mj = 8 * j;
+        const double ar = S[si + 3], br = S[sj + 3];
+        const double dx = S[si] - S[sj], dy = S[si + 1] - S[sj + 1], dz = S[si + 2] - S[sj + 2];
+        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double rs = ar + br;
+        const double delta = std::max(0.0, rs - dist);  // 0: not touching
+        const double inv = 1.0 / dist;
+        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+        const double ai = ar - 0.5 * delta, aj = br - 0.5 * delta;
+        // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
+        const double sx = ai * M[mi + 4] + aj * M[mj + 4], sy = ai * M[mi + 5] + aj * M[mj + 5],
+                     sz = ai * M[mi + 6] + aj * M[mj + 6];
+        const double vx = M[mi] - M[mj] - (sy * nz - sz * ny);
+        const double vy = M[mi + 1] - M[mj + 1] - (sz * nx - sx * nz);
+        const double vz = M[mi + 2] - M[mj + 2] - (sx * ny - sy * nx);
+        const double mass_i = M[mi + 3], mass_j = M[mj + 3];
+        double fx, fy, fz;
+        contact::contact_force(k, G_n, mu, kc * mass_i * mass_j / (mass_i + mass_j), delta, nx, ny,
+                               nz, vx, vy, vz, fx, fy, fz);
+        bf[0][q] = fx;
+        bf[1][q] = fy;
+        bf[2][q] = fz;
+        // n x f; the torque on i is -a_i n x f, on j -a_j n x f.
+        bt[0][q] = ny * fz - nz * fy;
+        bt[1][q] = nz * fx - nx * fz;
+        bt[2][q] = nx * fy - ny * fx;
+        bd[q] = delta;
+        bai[q] = ai;
+        baj[q] = aj;
+        bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
+                                          fx * vx + fy * vy + fz * vz);
+        be[q] = contact::elastic_energy(k, delta);
+        bo[q] = delta * inv;  // delta / (r_i + r_j) = x / (1 + x), x = delta / dist
+      }
+      // The touching pairs of the chunk, without a branch per pair (which
+      // mispredicts: about a third of the listed pairs do not touch).
+      int nt = 0;
+      for (int q = 0; q < m; ++q) {
+        touch[nt] = static_cast<std::uint16_t>(q);
+        nt += bd[q] > 0;
+      }
+      for (int t = 0; t < nt; ++t) {
+        const int q = touch[t];
+        const std::uint32_t i = oc[q], j = nc[q];
+        Wrench& wi = W[i];
+        Wrench& wj = W[j];
+        for (int d = 0; d < 3; ++d) {
+          wi.f[d] += bf[d][q];
+          wi.t[d] -= bai[q] * bt[d][q];
+          wj.f[d] -= bf[d][q];
+          wj.t[d] -= baj[q] * bt[d][q];
+        }
+        elastic += be[q];
+        dissipation += bp[q];
+        overlap = std::max(overlap, bo[q]);
+        ++contacts;
+      }
+    }
+    slab_elastic_[s] = elastic;
+    slab_dissipation_[s] = dissipation;
+    slab_overlap_[s] = overlap / (1 + overlap);  // x / (1 + x) increases with x
+    slab_contacts_[s] = contacts;
+  };
   for (int colour = 0; colour < 2; ++colour) {
 #pragma omp parallel for schedule(dynamic, \
                                   1) if (static_cast <std::int64_t>(g_.size()) >= kParallelMin)
-    for (int s = colour; s < nslab; s += 2) {
-      double elastic = 0, overlap = 0, dissipation = 0;
-      std::size_t contacts = 0;
-      alignas(64) double bf[3][kChunk], bt[3][kChunk], bd[kChunk], bai[kChunk], baj[kChunk],
-          bp[kChunk];
-      const std::uint32_t p0 = start[slab_start_[s]], p1 = start[slab_start_[s + 1]];
-      for (std::uint32_t c0 = p0; c0 < p1; c0 += kChunk) {
-        const int m = static_cast<int>(std::min<std::uint32_t>(kChunk, p1 - c0));
-#pragma omp simd
-        for (int q = 0; q < m; ++q) {
-          const std::uint32_t i = own[c0 + q], j = nbr[c0 + q];
-          const Sphere& a = sph[i];
-          const Sphere& b = sph[j];
-          const Motion& u = mot[i];
-          const Motion& w = mot[j];
-          const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-          const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-          const double delta = std::max(0.0, a.r + b.r - dist);  // 0: not touching
-          const double inv = 1.0 / dist;
-          const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-          const double ai = a.r - 0.5 * delta, aj = b.r - 0.5 * delta;
-          // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
-          const double sx = ai * u.wx + aj * w.wx, sy = ai * u.wy + aj * w.wy,
-                       sz = ai * u.wz + aj * w.wz;
-          const double vx = u.vx - w.vx - (sy * nz - sz * ny);
-          const double vy = u.vy - w.vy - (sz * nx - sx * nz);
-          const double vz = u.vz - w.vz - (sx * ny - sy * nx);
-          double fx, fy, fz;
-          contact::contact_force(k, G_n, mu, kc * u.m * w.m / (u.m + w.m), delta, nx, ny, nz, vx,
-                                 vy, vz, fx, fy, fz);
-          bf[0][q] = fx;
-          bf[1][q] = fy;
-          bf[2][q] = fz;
-          // n x f; the torque on i is -a_i n x f, on j -a_j n x f.
-          bt[0][q] = ny * fz - nz * fy;
-          bt[1][q] = nz * fx - nx * fz;
-          bt[2][q] = nx * fy - ny * fx;
-          bd[q] = delta;
-          bai[q] = ai;
-          baj[q] = aj;
-          bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
-                                            fx * vx + fy * vy + fz * vz);
-        }
-        for (int q = 0; q < m; ++q) {
-          const double delta = bd[q];
-          if (delta <= 0) continue;
-          const std::uint32_t i = own[c0 + q], j = nbr[c0 + q];
-          Wrench& wi = W[i];
-          Wrench& wj = W[j];
-          for (int d = 0; d < 3; ++d) {
-            wi.f[d] += bf[d][q];
-            wi.t[d] -= bai[q] * bt[d][q];
-            wj.f[d] -= bf[d][q];
-            wj.t[d] -= baj[q] * bt[d][q];
-          }
-          ++NC[i];
-          ++NC[j];
-          elastic += contact::elastic_energy(k, delta);
-          dissipation += bp[q];
-          overlap = std::max(overlap, delta / (sph[i].r + sph[j].r));
-          ++contacts;
-        }
-      }
-      slab_elastic_[s] = elastic;
-      slab_dissipation_[s] = dissipation;
-      slab_overlap_[s] = overlap;
-      slab_contacts_[s] = contacts;
-    }
+    for (int s = colour; s < nslab; s += 2) slab(s);
   }
 }
 
@@ -469,7 +496,6 @@ void Engine::wall_forces() {
       W.t[0] -= a * (nrm[1] * f[2] - nrm[2] * f[1]);
       W.t[1] -= a * (nrm[2] * f[0] - nrm[0] * f[2]);
       W.t[2] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
-      ++ncontact[i];
       elastic += contact::elastic_energy(p_.k, delta);
       dissipation +=
           contact::dissipated_power(p_.k, delta, v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2],
@@ -506,6 +532,9 @@ void Engine::begin_step() {
   const bool all = !region_;
   const std::int64_t na = all ? n : static_cast<std::int64_t>(active_idx_.size());
   const std::uint32_t* idx = active_idx_.data();
+  // The force pass's packed copies are written here, while the grain is in
+  // cache, unless a rebuild is due anyway or the frozen grains' copies are stale.
+  const bool fuse = !dirty_ && !full_pack_ && sph_.size() == g_.size();
 #pragma omp parallel for schedule(static) if (na >= kParallelMin) reduction(max : maxd2)
   for (std::int64_t q = 0; q < na; ++q) {
     const std::int64_t i = all ? q : idx[q];
@@ -517,7 +546,9 @@ void Engine::begin_step() {
       const double dx = g_.x[i] - x0_[i], dy = g_.y[i] - y0_[i], dz = g_.z[i] - z0_[i];
       maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
     }
+    if (fuse) pack_one(i);
   }
+  packed_ = fuse;
   const double t1 = wall_seconds();
   times_.integrate += t1 - t0;
   if (dirty_ || maxd2 > 0.25 * p_.skin * p_.skin) {

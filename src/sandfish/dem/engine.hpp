@@ -145,8 +145,6 @@ class Engine {
   std::vector<Wrench> wrench;
   // Per-grain mass and inverse moment of inertia (kept in grain order).
   std::vector<double> mass, inv_mass, inv_inertia;
-  // Number of contacts of each grain in the last force pass (grains and walls).
-  std::vector<std::uint16_t> ncontact;
 
   // An external contact layer (a body) reports its contacts of this force
   // pass: the power it delivers to the medium (W), the power its contacts
@@ -164,6 +162,7 @@ class Engine {
       const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);
   void refresh_mass();
   void pack();
+  void pack_one(std::int64_t i);  // packed copies of grain i, its wrench set to gravity
   void mark_active();
   void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
   // Kinetic + potential energy of all grains plus the elastic energy of the
@@ -210,6 +209,7 @@ class Engine {
   std::vector<std::uint8_t> active_;
   std::vector<std::uint32_t> active_idx_, halo_;
   bool full_pack_ = true;  // frozen grains' packed copies are stale
+  bool packed_ = false;    // begin_step() packed the moving grains: pack() only clears the halo
   // Per-slab sums from the last force pass (summed in slab order: deterministic).
   std::vector<double> slab_elastic_, slab_overlap_, slab_dissipation_;
   std::vector<std::size_t> slab_contacts_;
