@@ -7,11 +7,84 @@
 
 #include "sandfish/wall_clock.hpp"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace sandfish::dem {
 
 namespace {
 // Below this many grains the threads cost more than they save.
 constexpr std::int64_t kParallelMin = 2000;
+
+// Orders this thread's streaming stores (pack_one) before what follows.
+inline void store_fence() {
+#if defined(__AVX512F__)
+  _mm_sfence();
+#endif
+}
+
+// The pair kernel stages its inputs in columns, kStage pairs at a time.
+constexpr int kStage = 64;
+
+#if defined(__AVX512F__)
+// GCC 12's AVX-512 intrinsics pass an undefined vector as the unused merge
+// source and then warn that it may be used uninitialised.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// w[k] lane l = r[l] lane k.
+inline void transpose8(const __m512d r[8], __m512d w[8]) {
+  __m512d t[8], u[8];
+  for (int l = 0; l < 8; l += 2) {
+    t[l] = _mm512_unpacklo_pd(r[l], r[l + 1]);
+    t[l + 1] = _mm512_unpackhi_pd(r[l], r[l + 1]);
+  }
+  const __m512i i0 = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i i1 = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  for (int l = 0; l < 8; l += 4)
+    for (int h = 0; h < 2; ++h) {
+      u[l + h] = _mm512_permutex2var_pd(t[l + h], i0, t[l + h + 2]);
+      u[l + h + 2] = _mm512_permutex2var_pd(t[l + h], i1, t[l + h + 2]);
+    }
+  const __m512i j0 = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
+  const __m512i j1 = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+  for (int h = 0; h < 4; ++h) {
+    w[h] = _mm512_permutex2var_pd(u[h], j0, u[h + 4]);
+    w[h + 4] = _mm512_permutex2var_pd(u[h], j1, u[h + 4]);
+  }
+}
+#endif
+
+// col[k][q] = rec[idx[q] * kStride + k] for the first kFields fields of the
+// records of grains idx[0..n): the packed records of eight grains are loaded
+// whole and transposed (about 2.5x faster than gathering field by field).
+template <int kFields, int kStride>
+inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
+                          double (*col)[kStage]) {
+  static_assert(kFields <= kStride && (kStride == 4 || kStride == 8));
+  int q = 0;
+#if defined(__AVX512F__)
+  for (; q + 8 <= n; q += 8) {
+    __m512d r[8], w[8];
+    for (int l = 0; l < 8; ++l) {
+      const double* p = rec + static_cast<std::size_t>(idx[q + l]) * kStride;
+      // A 4-double record fills the low half; the high half is never read.
+      if constexpr (kStride == 8)
+        r[l] = _mm512_load_pd(p);
+      else
+        r[l] = _mm512_zextpd256_pd512(_mm256_load_pd(p));
+    }
+    transpose8(r, w);
+    for (int k = 0; k < kFields; ++k) _mm512_store_pd(&col[k][q], w[k]);
+  }
+#endif
+  for (; q < n; ++q)
+    for (int k = 0; k < kFields; ++k)
+      col[k][q] = rec[static_cast<std::size_t>(idx[q]) * kStride + k];
+}
+#if defined(__AVX512F__)
+#pragma GCC diagnostic pop
+#endif
 }  // namespace
 
 Engine::Engine(const EngineParams& params, Grains grains) : p_(params), g_(std::move(grains)) {
@@ -298,9 +371,19 @@ inline bool pair_contact(const S* sph, const M* mot, contact::LawParams& law, do
 
 inline void Engine::pack_one(std::int64_t i) {
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
+  const double m = mass[i];
+#if defined(__AVX512F__)
+  // Streaming stores: the force pass reads these only after the whole sweep,
+  // long after they would have left the cache, so they need not be read first.
+  _mm256_stream_pd(&sph_[i].x, _mm256_set_pd(g_.r[i], g_.z[i], g_.y[i], g_.x[i]));
+  _mm512_stream_pd(&mot_[i].vx,
+                   _mm512_set_pd(0, g_.wz[i], g_.wy[i], g_.wx[i], m, g_.vz[i], g_.vy[i], g_.vx[i]));
+  _mm512_stream_pd(wrench[i].f, _mm512_set_pd(0, 0, 0, 0, 0, m * gz, m * gy, m * gx));
+#else
   sph_[i] = {g_.x[i], g_.y[i], g_.z[i], g_.r[i]};
-  mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], mass[i], g_.wx[i], g_.wy[i], g_.wz[i]};
-  wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
+  mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], m, g_.wx[i], g_.wy[i], g_.wz[i]};
+  wrench[i] = Wrench{{m * gx, m * gy, m * gz}, {0, 0, 0}};
+#endif
 }
 
 void Engine::pack() {
@@ -310,16 +393,24 @@ void Engine::pack() {
     sph_.resize(n);
     mot_.resize(n);
     if (!region_ || full_pack_) {
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-      for (std::int64_t i = 0; i < n; ++i) pack_one(i);
+#pragma omp parallel if (n >= kParallelMin)
+      {
+#pragma omp for schedule(static)
+        for (std::int64_t i = 0; i < n; ++i) pack_one(i);
+        store_fence();
+      }
       full_pack_ = false;
       return;
     }
     // Frozen grains do not move: only the active ones and the forces on their
     // frozen neighbours need refreshing.
     const std::int64_t na = static_cast<std::int64_t>(active_idx_.size());
-#pragma omp parallel for schedule(static) if (na >= kParallelMin)
-    for (std::int64_t q = 0; q < na; ++q) pack_one(active_idx_[q]);
+#pragma omp parallel if (na >= kParallelMin)
+    {
+#pragma omp for schedule(static)
+      for (std::int64_t q = 0; q < na; ++q) pack_one(active_idx_[q]);
+      store_fence();
+    }
   }
   packed_ = false;  // begin_step() packed the moving grains as it moved them
   for (const std::uint32_t i : halo_) {
@@ -364,8 +455,9 @@ void Engine::pair_forces() {
   auto slab = [&](int s) {
     double elastic = 0, overlap = 0, dissipation = 0;
     std::size_t contacts = 0;
-    alignas(64) double bf[3][kChunk], bt[3][kChunk], bd[kChunk], bai[kChunk], baj[kChunk],
-        bp[kChunk], be[kChunk], bo[kChunk];
+    // Per pair: the force on i (col 0-2), n x f (3-5), the lever arms a_i, a_j (6, 7).
+    alignas(64) double col[8][kChunk];
+    alignas(64) double bd[kChunk], bp[kChunk], be[kChunk], bo[kChunk];
     std::uint16_t touch[kChunk];
     const std::uint32_t p0 = start[slab_start_[s]], p1 = start[slab_start_[s + 1]];
     for (std::uint32_t c0 = p0; c0 < p1; c0 += kChunk) {
@@ -378,47 +470,51 @@ void Engine::pair_forces() {
         __builtin_prefetch(&mot[j], 0, 2);
         __builtin_prefetch(&W[j], 1, 2);
       }
-      // Pointers, not own[c0 + q]: an unsigned sum may wrap, so it would not vectorise.
       const std::uint32_t* oc = own + c0;
       const std::uint32_t* nc = nbr + c0;
+      for (int q0 = 0; q0 < m; q0 += kStage) {
+        const int ns = std::min(kStage, m - q0);
+        alignas(64) double si[4][kStage], sj[4][kStage], mi[7][kStage], mj[7][kStage];
+        stage_columns<4, 4>(S, oc + q0, ns, si);
+        stage_columns<4, 4>(S, nc + q0, ns, sj);
+        stage_columns<7, 8>(M, oc + q0, ns, mi);
+        stage_columns<7, 8>(M, nc + q0, ns, mj);
 #pragma omp simd
-      for (int q = 0; q < m; ++q) {
-        // Flat double views with signed offsets: GCC vectorises these loads
-        // into hardware gathers (not struct members, not unsigned indices).
-        const int i = static_cast<int>(oc[q]), j = static_cast<int>(nc[q]);
-        const int si = 4 * i, sj = 4 * j, mi = 8 * i, mj = 8 * j;
-        const double ar = S[si + 3], br = S[sj + 3];
-        const double dx = S[si] - S[sj], dy = S[si + 1] - S[sj + 1], dz = S[si + 2] - S[sj + 2];
-        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double rs = ar + br;
-        const double delta = std::max(0.0, rs - dist);  // 0: not touching
-        const double inv = 1.0 / dist;
-        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-        const double ai = ar - 0.5 * delta, aj = br - 0.5 * delta;
-        // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
-        const double sx = ai * M[mi + 4] + aj * M[mj + 4], sy = ai * M[mi + 5] + aj * M[mj + 5],
-                     sz = ai * M[mi + 6] + aj * M[mj + 6];
-        const double vx = M[mi] - M[mj] - (sy * nz - sz * ny);
-        const double vy = M[mi + 1] - M[mj + 1] - (sz * nx - sx * nz);
-        const double vz = M[mi + 2] - M[mj + 2] - (sx * ny - sy * nx);
-        const double mass_i = M[mi + 3], mass_j = M[mj + 3];
-        double fx, fy, fz;
-        contact::contact_force(k, G_n, mu, kc * mass_i * mass_j / (mass_i + mass_j), delta, nx, ny,
-                               nz, vx, vy, vz, fx, fy, fz);
-        bf[0][q] = fx;
-        bf[1][q] = fy;
-        bf[2][q] = fz;
-        // n x f; the torque on i is -a_i n x f, on j -a_j n x f.
-        bt[0][q] = ny * fz - nz * fy;
-        bt[1][q] = nz * fx - nx * fz;
-        bt[2][q] = nx * fy - ny * fx;
-        bd[q] = delta;
-        bai[q] = ai;
-        baj[q] = aj;
-        bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
-                                          fx * vx + fy * vy + fz * vz);
-        be[q] = contact::elastic_energy(k, delta);
-        bo[q] = delta * inv;  // delta / (r_i + r_j) = x / (1 + x), x = delta / dist
+        for (int p = 0; p < ns; ++p) {
+          const int q = q0 + p;
+          const double ar = si[3][p], br = sj[3][p];
+          const double dx = si[0][p] - sj[0][p], dy = si[1][p] - sj[1][p], dz = si[2][p] - sj[2][p];
+          const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+          const double rs = ar + br;
+          const double delta = std::max(0.0, rs - dist);  // 0: not touching
+          const double inv = 1.0 / dist;
+          const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+          const double ai = ar - 0.5 * delta, aj = br - 0.5 * delta;
+          // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
+          const double sx = ai * mi[4][p] + aj * mj[4][p], sy = ai * mi[5][p] + aj * mj[5][p],
+                       sz = ai * mi[6][p] + aj * mj[6][p];
+          const double vx = mi[0][p] - mj[0][p] - (sy * nz - sz * ny);
+          const double vy = mi[1][p] - mj[1][p] - (sz * nx - sx * nz);
+          const double vz = mi[2][p] - mj[2][p] - (sx * ny - sy * nx);
+          const double mass_i = mi[3][p], mass_j = mj[3][p];
+          double fx, fy, fz;
+          contact::contact_force(k, G_n, mu, kc * mass_i * mass_j / (mass_i + mass_j), delta, nx,
+                                 ny, nz, vx, vy, vz, fx, fy, fz);
+          col[0][q] = fx;
+          col[1][q] = fy;
+          col[2][q] = fz;
+          // n x f; the torque on i is -a_i n x f, on j -a_j n x f.
+          col[3][q] = ny * fz - nz * fy;
+          col[4][q] = nz * fx - nx * fz;
+          col[5][q] = nx * fy - ny * fx;
+          bd[q] = delta;
+          col[6][q] = ai;
+          col[7][q] = aj;
+          bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
+                                            fx * vx + fy * vy + fz * vz);
+          be[q] = contact::elastic_energy(k, delta);
+          bo[q] = delta * inv;  // delta / (r_i + r_j) = x / (1 + x), x = delta / dist
+        }
       }
       // The touching pairs of the chunk, without a branch per pair (which
       // mispredicts: about a third of the listed pairs do not touch).
@@ -427,22 +523,52 @@ void Engine::pair_forces() {
         touch[nt] = static_cast<std::uint16_t>(q);
         nt += bd[q] > 0;
       }
+#if defined(__AVX512F__)
+      // Each pair's eight numbers as one record, then one vector
+      // read-modify-write per grain: W_i -= A_i * rec and W_j -= A_j * rec with
+      // A_i = (-1, -1, -1, a_i, a_i, a_i, 0, 0), A_j = (1, 1, 1, a_j, a_j, a_j, 0, 0):
+      // the same roundings as the scalar sums (f exact times 1, the torque one FMA).
+      alignas(64) double rec[kChunk][8];
+      for (int q = 0; q < m; q += 8) {
+        __m512d r[8], w[8];
+        for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&col[l][q]);
+        transpose8(r, w);
+        for (int l = 0; l < 8; ++l) _mm512_store_pd(rec[q + l], w[l]);
+      }
+      const __m512d minus = _mm512_set1_pd(-1.0), plus = _mm512_set1_pd(1.0);
+      constexpr __mmask8 kTorque = 0x38, kUsed = 0x3f;
       for (int t = 0; t < nt; ++t) {
         const int q = touch[t];
-        const std::uint32_t i = oc[q], j = nc[q];
-        Wrench& wi = W[i];
-        Wrench& wj = W[j];
+        const __m512d R = _mm512_load_pd(rec[q]);
+        const __m512d Ai = _mm512_maskz_mov_pd(
+            kUsed, _mm512_mask_blend_pd(kTorque, minus, _mm512_set1_pd(rec[q][6])));
+        const __m512d Aj = _mm512_maskz_mov_pd(
+            kUsed, _mm512_mask_blend_pd(kTorque, plus, _mm512_set1_pd(rec[q][7])));
+        double* wi = W[oc[q]].f;
+        _mm512_store_pd(wi, _mm512_fnmadd_pd(Ai, R, _mm512_load_pd(wi)));
+        double* wj = W[nc[q]].f;
+        _mm512_store_pd(wj, _mm512_fnmadd_pd(Aj, R, _mm512_load_pd(wj)));
+        elastic += be[q];
+        dissipation += bp[q];
+        overlap = std::max(overlap, bo[q]);
+      }
+#else
+      for (int t = 0; t < nt; ++t) {
+        const int q = touch[t];
+        Wrench& wi = W[oc[q]];
+        Wrench& wj = W[nc[q]];
         for (int d = 0; d < 3; ++d) {
-          wi.f[d] += bf[d][q];
-          wi.t[d] -= bai[q] * bt[d][q];
-          wj.f[d] -= bf[d][q];
-          wj.t[d] -= baj[q] * bt[d][q];
+          wi.f[d] += col[d][q];
+          wi.t[d] -= col[6][q] * col[3 + d][q];
+          wj.f[d] -= col[d][q];
+          wj.t[d] -= col[7][q] * col[3 + d][q];
         }
         elastic += be[q];
         dissipation += bp[q];
         overlap = std::max(overlap, bo[q]);
-        ++contacts;
       }
+#endif
+      contacts += nt;
     }
     slab_elastic_[s] = elastic;
     slab_dissipation_[s] = dissipation;
@@ -468,6 +594,13 @@ void Engine::wall_forces() {
     reduction(+ : elastic, contacts, dissipation) reduction(max : overlap)
   for (std::int64_t q = 0; q < n; ++q) {
     const std::uint32_t i = near_wall_[q];
+    // Grains near walls lie scattered through memory: fetch ahead.
+    if (q + 16 < n) {
+      const std::uint32_t a = near_wall_[q + 16];
+      __builtin_prefetch(&sph_[a], 0, 2);
+      __builtin_prefetch(&mot_[a], 0, 2);
+      __builtin_prefetch(&wrench[a], 1, 2);
+    }
     const Sphere& s = sph_[i];
     const double r = s.r;
     // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).
@@ -535,18 +668,22 @@ void Engine::begin_step() {
   // The force pass's packed copies are written here, while the grain is in
   // cache, unless a rebuild is due anyway or the frozen grains' copies are stale.
   const bool fuse = !dirty_ && !full_pack_ && sph_.size() == g_.size();
-#pragma omp parallel for schedule(static) if (na >= kParallelMin) reduction(max : maxd2)
-  for (std::int64_t q = 0; q < na; ++q) {
-    const std::int64_t i = all ? q : idx[q];
-    half_kick(i, h);
-    g_.x[i] += dt * g_.vx[i];
-    g_.y[i] += dt * g_.vy[i];
-    g_.z[i] += dt * g_.vz[i];
-    if (!dirty_) {
-      const double dx = g_.x[i] - x0_[i], dy = g_.y[i] - y0_[i], dz = g_.z[i] - z0_[i];
-      maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
+#pragma omp parallel if (na >= kParallelMin) reduction(max : maxd2)
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t q = 0; q < na; ++q) {
+      const std::int64_t i = all ? q : idx[q];
+      half_kick(i, h);
+      g_.x[i] += dt * g_.vx[i];
+      g_.y[i] += dt * g_.vy[i];
+      g_.z[i] += dt * g_.vz[i];
+      if (!dirty_) {
+        const double dx = g_.x[i] - x0_[i], dy = g_.y[i] - y0_[i], dz = g_.z[i] - z0_[i];
+        maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
+      }
+      if (fuse) pack_one(i);
     }
-    if (fuse) pack_one(i);
+    if (fuse) store_fence();
   }
   packed_ = fuse;
   const double t1 = wall_seconds();

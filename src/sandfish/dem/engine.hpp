@@ -16,6 +16,7 @@
 // contributions in a fixed order whatever the thread count, so results are
 // bit-identical run to run and across thread counts (tests/dem/test_engine).
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -81,6 +82,8 @@ struct alignas(64) Wrench {
   double f[3];  // N
   double t[3];  // N m
 };
+static_assert(offsetof(Wrench, t) == 3 * sizeof(double),
+              "the pair kernel updates f and t as one vector");
 
 // An axis-aligned box, m.
 struct Region {
