@@ -278,6 +278,22 @@ TEST(Determinism, BitIdenticalRunToRunAndAcrossThreadCounts) {
   EXPECT_EQ(a, poured_hash(2, 1500));
 }
 
+// finish_step() defers its half-kick to the next begin_step()'s sweep; a
+// read of the grains applies it at once. Reading every step (the kick in its
+// own pass each time) and never reading must give the same bits, through the
+// pour's rebuilds.
+TEST(Determinism, DeferredHalfKickIsInvisible) {
+  const auto reference = poured_hash(2, 1500);
+  dem::Engine e = pouring_engine();
+  double kinetic = 0;
+  for (int s = 0; s < 1500; ++s) {
+    e.step();
+    kinetic += e.thermo().kinetic;  // reads the velocities of time()
+  }
+  EXPECT_GT(kinetic, 0);
+  EXPECT_EQ(state_hash(e.grains()), reference);
+}
+
 // An active region that holds every grain changes nothing, bit for bit, while
 // grains pour (many rebuilds, every code path of the region).
 TEST(ActiveRegion, CoveringEveryGrainIsBitIdentical) {

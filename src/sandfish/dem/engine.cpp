@@ -92,6 +92,7 @@ Engine::Engine(const EngineParams& params, Grains grains) : p_(params), g_(std::
 }
 
 void Engine::invalidate() {
+  settle();
   dirty_ = true;
   regrained_ = true;
   forces_valid_ = false;
@@ -118,6 +119,7 @@ void Engine::refresh_mass() {
 }
 
 void Engine::rebuild() {
+  settle();
   const std::size_t n = g_.size();
   ++rebuilds_;
   // Energy moved in or out of the account by active-region changes: the
@@ -272,6 +274,7 @@ void Engine::rebuild() {
 }
 
 double Engine::tracked_energy() const {
+  settle();
   const std::size_t n = g_.size();
   const Thermo t = thermo();
   double E = t.kinetic + t.potential;
@@ -387,6 +390,7 @@ inline void Engine::pack_one(std::int64_t i) {
 }
 
 void Engine::pack() {
+  settle();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
   if (!packed_) {
@@ -420,6 +424,7 @@ void Engine::pack() {
 
 void Engine::for_each_contact_impl(
     const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn) {
+  settle();
   if (dirty_) rebuild();
   pack();
   contact::LawParams law{p_.k, p_.G_n, p_.mu_pp, 0};
@@ -668,11 +673,15 @@ void Engine::begin_step() {
   // The force pass's packed copies are written here, while the grain is in
   // cache, unless a rebuild is due anyway or the frozen grains' copies are stale.
   const bool fuse = !dirty_ && !full_pack_ && sph_.size() == g_.size();
+  // The last step's second half-kick, if deferred, then this step's first.
+  const bool pending = kick_pending_;
+  kick_pending_ = false;
 #pragma omp parallel if (na >= kParallelMin) reduction(max : maxd2)
   {
 #pragma omp for schedule(static)
     for (std::int64_t q = 0; q < na; ++q) {
       const std::int64_t i = all ? q : idx[q];
+      if (pending) half_kick(i, h);
       half_kick(i, h);
       g_.x[i] += dt * g_.vx[i];
       g_.y[i] += dt * g_.vy[i];
@@ -695,6 +704,7 @@ void Engine::begin_step() {
 }
 
 void Engine::compute_forces() {
+  settle();
   if (dirty_) rebuild();
   const double t0 = wall_seconds();
   pack();  // also sets gravity and clears the contact counts
@@ -708,7 +718,11 @@ void Engine::compute_forces() {
   forces_valid_ = true;
 }
 
-void Engine::finish_step() {
+void Engine::settle() const {
+  if (!kick_pending_) return;
+  // Logically const: the state is the same velocity-Verlet step either way.
+  auto* self = const_cast<Engine*>(this);
+  self->kick_pending_ = false;
   const double t0 = wall_seconds();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt;
@@ -716,7 +730,15 @@ void Engine::finish_step() {
   const std::int64_t na = all ? n : static_cast<std::int64_t>(active_idx_.size());
   const std::uint32_t* idx = active_idx_.data();
 #pragma omp parallel for schedule(static) if (na >= kParallelMin)
-  for (std::int64_t q = 0; q < na; ++q) half_kick(all ? q : idx[q], h);
+  for (std::int64_t q = 0; q < na; ++q) self->half_kick(all ? q : idx[q], h);
+  self->times_.integrate += wall_seconds() - t0;
+}
+
+void Engine::finish_step() {
+  // The second half-kick is deferred: the next begin_step() applies it in the
+  // same sweep as its own (the same two roundings, one pass over memory), and
+  // anything that reads the grains before then gets it first (settle()).
+  kick_pending_ = true;
   // The energy account: the powers of this step's force pass over the step.
   double diss = wall_dissipation_ + ext_dissipation_;
   for (const double d : slab_dissipation_) diss += d;
@@ -724,7 +746,6 @@ void Engine::finish_step() {
   input_work_ += p_.dt * ext_power_;
   time_ += p_.dt;
   ++steps_;
-  times_.integrate += wall_seconds() - t0;
 }
 
 void Engine::step() {
@@ -761,6 +782,7 @@ void Engine::grains_in_box(const std::array<double, 3>& lo, const std::array<dou
 }
 
 Thermo Engine::thermo() const {
+  settle();
   Thermo t;
   const std::size_t n = g_.size();
   for (std::size_t i = 0; i < n; ++i) {

@@ -100,11 +100,20 @@ class Engine {
   void begin_step();
   // Grain-grain, grain-wall and gravity forces into `wrench` (overwrites).
   void compute_forces();
-  // Second half-kick; advances time.
+  // Second half-kick (deferred to the next begin_step() or the next read of
+  // the grains); advances time.
   void finish_step();
 
-  const Grains& grains() const { return g_; }
-  Grains& grains_mutable() { return g_; }
+  // Both apply a deferred half-kick first (finish_step()), so the velocities
+  // are those of time().
+  const Grains& grains() const {
+    settle();
+    return g_;
+  }
+  Grains& grains_mutable() {
+    settle();
+    return g_;
+  }
   const EngineParams& params() const { return p_; }
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
@@ -165,6 +174,7 @@ class Engine {
       const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);
   void refresh_mass();
   void pack();
+  void settle() const;            // applies a deferred second half-kick
   void pack_one(std::int64_t i);  // packed copies of grain i, its wrench set to gravity
   void mark_active();
   void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
@@ -211,8 +221,9 @@ class Engine {
   bool region_at_build_ = false;  // the last rebuild had a region
   std::vector<std::uint8_t> active_;
   std::vector<std::uint32_t> active_idx_, halo_;
-  bool full_pack_ = true;  // frozen grains' packed copies are stale
-  bool packed_ = false;    // begin_step() packed the moving grains: pack() only clears the halo
+  bool full_pack_ = true;      // frozen grains' packed copies are stale
+  bool kick_pending_ = false;  // finish_step()'s half-kick not yet applied
+  bool packed_ = false;        // begin_step() packed the moving grains: pack() only clears the halo
   // Per-slab sums from the last force pass (summed in slab order: deterministic).
   std::vector<double> slab_elastic_, slab_overlap_, slab_dissipation_;
   std::vector<std::size_t> slab_contacts_;
