@@ -115,12 +115,6 @@ def write_lammps(bed, dt, steps, path, mean_overlap):
         f.write("\n".join(lines) + "\n")
 
 
-def best_of(n, fn):
-    """The fastest of n runs (the machine is shared: the minimum is the least disturbed)."""
-    runs = [fn() for _ in range(n)]
-    return min(runs, key=lambda r: r[0])
-
-
 def run_lammps(path, ranks):
     cmd = ["lmp", "-in", os.path.basename(path), "-log", "none", "-nocite"]
     if ranks > 1:
@@ -194,26 +188,40 @@ def main():
         bpath = os.path.join(work, "bed.h5")
         write_sandfish_bed(bed, bpath)
         res = {"n": n}
-        for t in (1, 2):
-            loop, steps, ph = best_of(a.repeat, lambda: run_sandfish(bpath, dt, a.steps, t, work))
-            res[f"sf{t}"] = 1e9 * loop / (n * steps)
-            res[f"sf{t}_ph"] = {k: 1e9 * v / (n * steps) for k, v in ph.items()}
+        # Rounds, each running every configuration once, so that a shared
+        # host's slow spells hit all of them alike; the fastest run of each
+        # counts, and the ratio is also taken round by round.
+        configs = [(f"sf{t}", lambda t=t: run_sandfish(bpath, dt, a.steps, t, work)) for t in (1, 2)]
         if not a.no_lammps:
             write_lammps(bed, dt, a.steps, os.path.join(work, "in.bench"), 1e-6)
-            for r in (1, 2):
-                loop, steps, atoms, ph = best_of(a.repeat, lambda: run_lammps(os.path.join(work, "in.bench"), r))
-                res[f"lmp{r}"] = 1e9 * loop / (atoms * steps)
-                res[f"lmp{r}_ph"] = {k: 1e9 * v / (atoms * steps) for k, v in ph.items()}
+            configs += [(f"lmp{r}", lambda r=r: run_lammps(os.path.join(work, "in.bench"), r))
+                        for r in (1, 2)]
+        runs = {k: [] for k, _ in configs}
+        for _ in range(a.repeat):
+            for k, fn in configs:
+                runs[k].append(fn())
+        for k, rs in runs.items():
+            if k.startswith("sf"):
+                loop, steps, ph = min(rs, key=lambda r: r[0])
+                atoms = n
+            else:
+                loop, steps, atoms, ph = min(rs, key=lambda r: r[0])
+            res[k] = 1e9 * loop / (atoms * steps)
+            res[f"{k}_ph"] = {q: 1e9 * v / (atoms * steps) for q, v in ph.items()}
+        if "lmp2" in runs:
+            res["round_ratios"] = sorted(l[0] / s_[0] for s_, l in zip(runs["sf2"], runs["lmp2"]))
         rows.append(res)
         print(json.dumps(res, indent=None))
     # Table.
     hdr = ("| grains | sandfish 1 thread | sandfish 2 threads | LAMMPS 1 rank | LAMMPS 2 ranks "
-           "| speed-up vs LAMMPS (2 vs 2) |\n|---|---|---|---|---|---|\n")
+           "| speed-up vs LAMMPS (2 vs 2) | round by round |\n|---|---|---|---|---|---|---|\n")
     body = ""
     for r in rows:
         l1, l2 = r.get("lmp1", float("nan")), r.get("lmp2", float("nan"))
+        rr = r.get("round_ratios", [])
+        spread = f"{rr[0]:.2f}–{rr[-1]:.2f}× (median {rr[len(rr) // 2]:.2f}×)" if rr else ""
         body += (f"| {r['n']} | {r['sf1']:.1f} | {r['sf2']:.1f} | {l1:.1f} | {l2:.1f} | "
-                 f"{l2 / r['sf2']:.2f}× |\n")
+                 f"{l2 / r['sf2']:.2f}× | {spread} |\n")
     phase = "\n| grains | threads | neighbour | pair | wall | integrate | output |\n|---|---|---|---|---|---|---|\n"
     for r in rows:
         for t in (1, 2):
@@ -229,7 +237,8 @@ def main():
                 lphase += (f"| {r['n']} | {k} | {p.get('Pair', 0):.1f} | {p.get('Neigh', 0):.1f} | "
                            f"{p.get('Comm', 0):.1f} | {p.get('Modify', 0):.1f} | {p.get('Other', 0):.1f} |\n")
     text = (f"ns per grain-step (lower is better), {a.steps} steps of a settled bed, dt = {dt:.4g} s, "
-            f"fastest of {a.repeat} runs.\n\n"
+            f"fastest of {a.repeat} rounds (each round runs every configuration once; "
+            "'round by round' is the range of the 2-vs-2 ratio within a round).\n\n"
             + hdr + body + "\nsandfish phases (ns per grain-step):\n" + phase
             + ("\nLAMMPS phases (ns per grain-step):\n" + lphase if lphase else "")
             + f"\nCopy bandwidth (numpy, one core): {bw / 1e9:.1f} GB/s.\n")

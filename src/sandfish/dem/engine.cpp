@@ -456,7 +456,7 @@ void Engine::pair_forces() {
   // A slab's pairs are processed in chunks: first the contact law for every
   // pair of the chunk (reads only, so it vectorises), then the forces are
   // added to both grains in list order (so the sums do not depend on threads).
-  constexpr int kChunk = 256;
+  constexpr int kChunk = 64;
   auto slab = [&](int s) {
     double elastic = 0, overlap = 0, dissipation = 0;
     std::size_t contacts = 0;
