@@ -148,16 +148,36 @@ def run_sandfish(bed_path, dt, steps, threads, work):
     return s["performance"]["loop_s"], s["time"]["steps"], s["performance"]["phases_s"]
 
 
-def stream_bandwidth():
-    """Bytes/s of a large copy (read + write), numpy, one core."""
+def _copy_rate(barrier=None):
     a = np.ones(2 ** 25)
     b = np.empty_like(a)
     best = 0
     for _ in range(5):
+        if barrier is not None:
+            barrier.wait()
         t = time.perf_counter()
         np.copyto(b, a)
         best = max(best, 2 * a.nbytes / (time.perf_counter() - t))
     return best
+
+
+def _copy_worker(barrier, out):
+    out.put(_copy_rate(barrier))
+
+
+def stream_bandwidth():
+    """Bytes/s of a large copy (read + write), numpy: one core alone, and the
+    sum of two copies running at once on both cores."""
+    import multiprocessing as mp
+    one = _copy_rate()
+    barrier, out = mp.Barrier(2), mp.Queue()
+    procs = [mp.Process(target=_copy_worker, args=(barrier, out)) for _ in range(2)]
+    for p in procs:
+        p.start()
+    two = out.get() + out.get()
+    for p in procs:
+        p.join()
+    return one, two
 
 
 def main():
@@ -178,7 +198,7 @@ def main():
     bw = stream_bandwidth()
     rows = []
     print(f"bed {a.bed}: {len(full['r'])} grains; dt = {dt:.4g} s; {a.steps} steps; "
-          f"copy bandwidth {bw / 1e9:.1f} GB/s (numpy, one core)")
+          f"copy bandwidth {bw[0] / 1e9:.1f} GB/s on one core, {bw[1] / 1e9:.1f} GB/s on two (numpy)")
     for n in [int(s) for s in a.sizes.split(",")]:
         n = min(n, len(full["r"]))
         bed = trim(full, n)
@@ -241,7 +261,8 @@ def main():
             "'round by round' is the range of the 2-vs-2 ratio within a round).\n\n"
             + hdr + body + "\nsandfish phases (ns per grain-step):\n" + phase
             + ("\nLAMMPS phases (ns per grain-step):\n" + lphase if lphase else "")
-            + f"\nCopy bandwidth (numpy, one core): {bw / 1e9:.1f} GB/s.\n")
+            + f"\nCopy bandwidth (numpy, read + write): {bw[0] / 1e9:.1f} GB/s on one core, "
+            f"{bw[1] / 1e9:.1f} GB/s on two at once.\n")
     print(text)
     if a.table:
         with open(a.table, "w") as f:

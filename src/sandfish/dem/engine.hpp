@@ -15,6 +15,14 @@
 // grain, so threads never share a write. Every grain receives its pair
 // contributions in a fixed order whatever the thread count, so results are
 // bit-identical run to run and across thread counts (tests/dem/test_engine).
+//
+// Speed (docs/benchmark.md): the first half-kick's sweep also writes the
+// packed copies the force kernels read (streaming stores); finish_step()'s
+// half-kick is deferred into the next sweep (settle() applies it first for any
+// reader); with AVX-512 the pair kernel loads eight packed records whole and
+// transposes them instead of gathering field by field, and adds each
+// contact's force and torque to a grain as one vector, with the scalar
+// code's roundings (same bits); a build without AVX-512 runs the scalar code.
 #include <array>
 #include <cstddef>
 #include <cstdint>
