@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Build sandfish and run the default scene: the README's main command.
-# 1. prepare the small bed (scenes/bed_swim_small.yaml, ~2 min; skipped when
+# 1. prepare the small bed (scenes/bed_swim_small.yaml, ~1.5 min; skipped when
 #    runs/bed_swim_small/bed.h5 exists), 2. swim one cycle in it
-#    (scenes/default.yaml, ~4 min), 3. draw the paper's figures for the run.
+#    (scenes/default.yaml, ~2.5 min), 3. draw the paper's figures for the run.
 # With an argument, runs that scene instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
