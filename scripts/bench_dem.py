@@ -4,11 +4,14 @@
 For each size N, the N lowest grains of a settled bed (a shallower bed of the
 same floor, itself settled) are stepped for --steps steps with sandfish on 1
 and 2 threads and with LAMMPS (pair_style granular, same law) on 1 and 2 MPI
-ranks. Prints ns per grain-step, phase by phase, the ratio, and an estimate of
-the memory-traffic bound. Writes the table as Markdown to --table.
+ranks, in --repeat rounds (each round runs every configuration once, so a
+shared host's slow spells hit them alike). Prints ns per grain-step of the
+fastest run, phase by phase, the 2-vs-2 ratio (also round by round), and the
+copy bandwidth of one and of two cores for the memory-traffic bound. Writes
+the table as Markdown to --table.
 
 usage: /usr/bin/python3 scripts/bench_dem.py BED.h5 [--sizes 20000,50000,181469]
-       [--steps 400] [--work bench/work] [--table docs/benchmark-table.md]
+       [--steps 400] [--repeat 3] [--work bench/work] [--table docs/benchmark-table.md]
        [--no-lammps] [--sandfish build/sandfish]
 
 The LAMMPS input reproduces sandfish's law exactly for the normal force

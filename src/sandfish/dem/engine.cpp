@@ -57,7 +57,7 @@ inline void transpose8(const __m512d r[8], __m512d w[8]) {
 
 // col[k][q] = rec[idx[q] * kStride + k] for the first kFields fields of the
 // records of grains idx[0..n): the packed records of eight grains are loaded
-// whole and transposed (about 2.5x faster than gathering field by field).
+// whole and transposed (faster than gathering field by field: docs/benchmark.md).
 template <int kFields, int kStride>
 inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
                           double (*col)[kStage]) {
@@ -534,12 +534,15 @@ void Engine::pair_forces() {
       // A_i = (-1, -1, -1, a_i, a_i, a_i, 0, 0), A_j = (1, 1, 1, a_j, a_j, a_j, 0, 0):
       // the same roundings as the scalar sums (f exact times 1, the torque one FMA).
       alignas(64) double rec[kChunk][8];
-      for (int q = 0; q < m; q += 8) {
+      int q8 = 0;
+      for (; q8 + 8 <= m; q8 += 8) {
         __m512d r[8], w[8];
-        for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&col[l][q]);
+        for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&col[l][q8]);
         transpose8(r, w);
-        for (int l = 0; l < 8; ++l) _mm512_store_pd(rec[q + l], w[l]);
+        for (int l = 0; l < 8; ++l) _mm512_store_pd(rec[q8 + l], w[l]);
       }
+      for (; q8 < m; ++q8)
+        for (int l = 0; l < 8; ++l) rec[q8][l] = col[l][q8];
       const __m512d minus = _mm512_set1_pd(-1.0), plus = _mm512_set1_pd(1.0);
       constexpr __mmask8 kTorque = 0x38, kUsed = 0x3f;
       for (int t = 0; t < nt; ++t) {
@@ -707,7 +710,7 @@ void Engine::compute_forces() {
   settle();
   if (dirty_) rebuild();
   const double t0 = wall_seconds();
-  pack();  // also sets gravity and clears the contact counts
+  pack();  // also sets the wrenches to the weight
   pair_forces();
   const double t1 = wall_seconds();
   times_.pair += t1 - t0;
