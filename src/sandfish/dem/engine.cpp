@@ -24,8 +24,9 @@ inline void store_fence() {
 #endif
 }
 
-// The pair kernel stages its inputs in columns, kStage pairs at a time.
-constexpr int kStage = 64;
+// The pair kernel takes a slab's pairs kChunk at a time (its buffers, with the
+// staged inputs, fit L1; the prefetch runs one chunk ahead).
+constexpr int kChunk = 64;
 
 #if defined(__AVX512F__)
 // GCC 12's AVX-512 intrinsics pass an undefined vector as the unused merge
@@ -60,7 +61,7 @@ inline void transpose8(const __m512d r[8], __m512d w[8]) {
 // whole and transposed (faster than gathering field by field: docs/benchmark.md).
 template <int kFields, int kStride>
 inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
-                          double (*col)[kStage]) {
+                          double (*col)[kChunk]) {
   static_assert(kFields <= kStride && (kStride == 4 || kStride == 8));
   int q = 0;
 #if defined(__AVX512F__)
@@ -274,7 +275,6 @@ void Engine::rebuild() {
 }
 
 double Engine::tracked_energy() const {
-  settle();
   const std::size_t n = g_.size();
   const Thermo t = thermo();
   double E = t.kinetic + t.potential;
@@ -424,7 +424,6 @@ void Engine::pack() {
 
 void Engine::for_each_contact_impl(
     const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn) {
-  settle();
   if (dirty_) rebuild();
   pack();
   contact::LawParams law{p_.k, p_.G_n, p_.mu_pp, 0};
@@ -456,7 +455,6 @@ void Engine::pair_forces() {
   // A slab's pairs are processed in chunks: first the contact law for every
   // pair of the chunk (reads only, so it vectorises), then the forces are
   // added to both grains in list order (so the sums do not depend on threads).
-  constexpr int kChunk = 64;
   auto slab = [&](int s) {
     double elastic = 0, overlap = 0, dissipation = 0;
     std::size_t contacts = 0;
@@ -477,49 +475,45 @@ void Engine::pair_forces() {
       }
       const std::uint32_t* oc = own + c0;
       const std::uint32_t* nc = nbr + c0;
-      for (int q0 = 0; q0 < m; q0 += kStage) {
-        const int ns = std::min(kStage, m - q0);
-        alignas(64) double si[4][kStage], sj[4][kStage], mi[7][kStage], mj[7][kStage];
-        stage_columns<4, 4>(S, oc + q0, ns, si);
-        stage_columns<4, 4>(S, nc + q0, ns, sj);
-        stage_columns<7, 8>(M, oc + q0, ns, mi);
-        stage_columns<7, 8>(M, nc + q0, ns, mj);
+      alignas(64) double si[4][kChunk], sj[4][kChunk], mi[7][kChunk], mj[7][kChunk];
+      stage_columns<4, 4>(S, oc, m, si);
+      stage_columns<4, 4>(S, nc, m, sj);
+      stage_columns<7, 8>(M, oc, m, mi);
+      stage_columns<7, 8>(M, nc, m, mj);
 #pragma omp simd
-        for (int p = 0; p < ns; ++p) {
-          const int q = q0 + p;
-          const double ar = si[3][p], br = sj[3][p];
-          const double dx = si[0][p] - sj[0][p], dy = si[1][p] - sj[1][p], dz = si[2][p] - sj[2][p];
-          const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-          const double rs = ar + br;
-          const double delta = std::max(0.0, rs - dist);  // 0: not touching
-          const double inv = 1.0 / dist;
-          const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-          const double ai = ar - 0.5 * delta, aj = br - 0.5 * delta;
-          // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
-          const double sx = ai * mi[4][p] + aj * mj[4][p], sy = ai * mi[5][p] + aj * mj[5][p],
-                       sz = ai * mi[6][p] + aj * mj[6][p];
-          const double vx = mi[0][p] - mj[0][p] - (sy * nz - sz * ny);
-          const double vy = mi[1][p] - mj[1][p] - (sz * nx - sx * nz);
-          const double vz = mi[2][p] - mj[2][p] - (sx * ny - sy * nx);
-          const double mass_i = mi[3][p], mass_j = mj[3][p];
-          double fx, fy, fz;
-          contact::contact_force(k, G_n, mu, kc * mass_i * mass_j / (mass_i + mass_j), delta, nx,
-                                 ny, nz, vx, vy, vz, fx, fy, fz);
-          col[0][q] = fx;
-          col[1][q] = fy;
-          col[2][q] = fz;
-          // n x f; the torque on i is -a_i n x f, on j -a_j n x f.
-          col[3][q] = ny * fz - nz * fy;
-          col[4][q] = nz * fx - nx * fz;
-          col[5][q] = nx * fy - ny * fx;
-          bd[q] = delta;
-          col[6][q] = ai;
-          col[7][q] = aj;
-          bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
-                                            fx * vx + fy * vy + fz * vz);
-          be[q] = contact::elastic_energy(k, delta);
-          bo[q] = delta * inv;  // delta / (r_i + r_j) = x / (1 + x), x = delta / dist
-        }
+      for (int q = 0; q < m; ++q) {
+        const double ar = si[3][q], br = sj[3][q];
+        const double dx = si[0][q] - sj[0][q], dy = si[1][q] - sj[1][q], dz = si[2][q] - sj[2][q];
+        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double rs = ar + br;
+        const double delta = std::max(0.0, rs - dist);  // 0: not touching
+        const double inv = 1.0 / dist;
+        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+        const double ai = ar - 0.5 * delta, aj = br - 0.5 * delta;
+        // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
+        const double sx = ai * mi[4][q] + aj * mj[4][q], sy = ai * mi[5][q] + aj * mj[5][q],
+                     sz = ai * mi[6][q] + aj * mj[6][q];
+        const double vx = mi[0][q] - mj[0][q] - (sy * nz - sz * ny);
+        const double vy = mi[1][q] - mj[1][q] - (sz * nx - sx * nz);
+        const double vz = mi[2][q] - mj[2][q] - (sx * ny - sy * nx);
+        const double mass_i = mi[3][q], mass_j = mj[3][q];
+        double fx, fy, fz;
+        contact::contact_force(k, G_n, mu, kc * mass_i * mass_j / (mass_i + mass_j), delta, nx, ny,
+                               nz, vx, vy, vz, fx, fy, fz);
+        col[0][q] = fx;
+        col[1][q] = fy;
+        col[2][q] = fz;
+        // n x f; the torque on i is -a_i n x f, on j -a_j n x f.
+        col[3][q] = ny * fz - nz * fy;
+        col[4][q] = nz * fx - nx * fz;
+        col[5][q] = nx * fy - ny * fx;
+        bd[q] = delta;
+        col[6][q] = ai;
+        col[7][q] = aj;
+        bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
+                                          fx * vx + fy * vy + fz * vz);
+        be[q] = contact::elastic_energy(k, delta);
+        bo[q] = delta * inv;  // delta / (r_i + r_j) = x / (1 + x), x = delta / dist
       }
       // The touching pairs of the chunk, without a branch per pair (which
       // mispredicts: about a third of the listed pairs do not touch).
@@ -707,7 +701,6 @@ void Engine::begin_step() {
 }
 
 void Engine::compute_forces() {
-  settle();
   if (dirty_) rebuild();
   const double t0 = wall_seconds();
   pack();  // also sets the wrenches to the weight
