@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Interleaved A/B timing of sandfish builds on one bed.
+
+Each round runs every executable once (so a shared host's slow spells hit all
+of them alike); the fastest run of each is printed as ns per grain-step, in
+total and by phase. 300 steps at the benchmark's time step, no output but the
+summary.
+
+usage: /usr/bin/python3 scripts/bench_ab.py BED.h5 EXE [EXE ...] [--threads 2] [--rounds 3]
+
+e.g.   /usr/bin/python3 scripts/bench_ab.py bench/work/n181469/bed.h5 /tmp/old/sandfish build/sandfish
+(scripts/bench_dem.py writes its trimmed beds under bench/work/).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+DT = 2.42674763157e-06  # bench_dem.py's dt for the paper's grains: t_contact / 50
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("bed")
+    ap.add_argument("exe", nargs="+")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=300)
+    a = ap.parse_args()
+    best = {}
+    with tempfile.TemporaryDirectory() as work:
+        scene = os.path.join(work, "scene.yaml")
+        with open(scene, "w") as f:
+            f.write(f"kind: grains\nthreads: {a.threads}\n"
+                    f"time: {{duration: {a.steps * DT:.12g}, dt: {DT:.12g}}}\n"
+                    f"bed: {{file: {os.path.abspath(a.bed)}}}\n"
+                    "output: {thermo_interval: 1000, observables_interval: 1000, checkpoint_interval: 0}\n")
+        for _ in range(a.rounds):
+            for k, exe in enumerate(a.exe):
+                out = os.path.join(work, f"run{k}")
+                p = subprocess.run([exe, "run", scene, "-o", out, "-q"], capture_output=True, text=True)
+                if p.returncode != 0:
+                    sys.exit(f"{exe} failed:\n{p.stderr}")
+                s = json.load(open(os.path.join(out, "summary.json")))
+                perf, scale = s["performance"], 1e9 / (s["grains"] * s["time"]["steps"])
+                row = {"total": perf["loop_s"] * scale,
+                       **{q: v * scale for q, v in perf["phases_s"].items() if v > 0}}
+                if k not in best or row["total"] < best[k]["total"]:
+                    best[k] = row
+    print(f"ns per grain-step, fastest of {a.rounds} rounds, {a.threads} threads, {a.steps} steps")
+    for k, exe in enumerate(a.exe):
+        r = best[k]
+        print(f"{exe}: total {r['total']:.1f}  " +
+              "  ".join(f"{q} {v:.1f}" for q, v in r.items() if q != "total"))
+
+
+if __name__ == "__main__":
+    main()
