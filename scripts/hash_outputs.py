@@ -1,0 +1,144 @@
+#!/usr/bin/python3
+"""Hash the physics outputs of every shipped small scene, to prove that a
+refactoring changed no bit of them.
+
+Runs a fixed list of cases (the small shipped scenes, the regression bed and
+swim, a swim with coupling substeps and an active region, rod drag at a
+constant speed and oscillating, RFT along a swim's kinematics) with one
+thread, then hashes for each case:
+  - every dataset of run.h5 and bed.h5 outside /h5md and /parameters (those
+    hold the version, the command line and the scene text), byte for byte;
+  - every number and string of summary.json outside `performance`,
+    `sandfish_version` and `scene` (wall times, the build's version).
+Prints one line per case and a combined hash; --check FILE compares with a
+list written earlier by --write FILE and exits 1 on any difference, naming
+the case and the first dataset or summary key that differs.
+
+    /usr/bin/python3 scripts/hash_outputs.py [--sandfish build/sandfish] [--work DIR]
+                                             [--write FILE | --check FILE] [--only NAME ...]
+"""
+import argparse
+import hashlib
+import json
+import os
+import shutil
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sandfish_tools as sf  # noqa: E402
+
+SKIP_SUMMARY = {"performance", "sandfish_version", "scene"}
+
+
+def cases(work):
+    bed = f"{work}/golden_bed/bed.h5"
+    swim = ["bed.file=" + bed]
+    drag = ["bed.file=" + bed, "drag.scale=0.0005", "drag.position=[0.05,0.025,0]",
+            "drag.depth=0.015", "time.impact_speed=0.5", "time.steps_per_contact=25",
+            "drag.active_margin=0.02"]
+    return [
+        ("falling_grains", "scenes/falling_grains.yaml", []),
+        ("vacuum_uniform", "scenes/vacuum_uniform.yaml", []),
+        ("vacuum_tapered", "scenes/vacuum_tapered.yaml", []),
+        ("rft_uniform", "scenes/rft_uniform.yaml", []),
+        ("rft_tapered", "scenes/rft_tapered.yaml", []),
+        ("bed_demo", "scenes/bed_demo.yaml", []),
+        ("golden_bed", "tests/golden/bed.yaml", []),
+        ("golden_swim", "tests/golden/swim.yaml", swim),
+        ("swim_substeps_region", "tests/golden/swim.yaml",
+         swim + ["swimmer.coupling_substeps=10", "swimmer.active_margin=0.02",
+                 "time.duration=0.08"]),
+        ("swim_tapered", "tests/golden/swim.yaml",
+         swim + ["swimmer.body=tapered", "time.duration=0.08"]),
+        ("rft_along", "scenes/rft_along_uniform.yaml",
+         [f"rft.kinematics={work}/golden_swim/run.h5", "swimmer.scale=0.0005",
+          "swimmer.mass=0.00175", "swimmer.frequency=8"]),
+        ("drag_constant", "scenes/drag_rod.yaml", drag + ["time.duration=0.08"]),
+        ("drag_oscillate", "scenes/drag_oscillate.yaml",
+         drag + ["drag.amplitude=0.004", "drag.frequency=8", "time.duration=0.1"]),
+    ]
+
+
+def hash_h5(path, h):
+    import h5py
+    import numpy as np
+
+    names = []
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
+        for n in sorted(names):
+            if n.startswith(("h5md", "parameters")):
+                continue
+            d = f[n][()]
+            h.update(n.encode())
+            h.update(np.ascontiguousarray(d).tobytes() if isinstance(d, np.ndarray) else repr(d).encode())
+    return sorted(n for n in names if not n.startswith(("h5md", "parameters")))
+
+
+def flatten(x, prefix=""):
+    if isinstance(x, dict):
+        for k in sorted(x):
+            if prefix == "" and k in SKIP_SUMMARY:
+                continue
+            yield from flatten(x[k], f"{prefix}{k}.")
+    elif isinstance(x, list):
+        for i, v in enumerate(x):
+            yield from flatten(v, f"{prefix}{i}.")
+    else:
+        yield prefix.rstrip("."), json.dumps(x)
+
+
+def case_hashes(out):
+    """{part: hash} for one run folder: each HDF5 file's datasets and the summary."""
+    parts = {}
+    for f in ("run.h5", "bed.h5"):
+        p = os.path.join(out, f)
+        if os.path.exists(p):
+            h = hashlib.sha256()
+            hash_h5(p, h)
+            parts[f] = h.hexdigest()[:16]
+    h = hashlib.sha256()
+    for k, v in flatten(sf.read_summary(out)):
+        h.update(f"{k}={v}\n".encode())
+    parts["summary"] = h.hexdigest()[:16]
+    return parts
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sandfish", default=None)
+    ap.add_argument("--work", default="runs/hash")
+    ap.add_argument("--write")
+    ap.add_argument("--check")
+    ap.add_argument("--only", nargs="*")
+    a = ap.parse_args()
+    work = os.path.abspath(a.work)
+    result = {}
+    for name, scene, sets in cases(work):
+        if a.only and name not in a.only:
+            continue
+        out = f"{work}/{name}"
+        shutil.rmtree(out, ignore_errors=True)
+        r = sf.run(scene, out, sets=sets, threads=1, sandfish=a.sandfish)
+        result[name] = case_hashes(out)
+        print(f"{name:22s} " + " ".join(f"{k}:{v}" for k, v in result[name].items()),
+              f"({r.wall:.1f} s)", flush=True)
+    total = hashlib.sha256(json.dumps(result, sort_keys=True).encode()).hexdigest()[:16]
+    print(f"combined {total}")
+    if a.write:
+        with open(a.write, "w") as f:
+            json.dump(result, f, indent=1, sort_keys=True)
+            f.write("\n")
+    if a.check:
+        with open(a.check) as f:
+            ref = json.load(f)
+        bad = [(n, p) for n in result for p in result[n] if ref.get(n, {}).get(p) != result[n][p]]
+        for n, p in bad:
+            print(f"DIFFERS: {n} {p}")
+        if bad:
+            sys.exit(1)
+        print(f"all {len(result)} cases match {a.check}")
+
+
+if __name__ == "__main__":
+    main()

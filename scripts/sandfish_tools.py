@@ -1,0 +1,100 @@
+"""The one place the scripts run sandfish and read what it writes.
+
+    import sandfish_tools as sf
+    r = sf.run("scenes/falling_grains.yaml", "runs/x", sets=["time.duration=0.1"])
+    r.summary["time"]["steps"]            # summary.json as a dict
+    t, v = r.series("kinetic_energy")     # /observables/<name>: time and value
+    sf.read_summary("runs/x")             # a finished run folder
+
+Every script under scripts/ imports this module (it sits beside them, so
+`import sandfish_tools` works when a script is run from anywhere). Runs go
+through the command line, exactly as a user runs them; a failed run raises
+RunFailed with its exit code and the last lines it printed.
+"""
+import json
+import os
+import subprocess
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+class RunFailed(RuntimeError):
+    def __init__(self, cmd, code, tail):
+        super().__init__(f"{' '.join(cmd)} exited {code}:\n{tail}")
+        self.code = code
+        self.tail = tail
+
+
+def exe(path=None):
+    """The sandfish executable: `path`, $SANDFISH, or build/sandfish of this checkout."""
+    p = path or os.environ.get("SANDFISH") or os.path.join(ROOT, "build", "sandfish")
+    if not os.path.exists(p):
+        raise FileNotFoundError(f"{p}: no sandfish executable; build it first (bash scripts/test.sh)")
+    return p
+
+
+def scene_path(scene):
+    """A scene path as given, or relative to the repository root."""
+    return scene if os.path.exists(scene) or os.path.isabs(scene) else os.path.join(ROOT, scene)
+
+
+class Run:
+    """A finished run folder: its summary, series and snapshots."""
+
+    def __init__(self, out, wall=None):
+        self.dir = out
+        self.wall = wall  # s, the whole process
+        self.summary = read_summary(out)
+
+    def series(self, name, group="/observables"):
+        return read_series(self.dir, name, group)
+
+    @property
+    def h5(self):
+        return os.path.join(self.dir, "run.h5")
+
+
+def command(scene, out, sets=(), threads=None, resume=False, extra=(), sandfish=None):
+    cmd = [exe(sandfish), "run", scene_path(scene), "-o", out, "-q"]
+    for s in sets:
+        cmd += ["--set", s]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    if resume:
+        cmd.append("--resume")
+    return cmd + list(extra)
+
+
+def run(scene, out, sets=(), threads=None, resume=False, extra=(), sandfish=None, env=None,
+        check=True):
+    """Run a scene into `out` (-q); returns a Run. With check, a failure raises RunFailed."""
+    import time
+
+    cmd = command(scene, out, sets, threads, resume, extra, sandfish)
+    e = dict(os.environ)
+    e.update(env or {})
+    if threads:
+        e.setdefault("OMP_NUM_THREADS", str(threads))
+    t0 = time.time()
+    p = subprocess.run(cmd, capture_output=True, text=True, env=e)
+    wall = time.time() - t0
+    if p.returncode != 0:
+        if check:
+            raise RunFailed(cmd, p.returncode, (p.stdout + p.stderr)[-3000:])
+        return None
+    return Run(out, wall)
+
+
+def read_summary(out):
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def read_series(out, name, group="/observables"):
+    """(time, value) arrays of an H5MD time series in out/run.h5."""
+    import h5py
+    import numpy as np
+
+    with h5py.File(os.path.join(out, "run.h5"), "r") as f:
+        g = f[f"{group}/{name}"]
+        return np.asarray(g["time"][()]), np.asarray(g["value"][()])
