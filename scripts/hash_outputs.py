@@ -88,8 +88,9 @@ def flatten(x, prefix=""):
         yield prefix.rstrip("."), json.dumps(x)
 
 
-def case_hashes(out):
-    """{part: hash} for one run folder: each HDF5 file's datasets and the summary."""
+def case_hashes(out, work):
+    """{part: hash} for one run folder: each HDF5 file's datasets and the summary
+    (the work folder's path, which the summary may name, written as <work>)."""
     parts = {}
     for f in ("run.h5", "bed.h5"):
         p = os.path.join(out, f)
@@ -99,7 +100,7 @@ def case_hashes(out):
             parts[f] = h.hexdigest()[:16]
     h = hashlib.sha256()
     for k, v in flatten(sf.read_summary(out)):
-        h.update(f"{k}={v}\n".encode())
+        h.update(f"{k}={v.replace(work, '<work>')}\n".encode())
     parts["summary"] = h.hexdigest()[:16]
     return parts
 
@@ -120,7 +121,7 @@ def main():
         out = f"{work}/{name}"
         shutil.rmtree(out, ignore_errors=True)
         r = sf.run(scene, out, sets=sets, threads=1, sandfish=a.sandfish)
-        result[name] = case_hashes(out)
+        result[name] = case_hashes(out, work)
         print(f"{name:22s} " + " ".join(f"{k}:{v}" for k, v in result[name].items()),
               f"({r.wall:.1f} s)", flush=True)
     total = hashlib.sha256(json.dumps(result, sort_keys=True).encode()).hexdigest()[:16]

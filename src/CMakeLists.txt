@@ -11,12 +11,17 @@ add_library(sandfish_lib
   sandfish/io/atomic.cpp
   sandfish/io/xdmf.cpp
   sandfish/run/console.cpp
-  sandfish/run/model.cpp
+  sandfish/run/setup.cpp
+  sandfish/run/guards.cpp
+  sandfish/run/loop.cpp
+  sandfish/run/results.cpp
   sandfish/run/runner.cpp
+  sandfish/run/grain_run.cpp
+  sandfish/run/bed_kind.cpp
   sandfish/run/vacuum.cpp
   sandfish/run/rft_run.cpp
-  sandfish/run/swim.cpp
-  sandfish/run/drag.cpp
+  sandfish/run/swim_kind.cpp
+  sandfish/run/drag_kind.cpp
   sandfish/run/placement.cpp
   sandfish/body/mesh.cpp
   sandfish/body/segments.cpp
@@ -25,7 +30,7 @@ add_library(sandfish_lib
   sandfish/rft/rft.cpp
   sandfish/contact/prism.cpp
   sandfish/contact/body_layer.cpp
-  sandfish/rft/swim.cpp
+  sandfish/rft/rft_swimming.cpp
 )
 target_include_directories(sandfish_lib PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
@@ -34,8 +39,7 @@ target_link_libraries(sandfish_lib PUBLIC
   PkgConfig::YAMLCPP PkgConfig::BULLET Eigen3::Eigen assimp::assimp ${HDF5_C_LIBRARIES}
   fmt::fmt nlohmann_json::nlohmann_json)
 if(SANDFISH_OPENMP)
-  target_compile_definitions(sandfish_lib PRIVATE SANDFISH_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
-target_link_libraries(sandfish_lib PUBLIC OpenMP::OpenMP_CXX)
+  target_link_libraries(sandfish_lib PUBLIC OpenMP::OpenMP_CXX)
 endif()
 # sqrt without errno lets the contact kernels vectorise; results are unchanged.
 target_compile_options(sandfish_lib PRIVATE -Wall -Wextra -fno-math-errno)

@@ -7,7 +7,7 @@
 
 #include "sandfish/errors.hpp"
 #include "sandfish/run/console.hpp"
-#include "sandfish/run/model.hpp"
+#include "sandfish/run/setup.hpp"
 #include "sandfish/run/runner.hpp"
 #include "sandfish/scene/scene.hpp"
 #include "sandfish/scene/schema.hpp"

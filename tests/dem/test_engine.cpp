@@ -3,7 +3,7 @@
 // elastic frictionless law, momentum in a free cloud, forces against a
 // brute-force O(N^2) evaluation, and bit-identical results across threads.
 #include <gtest/gtest.h>
-#include <omp.h>
+#include "sandfish/parallel.hpp"
 
 #include <cstring>
 #include <random>
@@ -99,10 +99,10 @@ dem::Engine pouring_engine() {
 
 // A small poured bed, stepped `steps` times on `threads` threads.
 std::uint64_t poured_hash(int threads, int steps) {
-  omp_set_num_threads(threads);
+  sandfish::set_threads(threads);
   dem::Engine e = pouring_engine();
   for (int s = 0; s < steps; ++s) e.step();
-  omp_set_num_threads(2);
+  sandfish::set_threads(2);
   return state_hash(e.grains());
 }
 

@@ -9,7 +9,7 @@
 #include "sandfish/body/mesh.hpp"
 #include "sandfish/body/segments.hpp"
 #include "sandfish/rft/rft.hpp"
-#include "sandfish/rft/swim.hpp"
+#include "sandfish/rft/rft_swimming.hpp"
 
 using namespace sandfish;
 using rft::V2;

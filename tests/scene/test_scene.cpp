@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "sandfish/errors.hpp"
-#include "sandfish/run/model.hpp"
+#include "sandfish/run/setup.hpp"
 #include "sandfish/scene/scene.hpp"
 #include "sandfish/scene/schema.hpp"
 

@@ -8,8 +8,8 @@
 #include "sandfish/io/atomic.hpp"
 #include "sandfish/io/h5.hpp"
 #include "sandfish/io/h5md.hpp"
-#include "sandfish/rft/swim.hpp"
-#include "sandfish/run/model.hpp"
+#include "sandfish/rft/rft_swimming.hpp"
+#include "sandfish/run/setup.hpp"
 #include "sandfish/version.hpp"
 #include "sandfish/wall_clock.hpp"
 
@@ -18,21 +18,29 @@ using nlohmann::json;
 
 namespace {
 
-// RFT forces along a swim run's recorded kinematics, beside its DEM forces.
-RunResult rft_along(const scene::Scene& s, const RunOptions& opt, Console& con,
-                    const std::string& dir, const rft::SwimConfig& cfg) {
-  const double t0 = wall_seconds();
-  const std::string& src = s.rft->kinematics;
+// A swim run's recorded segment kinematics and forces (rft.kinematics).
+struct Recorded {
+  std::vector<double> P, V, F, T, D, W;  // positions, velocities, forces (ns x n x 3), times,
+                                         // head drag, snout omega (may be empty)
+  size_t n = 0, ns = 0;                  // segments, samples
+  double actuation_start = 0;            // s
+  rft::V2 at(const std::vector<double>& a, size_t i, size_t k) const {
+    return {a[(i * n + k) * 3], a[(i * n + k) * 3 + 1]};
+  }
+};
+
+Recorded read_kinematics(RunContext& ctx, size_t segments) {
+  const std::string& src = ctx.s.rft->kinematics;
   io::Handle f = io::open_file(src);
   const std::string g = "/observables/swimmer/";
   std::vector<hsize_t> dp, dv, dfc;
-  std::vector<double> P, V, F, T, D;
+  Recorded r;
   try {
-    P = io::read_doubles(f.get(), g + "link_position/value", &dp);
-    V = io::read_doubles(f.get(), g + "link_velocity/value", &dv);
-    F = io::read_doubles(f.get(), g + "segment_force/value", &dfc);
-    T = io::read_doubles(f.get(), g + "link_position/time");
-    D = io::read_doubles(f.get(), g + "head_drag/value");
+    r.P = io::read_doubles(f.get(), g + "link_position/value", &dp);
+    r.V = io::read_doubles(f.get(), g + "link_velocity/value", &dv);
+    r.F = io::read_doubles(f.get(), g + "segment_force/value", &dfc);
+    r.T = io::read_doubles(f.get(), g + "link_position/time");
+    r.D = io::read_doubles(f.get(), g + "head_drag/value");
   } catch (const IoError& e) {
     throw IoError(
         fmt::format("rft.kinematics: {} is not a swim run with segment kinematics "
@@ -41,120 +49,127 @@ RunResult rft_along(const scene::Scene& s, const RunOptions& opt, Console& con,
   }
   // Segment angular velocities (files before link_omega existed: the head cap
   // then moves with the snout segment's centre).
-  std::vector<double> W;
   try {
-    W = io::read_doubles(f.get(), g + "link_omega/value");
+    r.W = io::read_doubles(f.get(), g + "link_omega/value");
   } catch (const IoError&) {
-    con.line("Note: no link_omega in " + src +
-             "; the head cap moves with the snout segment's centre");
+    ctx.con.line("Note: no link_omega in " + src +
+                 "; the head cap moves with the snout segment's centre");
   }
-  const size_t n = cfg.body.segments.size();
-  if (dp.size() != 3 || dp[1] != n || dv != dp || dfc != dp)
+  r.n = segments;
+  if (dp.size() != 3 || dp[1] != r.n || dv != dp || dfc != dp)
     throw IoError(fmt::format("rft.kinematics: {} holds {} segments; the scene's swimmer has {}",
-                              src, dp.size() == 3 ? dp[1] : 0, n));
+                              src, dp.size() == 3 ? dp[1] : 0, r.n));
   const scene::Value src_scene =
       scene::parse_yaml(io::read_string(f.get(), "/parameters/scene"), src + ":/parameters/scene");
-  const double ta = std::stod(src_scene.at_path("swimmer.actuation_start")->scalar);
-  const size_t ns = dp[0];
-  auto at = [&](const std::vector<double>& a, size_t i, size_t k) {
-    return rft::V2{a[(i * n + k) * 3], a[(i * n + k) * 3 + 1]};
-  };
+  r.actuation_start = std::stod(src_scene.at_path("swimmer.actuation_start")->scalar);
+  r.ns = dp[0];
+  return r;
+}
+
+// Running sums of the comparison: lateral forces' moments, thrust, head drag.
+struct AlongSums {
+  double sxy = 0, sxx = 0, syy = 0, sx = 0, sy = 0, thrust_rft = 0, thrust_dem = 0;
+  double head_rft = 0, head_dem = 0;
+  std::size_t m = 0, samples = 0;
+};
+
+// RFT's forces at sample i of the recorded kinematics beside the DEM's, into
+// the sums and run.h5.
+void along_sample(const Recorded& r, size_t i, const rft::SwimConfig& cfg, const rft::V2& ex,
+                  AlongSums& S, io::H5mdFile& h5) {
+  const size_t n = r.n;
+  std::vector<rft::V2> pos(n), vel(n), axis(n);
+  for (size_t k = 0; k < n; ++k) {
+    pos[k] = r.at(r.P, i, k);
+    vel[k] = r.at(r.V, i, k);
+  }
+  // Segment axes from the neighbouring centres (one-sided at the ends).
+  for (size_t k = 0; k < n; ++k) {
+    const auto& a = pos[k == 0 ? 0 : k - 1];
+    const auto& b = pos[k + 1 == n ? n - 1 : k + 1];
+    const double l = std::hypot(b[0] - a[0], b[1] - a[1]);
+    axis[k] = {(b[0] - a[0]) / l, (b[1] - a[1]) / l};
+  }
+  const auto els = rft::elements_from(cfg, pos, vel, axis, r.W.empty() ? 0.0 : r.W[i * n + n - 1]);
+  const rft::Forces R = rft::forces(els, cfg.ref, cfg.body_law, cfg.head_law, pos[n / 2]);
+  std::vector<double> fr(2 * (n + 1)), fd(2 * n);
+  double tr = 0, td = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const rft::V2 dem = r.at(r.F, i, k);
+    fr[2 * k] = R.f[k][0];
+    fr[2 * k + 1] = R.f[k][1];
+    fd[2 * k] = dem[0];
+    fd[2 * k + 1] = dem[1];
+    // Lateral components (normal to the segment's axis).
+    const double nx = -axis[k][1], ny = axis[k][0];
+    const double x = dem[0] * nx + dem[1] * ny, y = R.f[k][0] * nx + R.f[k][1] * ny;
+    S.sx += x, S.sy += y, S.sxx += x * x, S.syy += y * y, S.sxy += x * y, ++S.m;
+    tr += R.f[k][0] * ex[0] + R.f[k][1] * ex[1];
+    td += dem[0] * ex[0] + dem[1] * ex[1];
+  }
+  fr[2 * n] = R.f[n][0];
+  fr[2 * n + 1] = R.f[n][1];
+  // DEM body thrust: the segments' forward force without the head cap's drag.
+  S.thrust_rft += tr;
+  S.thrust_dem += td + r.D[i];
+  S.head_rft += -(R.f[n][0] * axis[n - 1][0] + R.f[n][1] * axis[n - 1][1]);
+  S.head_dem += r.D[i];
+  ++S.samples;
+  const auto step = static_cast<std::int64_t>(i);
+  h5.append("/observables/rft_along/segment_force", step, r.T[i], fr.data(), {n + 1, 2}, "N");
+  h5.append("/observables/rft_along/dem_segment_force", step, r.T[i], fd.data(), {n, 2}, "N");
+}
+
+// RFT forces along a swim run's recorded kinematics, beside its DEM forces.
+RunResult rft_along(RunContext& ctx, const rft::SwimConfig& cfg) {
+  const double t0 = wall_seconds();
+  const std::string& src = ctx.s.rft->kinematics;
+  const Recorded r = read_kinematics(ctx, cfg.body.segments.size());
+  const size_t n = r.n, ns = r.ns;
   // Forward axis: the mean link position's displacement over the window.
   size_t i0 = 0;
-  while (i0 < ns && T[i0] < ta) ++i0;
+  while (i0 < ns && r.T[i0] < r.actuation_start) ++i0;
   if (ns - i0 < 2)
     throw IoError(fmt::format("rft.kinematics: {} has fewer than 2 samples after actuation", src));
   rft::V2 c0{0, 0}, c1{0, 0};
   for (size_t k = 0; k < n; ++k)
     for (int d = 0; d < 2; ++d) {
-      c0[d] += at(P, i0, k)[d] / n;
-      c1[d] += at(P, ns - 1, k)[d] / n;
+      c0[d] += r.at(r.P, i0, k)[d] / n;
+      c1[d] += r.at(r.P, ns - 1, k)[d] / n;
     }
   const double L = std::hypot(c1[0] - c0[0], c1[1] - c0[1]);
   const rft::V2 ex = L > 0 ? rft::V2{(c1[0] - c0[0]) / L, (c1[1] - c0[1]) / L} : rft::V2{1, 0};
-  io::H5mdFile h5(dir + "/run.h5", {s.resolved_yaml, opt.command_line, s.seed});
-  double sxy = 0, sxx = 0, syy = 0, sx = 0, sy = 0, thrust_rft = 0, thrust_dem = 0;
-  double head_rft = 0, head_dem = 0;
-  std::size_t m = 0, samples = 0;
-  for (size_t i = i0; i < ns; ++i) {
-    std::vector<rft::V2> pos(n), vel(n), axis(n);
-    for (size_t k = 0; k < n; ++k) {
-      pos[k] = at(P, i, k);
-      vel[k] = at(V, i, k);
-    }
-    // Segment axes from the neighbouring centres (one-sided at the ends).
-    for (size_t k = 0; k < n; ++k) {
-      const auto& a = pos[k == 0 ? 0 : k - 1];
-      const auto& b = pos[k + 1 == n ? n - 1 : k + 1];
-      const double l = std::hypot(b[0] - a[0], b[1] - a[1]);
-      axis[k] = {(b[0] - a[0]) / l, (b[1] - a[1]) / l};
-    }
-    const auto els = rft::elements_from(cfg, pos, vel, axis, W.empty() ? 0.0 : W[i * n + n - 1]);
-    const rft::Forces R = rft::forces(els, cfg.ref, cfg.body_law, cfg.head_law, pos[n / 2]);
-    std::vector<double> fr(2 * (n + 1)), fd(2 * n);
-    double tr = 0, td = 0;
-    for (size_t k = 0; k < n; ++k) {
-      const rft::V2 dem = at(F, i, k);
-      fr[2 * k] = R.f[k][0];
-      fr[2 * k + 1] = R.f[k][1];
-      fd[2 * k] = dem[0];
-      fd[2 * k + 1] = dem[1];
-      // Lateral components (normal to the segment's axis).
-      const double nx = -axis[k][1], ny = axis[k][0];
-      const double x = dem[0] * nx + dem[1] * ny, y = R.f[k][0] * nx + R.f[k][1] * ny;
-      sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y, ++m;
-      tr += R.f[k][0] * ex[0] + R.f[k][1] * ex[1];
-      td += dem[0] * ex[0] + dem[1] * ex[1];
-    }
-    fr[2 * n] = R.f[n][0];
-    fr[2 * n + 1] = R.f[n][1];
-    // DEM body thrust: the segments' forward force without the head cap's drag.
-    thrust_rft += tr;
-    thrust_dem += td + D[i];
-    head_rft += -(R.f[n][0] * axis[n - 1][0] + R.f[n][1] * axis[n - 1][1]);
-    head_dem += D[i];
-    ++samples;
-    const auto step = static_cast<std::int64_t>(i);
-    h5.append("/observables/rft_along/segment_force", step, T[i], fr.data(), {n + 1, 2}, "N");
-    h5.append("/observables/rft_along/dem_segment_force", step, T[i], fd.data(), {n, 2}, "N");
-  }
-  const double M = static_cast<double>(m);
-  const double cov = sxy / M - sx / M * sy / M;
-  const double vx = sxx / M - sx / M * sx / M, vy = syy / M - sy / M * sy / M;
-  json summary;
-  summary["scene"] = s.name;
-  summary["kind"] = s.kind;
-  summary["sandfish_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
-  const double ns_ = static_cast<double>(samples);
+  io::H5mdFile h5(ctx.dir + "/run.h5", ctx.info());
+  AlongSums S;
+  for (size_t i = i0; i < ns; ++i) along_sample(r, i, cfg, ex, S, h5);
+  const double M = static_cast<double>(S.m), ns_ = static_cast<double>(S.samples);
+  const double cov = S.sxy / M - S.sx / M * S.sy / M;
+  const double vx = S.sxx / M - S.sx / M * S.sx / M, vy = S.syy / M - S.sy / M * S.sy / M;
+  json summary = summary_header(ctx.s);
   summary["rft_along"] = {
       {"kinematics", src},
-      {"samples", samples},
-      {"window_s", {T[i0], T[ns - 1]}},
+      {"samples", S.samples},
+      {"window_s", {r.T[i0], r.T[ns - 1]}},
       {"depth_m", cfg.depth},
       {"lateral_force_correlation", cov / std::sqrt(vx * vy)},
-      {"lateral_force_rms_ratio_rft_over_dem", std::sqrt(syy / sxx)},
-      {"mean_body_thrust_n", {{"rft", thrust_rft / ns_}, {"dem", thrust_dem / ns_}}},
-      {"mean_head_drag_n", {{"rft", head_rft / ns_}, {"dem", head_dem / ns_}}}};
+      {"lateral_force_rms_ratio_rft_over_dem", std::sqrt(S.syy / S.sxx)},
+      {"mean_body_thrust_n", {{"rft", S.thrust_rft / ns_}, {"dem", S.thrust_dem / ns_}}},
+      {"mean_head_drag_n", {{"rft", S.head_rft / ns_}, {"dem", S.head_dem / ns_}}}};
   summary["performance"] = {{"wall_s", wall_seconds() - t0}};
-  h5.write_summary(summary.dump(2));
-  h5.finish();
-  io::write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
-  const auto& r = summary["rft_along"];
-  con.line(fmt::format(
+  ctx.con.line(fmt::format(
       "RFT along {} ({} samples): lateral segment forces correlate {:.3f} with the DEM's (RMS "
       "ratio RFT/DEM {:.3f}); body thrust RFT {:.3g} N vs DEM {:.3g} N; head drag RFT {:.3g} N "
       "vs DEM {:.3g} N",
-      src, samples, r["lateral_force_correlation"].get<double>(),
-      r["lateral_force_rms_ratio_rft_over_dem"].get<double>(), thrust_rft / ns_, thrust_dem / ns_,
-      head_rft / ns_, head_dem / ns_));
-  con.line("Results in " + dir + "/ (run.h5, summary.json, log.txt)");
-  return {dir, summary};
+      src, S.samples, cov / std::sqrt(vx * vy), std::sqrt(S.syy / S.sxx), S.thrust_rft / ns_,
+      S.thrust_dem / ns_, S.head_rft / ns_, S.head_dem / ns_));
+  return write_results(ctx, h5, summary);
 }
 
 }  // namespace
 
-RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
-                  const std::string& dir) {
+RunResult run_rft(RunContext& ctx) {
+  const scene::Scene& s = ctx.s;
+  Console& con = ctx.con;
   const double t0 = wall_seconds();
   const auto& w = *s.swimmer;
   const auto& c = *s.rft;
@@ -168,11 +183,11 @@ RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
   cfg.steps_per_cycle = c.steps_per_cycle;
   cfg.body_law = {c.body_law[0], c.body_law[1], c.body_law[2], c.body_law[3]};
   cfg.head_law = {c.head_law[0], c.head_law[1], c.head_law[2], c.head_law[3]};
-  if (!c.kinematics.empty()) return rft_along(s, opt, con, dir, cfg);
+  if (!c.kinematics.empty()) return rft_along(ctx, cfg);
   const rft::SwimResult r = rft::swim(cfg);
   const double wall = wall_seconds() - t0;
 
-  io::H5mdFile h5(dir + "/run.h5", {s.resolved_yaml, opt.command_line, s.seed});
+  io::H5mdFile h5(ctx.dir + "/run.h5", ctx.info());
   const std::string g = "/observables/rft/";
   const size_t nel = r.segment_force.empty() ? 0 : r.segment_force[0].size();
   for (size_t i = 0; i < r.t.size(); ++i) {
@@ -192,10 +207,7 @@ RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
     }
     h5.append(g + "segment_force", step, t, f.data(), {nel, 2}, "N");
   }
-  json summary;
-  summary["scene"] = s.name;
-  summary["kind"] = s.kind;
-  summary["sandfish_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  json summary = summary_header(s);
   summary["rft"] = {{"model", c.model},
                     {"body", w.body},
                     {"a_over_lambda", w.a_over_lambda},
@@ -213,15 +225,12 @@ RunResult run_rft(const scene::Scene& s, const RunOptions& opt, Console& con,
   summary["performance"] = {{"wall_s", wall}};
   summary["error"] = {{"max_force_balance_residual_n", r.max_residual},
                       {"steps_per_cycle", c.steps_per_cycle}};
-  h5.finish();
-  io::write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
   con.line(
       fmt::format("RFT ({}): speed {:.4g} m/s, wave efficiency {:.3f}, yaw amplitude {:.2f} deg, "
                   "mean head drag {:.3g} N, mean power {:.3g} W ({:.3g} s)",
                   c.model, r.speed, r.efficiency, r.yaw_amplitude * 180 / 3.141592653589793,
                   r.mean_head_drag, r.mean_power, wall));
-  con.line("Results in " + dir + "/ (run.h5, summary.json, log.txt)");
-  return {dir, summary};
+  return write_results(ctx, h5, summary);
 }
 
 }  // namespace sandfish::run

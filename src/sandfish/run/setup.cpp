@@ -1,4 +1,4 @@
-#include "sandfish/run/model.hpp"
+#include "sandfish/run/setup.hpp"
 
 #include <fmt/format.h>
 

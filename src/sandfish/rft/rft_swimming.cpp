@@ -1,4 +1,4 @@
-#include "sandfish/rft/swim.hpp"
+#include "sandfish/rft/rft_swimming.hpp"
 
 #include <algorithm>
 #include <cmath>

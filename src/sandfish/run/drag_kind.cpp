@@ -1,4 +1,4 @@
-#include "sandfish/run/drag.hpp"
+#include "sandfish/run/drag_kind.hpp"
 
 #include <fmt/format.h>
 
@@ -67,7 +67,8 @@ void DragRod::set_pose(double t) {
   }
 }
 
-void DragRod::step(dem::Engine& e) {
+void DragRod::step(dem::Engine* engine) {
+  dem::Engine& e = *engine;
   if (c_.active_margin > 0) e.set_active_region(region_around(poses_, reach_, c_.active_margin));
   e.begin_step();
   e.compute_forces();
@@ -141,38 +142,48 @@ json DragRod::summary() const {
   j["max_overlap_over_diameter"] = max_overlap_;
   j["active_margin_m"] = c_.active_margin;
   if (samples_.empty()) return j;
+  if (c_.motion == "constant")
+    constant_summary(j);
+  else
+    oscillation_summary(j);
+  return j;
+}
+
+// Constant speed: the mean resistive components over the window from
+// average_from of the path on.
+void DragRod::constant_summary(json& j) const {
   const double t_end = samples_.back().first;
-  if (c_.motion == "constant") {
-    j["speed_m_s"] = c_.speed;
-    j["angle_deg"] = c_.angle_deg;
-    const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
-    Parts m;
-    std::size_t n = 0;
-    double d2 = 0;
-    for (const auto& [t, p] : samples_) {
-      if (t < from) continue;
-      m.long_par += p.long_par;
-      m.long_perp += p.long_perp;
-      m.long_z += p.long_z;
-      m.cap_par += p.cap_par;
-      m.cap_perp += p.cap_perp;
-      m.cap_z += p.cap_z;
-      m.drag += p.drag;
-      d2 += p.drag * p.drag;
-      ++n;
-    }
-    const double inv = n ? 1.0 / n : 0.0;
-    j["window_s"] = {from, t_end};
-    j["distance_m"] = c_.speed * (t_end - c_.start_time);
-    j["long_faces"] = {{"F_par_n", m.long_par * inv},
-                       {"F_perp_n", m.long_perp * inv},
-                       {"F_lift_n", m.long_z * inv}};
-    j["end_caps"] = {
-        {"F_par_n", m.cap_par * inv}, {"F_perp_n", m.cap_perp * inv}, {"F_lift_n", m.cap_z * inv}};
-    j["drag_n"] = m.drag * inv;
-    j["drag_std_n"] = n ? std::sqrt(std::max(0.0, d2 * inv - m.drag * m.drag * inv * inv)) : 0.0;
-    return j;
+  j["speed_m_s"] = c_.speed;
+  j["angle_deg"] = c_.angle_deg;
+  const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
+  Parts m;
+  std::size_t n = 0;
+  double d2 = 0;
+  for (const auto& [t, p] : samples_) {
+    if (t < from) continue;
+    m.long_par += p.long_par;
+    m.long_perp += p.long_perp;
+    m.long_z += p.long_z;
+    m.cap_par += p.cap_par;
+    m.cap_perp += p.cap_perp;
+    m.cap_z += p.cap_z;
+    m.drag += p.drag;
+    d2 += p.drag * p.drag;
+    ++n;
   }
+  const double inv = n ? 1.0 / n : 0.0;
+  j["window_s"] = {from, t_end};
+  j["distance_m"] = c_.speed * (t_end - c_.start_time);
+  j["long_faces"] = {
+      {"F_par_n", m.long_par * inv}, {"F_perp_n", m.long_perp * inv}, {"F_lift_n", m.long_z * inv}};
+  j["end_caps"] = {
+      {"F_par_n", m.cap_par * inv}, {"F_perp_n", m.cap_perp * inv}, {"F_lift_n", m.cap_z * inv}};
+  j["drag_n"] = m.drag * inv;
+  j["drag_std_n"] = n ? std::sqrt(std::max(0.0, d2 * inv - m.drag * m.drag * inv * inv)) : 0.0;
+}
+
+void DragRod::oscillation_summary(json& j) const {
+  const double t_end = samples_.back().first;
   // Oscillation: each half-cycle between velocity reversals; the steady force
   // is the mean lateral force over the half-cycle's second half, and the rise
   // fraction the part of the half-cycle before the force first reaches 90 % of
@@ -209,7 +220,25 @@ json DragRod::summary() const {
     for (double r : rise) m += r;
     j["mean_rise_fraction"] = m / rise.size();
   }
-  return j;
+}
+
+void DragRod::summarize(json& summary, Console& con) const {
+  const json dj = this->summary();
+  summary["drag"] = dj;
+  summary["error"]["max_body_overlap_over_diameter"] = dj["max_overlap_over_diameter"];
+  if (dj.contains("drag_n"))
+    con.line(fmt::format(
+        "Drag: {:.4g} N (std {:.3g}); long faces F_par {:.4g} N, F_perp {:.4g} N; end caps "
+        "F_par {:.4g} N, F_perp {:.4g} N (mean over t = {:.3g}..{:.3g} s)",
+        dj["drag_n"].get<double>(), dj["drag_std_n"].get<double>(),
+        dj["long_faces"]["F_par_n"].get<double>(), dj["long_faces"]["F_perp_n"].get<double>(),
+        dj["end_caps"]["F_par_n"].get<double>(), dj["end_caps"]["F_perp_n"].get<double>(),
+        dj["window_s"][0].get<double>(), dj["window_s"][1].get<double>()));
+  if (dj.contains("mean_rise_fraction"))
+    con.line(fmt::format(
+        "Oscillation: {} half-cycles, force reaches 90 % of its steady value after {:.3f} of a "
+        "half-cycle on average",
+        dj["half_cycles"].get<int>(), dj["mean_rise_fraction"].get<double>()));
 }
 
 }  // namespace sandfish::run

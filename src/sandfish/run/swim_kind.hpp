@@ -15,6 +15,7 @@
 #include "sandfish/dem/engine.hpp"
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/run/console.hpp"
+#include "sandfish/run/loop.hpp"
 #include "sandfish/scene/scene.hpp"
 #include "sandfish/swimmer/multibody.hpp"
 
@@ -25,14 +26,17 @@ namespace sandfish::run {
 // joint_angle_prescribed, joint_torque.
 void record_swimmer(io::H5mdFile& h5, const swimmer::Swimmer& sw, std::int64_t step, double t);
 
-class SwimCoupling {
+class SwimCoupling : public Body {
  public:
   // Places the swimmer and removes the grains it overlaps (call before any output).
   SwimCoupling(const scene::Scene& s, dem::Engine& engine, Console& con);
   // One coupled step of the engine and the swimmer.
-  void step(dem::Engine& engine);
+  void step(dem::Engine* engine) override;
   // Swimmer time series at the current step.
-  void record(io::H5mdFile& h5, std::int64_t step, double t);
+  void record(io::H5mdFile& h5, std::int64_t step, double t) override;
+  // summary["swim"] (the measurements below), its error indicators under
+  // summary["error"], and the closing lines.
+  void summarize(nlohmann::json& summary, Console& con) const override;
   // Swimming measurements over whole cycles after actuation.
   nlohmann::json summary() const;
   double max_overlap() const { return max_overlap_; }
@@ -76,6 +80,10 @@ class SwimCoupling {
   };
   void instant(Instant& m) const;
   void measure(const dem::Engine& e, bool stepped);
+  void oscillation_summary(nlohmann::json& j, const Mark& a, const Mark& b, const contact::V3& ex,
+                           const contact::V3& ey, double v) const;
+  void force_summary(nlohmann::json& j, const Mark& a, const Mark& b, const contact::V3& ex) const;
+  void power_summary(nlohmann::json& j, const Mark& a, const Mark& b, int cycles, double v) const;
   void energy_summary(nlohmann::json& j, const Mark& a, const Mark& b, double W_act) const;
   double body_energy() const;
   std::vector<double> seg_mass_, seg_izz_;

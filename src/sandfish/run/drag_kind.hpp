@@ -14,16 +14,19 @@
 #include "sandfish/dem/engine.hpp"
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/run/console.hpp"
+#include "sandfish/run/loop.hpp"
 #include "sandfish/run/placement.hpp"
 #include "sandfish/scene/scene.hpp"
 
 namespace sandfish::run {
 
-class DragRod {
+class DragRod : public Body {
  public:
   DragRod(const scene::Scene& s, dem::Engine& engine, Console& con);
-  void step(dem::Engine& engine);
-  void record(io::H5mdFile& h5, std::int64_t step, double t);
+  void step(dem::Engine* engine) override;
+  void record(io::H5mdFile& h5, std::int64_t step, double t) override;
+  // summary["drag"] (below), the rod's overlap under summary["error"], the closing lines.
+  void summarize(nlohmann::json& summary, Console& con) const override;
   nlohmann::json summary() const;
   double max_overlap() const { return max_overlap_; }
 
@@ -39,6 +42,8 @@ class DragRod {
     double lateral = 0;  // -F . m_hat (oscillation: against the direction of positive motion)
   };
   Parts parts() const;
+  void constant_summary(nlohmann::json& j) const;
+  void oscillation_summary(nlohmann::json& j) const;
 
   const scene::Scene& s_;
   scene::DragCfg c_;

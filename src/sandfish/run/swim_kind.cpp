@@ -1,4 +1,4 @@
-#include "sandfish/run/swim.hpp"
+#include "sandfish/run/swim_kind.hpp"
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
 #include "sandfish/run/ledger.hpp"
-#include "sandfish/run/model.hpp"
 #include "sandfish/run/placement.hpp"
+#include "sandfish/run/setup.hpp"
 #include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {
@@ -26,7 +26,7 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
   swimmer::SwimmerConfig cfg = swimmer_config(s, e.params().dt * substeps_);
   // Height of the body axis: the top surface `depth` below the bed surface.
   if (w.depth) {
-    const dem::BedStats st = dem::measure_bed(e, 2 * 1.5e-3);
+    const dem::BedStats st = dem::measure_bed(e, 2 * 1.5e-3);  // TODO grain size
     double h = 0;
     for (const auto& seg : cfg.body.segments) h = std::max(h, seg.height);
     cfg.origin[2] = st.surface_height - *w.depth - 0.5 * h;
@@ -100,7 +100,8 @@ void SwimCoupling::extrapolate(double dt) {
   }
 }
 
-void SwimCoupling::step(dem::Engine& e) {
+void SwimCoupling::step(dem::Engine* engine) {
+  dem::Engine& e = *engine;
   const double dt = e.params().dt;
   update_region(e);
   e.begin_step();
@@ -292,9 +293,8 @@ json SwimCoupling::summary() const {
   json j;
   const auto& gait = sw_->gait();
   const double f = s_.swimmer->frequency, vw = f * gait.wavelength();
-  const double mass = sw_->total_mass();
   j["body"] = s_.swimmer->body;
-  j["body_mass_kg"] = mass;
+  j["body_mass_kg"] = sw_->total_mass();
   j["wavelength_m"] = gait.wavelength();
   j["wave_speed_m_s"] = vw;
   j["coupling_substeps"] = substeps_;
@@ -318,8 +318,18 @@ json SwimCoupling::summary() const {
   const contact::V3 ex{dx[0] / dist, dx[1] / dist, dx[2] / dist};
   const contact::V3 ey = cross(nrm, ex);
   j["forward_direction"] = {ex[0], ex[1], ex[2]};
-  // Forward-speed oscillation: Fourier series of the COM's forward velocity over
-  // the whole cycles (harmonics of f up to kHarmonics f; the rest is grain noise).
+  oscillation_summary(j, a, b, ex, ey, v);
+  force_summary(j, a, b, ex);
+  power_summary(j, a, b, cycles, v);
+  return j;
+}
+
+// Forward-speed oscillation: Fourier series of the COM's forward velocity
+// over the whole cycles (harmonics of f up to kHarmonics f; the rest is grain
+// noise); the yaw's largest excursion from its mean.
+void SwimCoupling::oscillation_summary(json& j, const Mark& a, const Mark& b, const contact::V3& ex,
+                                       const contact::V3& ey, double v) const {
+  const double f = s_.swimmer->frequency;
   constexpr int kHarmonics = 10;
   std::vector<double> vt, tt;
   std::vector<double> yaw;
@@ -330,69 +340,79 @@ json SwimCoupling::summary() const {
     yaw.push_back(std::atan2(q.axis[0] * ey[0] + q.axis[1] * ey[1] + q.axis[2] * ey[2],
                              q.axis[0] * ex[0] + q.axis[1] * ex[1] + q.axis[2] * ex[2]));
   }
-  if (vt.size() >= 4 * kHarmonics) {
-    const double M = static_cast<double>(vt.size());
-    double mean = 0;
-    for (double x : vt) mean += x;
-    mean /= M;
-    std::array<double, kHarmonics + 1> ca{}, sa{};
-    int dominant = 1;
-    double best = -1;
-    for (int h = 1; h <= kHarmonics; ++h) {
-      for (size_t i = 0; i < vt.size(); ++i) {
-        const double ph = 2 * M_PI * h * f * tt[i];
-        ca[h] += 2.0 / M * vt[i] * std::cos(ph);
-        sa[h] += 2.0 / M * vt[i] * std::sin(ph);
-      }
-      const double amp = std::hypot(ca[h], sa[h]);
-      if (amp > best) best = amp, dominant = h;
+  if (vt.size() < 4 * kHarmonics) return;
+  const double M = static_cast<double>(vt.size());
+  double mean = 0;
+  for (double x : vt) mean += x;
+  mean /= M;
+  std::array<double, kHarmonics + 1> ca{}, sa{};
+  int dominant = 1;
+  double best = -1;
+  for (int h = 1; h <= kHarmonics; ++h) {
+    for (size_t i = 0; i < vt.size(); ++i) {
+      const double ph = 2 * M_PI * h * f * tt[i];
+      ca[h] += 2.0 / M * vt[i] * std::cos(ph);
+      sa[h] += 2.0 / M * vt[i] * std::sin(ph);
     }
-    double lo = 1e300, hi = -1e300;
-    for (int i = 0; i < 1000; ++i) {
-      const double ph = 2 * M_PI * i / 1000.0;
-      double x = mean;
-      for (int h = 1; h <= kHarmonics; ++h)
-        x += ca[h] * std::cos(h * ph) + sa[h] * std::sin(h * ph);
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-    j["speed_oscillation_p2p_over_mean"] = (hi - lo) / v;
-    j["speed_oscillation_dominant_frequency_over_f"] = dominant;
-    double ymean = 0;
-    for (double x : yaw) ymean += x;
-    ymean /= static_cast<double>(yaw.size());
-    double ymax = 0;
-    for (double x : yaw) ymax = std::max(ymax, std::abs(x - ymean));
-    j["max_yaw_deg"] = ymax * 180 / M_PI;
+    const double amp = std::hypot(ca[h], sa[h]);
+    if (amp > best) best = amp, dominant = h;
   }
-  const double W_act = b.sums.actuator_work - a.sums.actuator_work;
-  const double W_med = b.sums.medium_work - a.sums.medium_work;
-  const double W_head = b.sums.head_work - a.sums.head_work;
-  const double dE = b.body_energy - a.body_energy;
-  const double P = W_act / T;
+  double lo = 1e300, hi = -1e300;
+  for (int i = 0; i < 1000; ++i) {
+    const double ph = 2 * M_PI * i / 1000.0;
+    double x = mean;
+    for (int h = 1; h <= kHarmonics; ++h) x += ca[h] * std::cos(h * ph) + sa[h] * std::sin(h * ph);
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  j["speed_oscillation_p2p_over_mean"] = (hi - lo) / v;
+  j["speed_oscillation_dominant_frequency_over_f"] = dominant;
+  double ymean = 0;
+  for (double x : yaw) ymean += x;
+  ymean /= static_cast<double>(yaw.size());
+  double ymax = 0;
+  for (double x : yaw) ymax = std::max(ymax, std::abs(x - ymean));
+  j["max_yaw_deg"] = ymax * 180 / M_PI;
+}
+
+// Head drag and net force over the whole cycles, and the body's momentum
+// balance: joint forces are internal, so the impulse of the in-plane grain
+// forces and gravity equals the change of M v_com (relative to the head
+// drag's impulse).
+void SwimCoupling::force_summary(json& j, const Mark& a, const Mark& b,
+                                 const contact::V3& ex) const {
+  const double T = b.t - a.t, mass = sw_->total_mass();
+  const auto nrm = sw_->plane_normal();
   j["mean_head_drag_n"] = (b.sums.head_drag_impulse - a.sums.head_drag_impulse) / T;
   const contact::V3 net{(b.sums.net_impulse[0] - a.sums.net_impulse[0]) / T,
                         (b.sums.net_impulse[1] - a.sums.net_impulse[1]) / T,
                         (b.sums.net_impulse[2] - a.sums.net_impulse[2]) / T};
   j["mean_net_force_n"] = {net[0], net[1], net[2]};
   j["mean_net_forward_force_n"] = net[0] * ex[0] + net[1] * ex[1] + net[2] * ex[2];
-  // Momentum balance of the body (internal joint forces cancel): the impulse of
-  // the in-plane grain forces and gravity equals the change of M v_com;
-  // relative to the head drag's impulse.
-  {
-    // Gravity's in-plane part (an inclined plane) adds M g_plane T.
-    const double gn = s_.gravity[0] * nrm[0] + s_.gravity[1] * nrm[1] + s_.gravity[2] * nrm[2];
-    double r2 = 0;
-    for (int d = 0; d < 3; ++d) {
-      const double imp =
-          b.sums.net_impulse[d] - a.sums.net_impulse[d] + mass * (s_.gravity[d] - gn * nrm[d]) * T;
-      const double dp = mass * (b.com_vel[d] - a.com_vel[d]);
-      r2 += (imp - dp) * (imp - dp);
-    }
-    const double drag_impulse = b.sums.head_drag_impulse - a.sums.head_drag_impulse;
-    j["momentum_balance_residual"] =
-        drag_impulse != 0 ? std::sqrt(r2) / std::abs(drag_impulse) : 0.0;
+  // Gravity's in-plane part (an inclined plane) adds M g_plane T.
+  const double gn = s_.gravity[0] * nrm[0] + s_.gravity[1] * nrm[1] + s_.gravity[2] * nrm[2];
+  double r2 = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double imp =
+        b.sums.net_impulse[d] - a.sums.net_impulse[d] + mass * (s_.gravity[d] - gn * nrm[d]) * T;
+    const double dp = mass * (b.com_vel[d] - a.com_vel[d]);
+    r2 += (imp - dp) * (imp - dp);
   }
+  const double drag_impulse = b.sums.head_drag_impulse - a.sums.head_drag_impulse;
+  j["momentum_balance_residual"] = drag_impulse != 0 ? std::sqrt(r2) / std::abs(drag_impulse) : 0.0;
+}
+
+// Power both ways, the head's share, cost of transport and the body's energy
+// balance: actuator work = work on the grains + change of the body's kinetic
+// and potential energy; then the whole run's balance.
+void SwimCoupling::power_summary(json& j, const Mark& a, const Mark& b, int cycles,
+                                 double v) const {
+  const double T = b.t - a.t, mass = sw_->total_mass();
+  const double W_act = b.sums.actuator_work - a.sums.actuator_work;
+  const double W_med = b.sums.medium_work - a.sums.medium_work;
+  const double W_head = b.sums.head_work - a.sums.head_work;
+  const double dE = b.body_energy - a.body_energy;
+  const double P = W_act / T;
   j["mean_actuator_power_w"] = P;
   j["mean_power_to_medium_w"] = W_med / T;
   j["power_relative_difference"] = W_act != 0 ? (W_act - W_med) / W_act : 0.0;
@@ -401,12 +421,9 @@ json SwimCoupling::summary() const {
   j["cost_of_transport_j_per_kg_m"] = P / (mass * v);
   const double g = std::hypot(s_.gravity[0], s_.gravity[1], s_.gravity[2]);
   j["cost_of_transport_dimensionless"] = g > 0 ? P / (mass * g * v) : 0.0;
-  // Energy balance of the body: actuator work = work on the grains + change of
-  // the body's kinetic and potential energy.
   j["body_energy_change_j"] = dE;
   j["body_energy_balance_residual"] = W_act != 0 ? (W_act - W_med - dE) / W_act : 0.0;
   energy_summary(j, a, b, W_act);
-  return j;
 }
 
 // The whole run's energy balance over the measured cycles: actuator work =
@@ -420,6 +437,35 @@ void SwimCoupling::energy_summary(json& j, const Mark& a, const Mark& b, double 
   j["dissipated_j"] = m.dissipated;
   j["dissipated_share_of_actuator_work"] = W_act != 0 ? m.dissipated / W_act : 0.0;
   j["energy_balance_residual"] = W_act != 0 ? (W_act - rest) / W_act : 0.0;
+}
+
+void SwimCoupling::summarize(json& summary, Console& con) const {
+  const json sj = this->summary();
+  summary["swim"] = sj;
+  // The swim run's own error indicators beside the bed's, and the whole
+  // run's balance (body and grains) over the measured cycles.
+  json& e = summary["error"];
+  e["max_body_overlap_over_diameter"] = sj["max_body_overlap_over_diameter"];
+  e["max_tracking_error_rad"] = sj["max_tracking_error_rad"];
+  for (const char* k :
+       {"energy_balance_residual", "body_energy_balance_residual", "momentum_balance_residual"})
+    if (sj.contains(k)) e[k] = sj[k];
+  if (!sj.contains("mean_forward_speed_m_s")) return;
+  con.line(fmt::format(
+      "Swimming: {:.4g} m/s over {} cycles, wave efficiency {:.3f}, head drag {:.3g} N, actuator "
+      "power {:.3g} W ({:.3g} J per cycle), power to the medium {:.3g} W, head share {:.2f}",
+      sj["mean_forward_speed_m_s"].get<double>(), sj["whole_cycles"].get<int>(),
+      sj["wave_efficiency"].get<double>(), sj["mean_head_drag_n"].get<double>(),
+      sj["mean_actuator_power_w"].get<double>(), sj["work_per_cycle_j"].get<double>(),
+      sj["mean_power_to_medium_w"].get<double>(), sj["head_power_share"].get<double>()));
+  if (sj.contains("max_yaw_deg"))
+    con.line(fmt::format(
+        "  speed oscillation {:.2f} peak-to-peak over mean at {} f; yaw {:.3g} deg; cost of "
+        "transport {:.3g} J/(kg m); energy balance residual {:.2e}",
+        sj["speed_oscillation_p2p_over_mean"].get<double>(),
+        sj["speed_oscillation_dominant_frequency_over_f"].get<int>(),
+        sj["max_yaw_deg"].get<double>(), sj["cost_of_transport_j_per_kg_m"].get<double>(),
+        sj["energy_balance_residual"].get<double>()));
 }
 
 }  // namespace sandfish::run

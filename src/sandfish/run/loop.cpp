@@ -1,0 +1,210 @@
+#include "sandfish/run/loop.hpp"
+
+#include <fmt/format.h>
+
+#include "sandfish/errors.hpp"
+#include "sandfish/io/grainfile.hpp"
+#include "sandfish/run/ledger.hpp"
+#include "sandfish/wall_clock.hpp"
+
+namespace sandfish::run {
+
+std::int64_t every(double interval, double dt) {
+  return std::max<std::int64_t>(1, std::llround(interval / dt));
+}
+
+Loop::Loop(const scene::Scene& s, Console& con, io::H5mdFile& h5, const std::string& dir,
+           dem::Engine* engine, Body* body, double dt, double end_time)
+    : s_(s),
+      con_(con),
+      h5_(h5),
+      dir_(dir),
+      engine_(engine),
+      body_(body),
+      dt_(dt),
+      end_(end_time),
+      guards_(s) {
+  n_obs_ = every(s.output.observables_interval, dt);
+  n_thermo_ = every(s.output.thermo_interval, dt);
+  n_snap_ = s.output.snapshot_interval > 0 ? every(s.output.snapshot_interval, dt) : 0;
+  last_checkpoint_ = wall_seconds();
+}
+
+void Loop::start(bool fresh, bool snapshot_now) {
+  if (engine_) {
+    con_.line(fmt::format("{:>10} {:>11} {:>12} {:>12} {:>12} {:>10} {:>10} {:>9}", "Step", "Time",
+                          "KinEng", "PotEng", "ElastEng", "MaxSpeed", "MaxOvl/d", "Contacts"));
+    if (fresh) {
+      observe();
+      thermo_line();
+      if (snapshot_now) snapshot();
+    }
+  } else {
+    con_.line(body_->thermo_header());
+  }
+  if (body_) body_->record(h5_, static_cast<std::int64_t>(steps()), time());
+}
+
+void Loop::run_until(double t_end) {
+  const double t0 = wall_seconds();
+  const std::uint64_t s0 = steps();
+  try {
+    while (time() < t_end - 0.5 * dt_) {
+      if (body_)
+        body_->step(engine_);
+      else
+        engine_->step();
+      after_step();
+    }
+  } catch (const InstabilityError& e) {
+    h5_.abandon(std::string("unstable: ") + e.what());
+    throw;
+  }
+  loop_s_ += wall_seconds() - t0;
+  loop_steps_ += steps() - s0;
+}
+
+void Loop::after_step() {
+  const auto step = static_cast<std::int64_t>(steps());
+  const double t0 = wall_seconds();
+  if (engine_ && step % n_obs_ == 0) observe();
+  if (body_ && step % n_obs_ == 0) body_->record(h5_, step, time());
+  if (step % n_thermo_ == 0) thermo_line();
+  if (engine_ && snapshots_ && n_snap_ > 0 && step % n_snap_ == 0) snapshot();
+  if (engine_ && s_.output.checkpoint_interval > 0 &&
+      t0 - last_checkpoint_ > s_.output.checkpoint_interval) {
+    checkpoint();
+    last_checkpoint_ = wall_seconds();
+  }
+  if (engine_) engine_->times_mutable().output += wall_seconds() - t0;
+  con_.progress(time(), end_, steps());
+  if (interrupted()) stop_interrupted();
+}
+
+void Loop::finish() {
+  if (!engine_) return;
+  observe();
+  if (snap_times_.empty() || snap_times_.back() < engine_->time()) {
+    snapshots_ = true;
+    snapshot();
+  }
+}
+
+void Loop::guard(const dem::Thermo& th) {
+  if (const auto f = guards_.check(*engine_, th)) {
+    // Before any state passed, the current (failing) one is all there is.
+    const bool any = guards_.last_good().size() > 0;
+    write_checkpoint(any ? guards_.last_good() : engine_->grains(),
+                     any ? guards_.last_good_time() : engine_->time(),
+                     any ? guards_.last_good_step() : engine_->steps());
+    h5_.abandon("unstable: " + f->what);
+    throw InstabilityError(
+        fmt::format("step {}, t = {:.6g} s: {} (the last state that passed the checks is in "
+                    "{}/checkpoint.h5)",
+                    engine_->steps(), engine_->time(), f->message, dir_));
+  }
+}
+
+void Loop::observe() {
+  const dem::Thermo th = engine_->thermo();
+  guard(th);
+  guards_.note_overlap(th.max_overlap);
+  const auto step = static_cast<std::int64_t>(engine_->steps());
+  const double t = engine_->time();
+  auto put = [&](const char* name, double v, const char* unit) {
+    h5_.append(std::string("/observables/") + name, step, t, v, unit);
+  };
+  put("kinetic_energy", th.kinetic, "J");
+  put("rotational_energy", th.rotational, "J");
+  put("potential_energy", th.potential, "J");
+  put("elastic_energy", th.elastic, "J");
+  put("total_energy", th.kinetic + th.potential + th.elastic, "J");
+  // The energy account's running sums (docs/physics.md, "Energy balance").
+  const dem::Ledger led = engine_->ledger(th);
+  put("dissipated_energy", led.dissipated, "J");
+  put("input_work", led.input_work, "J");
+  put("region_exchange", led.exchanged, "J");
+  put("max_speed", th.max_speed, "m s-1");
+  put("max_overlap_over_diameter", th.max_overlap, "");
+  put("contacts", static_cast<double>(th.contacts), "");
+  put("wall_contacts", static_cast<double>(th.wall_contacts), "");
+  h5_.append("/observables/momentum", step, t, th.momentum.data(), {3}, "kg m s-1");
+  h5_.append("/observables/angular_momentum", step, t, th.angular_momentum.data(), {3},
+             "kg m2 s-1");
+}
+
+void Loop::thermo_line() {
+  if (!engine_) {
+    con_.line(body_->thermo_row());
+    return;
+  }
+  const dem::Thermo th = engine_->thermo();
+  guard(th);
+  guards_.note_overlap(th.max_overlap);
+  con_.line(fmt::format("{:>10} {:>11.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>10.4g} {:>10.3g} {:>9}",
+                        engine_->steps(), engine_->time(), th.kinetic, th.potential, th.elastic,
+                        th.max_speed, th.max_overlap, th.contacts));
+}
+
+void Loop::snapshot() {
+  const auto& g = engine_->grains();
+  const size_t n = g.size();
+  if (snap_n_ == 0) {
+    snap_n_ = n;
+    std::vector<double> radius(n);
+    for (size_t i = 0; i < n; ++i) radius[g.id[i]] = g.r[i];
+    io::Handle grp = io::require_group(h5_.file(), "/particles/grains");
+    io::write_doubles(grp, "radius", radius, {n}, "m");
+    io::Handle box = io::require_group(h5_.file(), "/particles/grains/box");
+    io::attr_int(box, "dimension", 3);
+    io::attr_strings(box, "boundary", {"none", "none", "none"});
+    const auto& L = engine_->params().box;
+    io::write_doubles(box, "edges", {L[0], L[1], L[2]}, {3}, "m");
+  }
+  if (n != snap_n_) return;  // grain count changed (a trimmed bed): snapshots stop
+  std::vector<double> pos(3 * n), vel(3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t k = 3 * g.id[i];
+    pos[k] = g.x[i];
+    pos[k + 1] = g.y[i];
+    pos[k + 2] = g.z[i];
+    vel[k] = g.vx[i];
+    vel[k + 1] = g.vy[i];
+    vel[k + 2] = g.vz[i];
+  }
+  const auto step = static_cast<std::int64_t>(engine_->steps());
+  h5_.append("/particles/grains/position", step, engine_->time(), pos.data(), {n, 3}, "m");
+  h5_.append("/particles/grains/velocity", step, engine_->time(), vel.data(), {n, 3}, "m s-1");
+  snap_times_.push_back(engine_->time());
+}
+
+void Loop::write_checkpoint(const dem::Grains& g, double t, std::uint64_t step) {
+  io::GrainFile f;
+  f.grains = g;
+  f.time = t;
+  f.step = step;
+  f.phase = phase_;
+  f.format = "sandfish-checkpoint-1";
+  f.container = engine_->params().box;
+  f.density = engine_->params().density;
+  f.scene_yaml = s_.resolved_yaml;
+  io::write_grain_file(dir_ + "/checkpoint.h5", f);
+}
+
+void Loop::checkpoint() {
+  if (engine_) write_checkpoint(engine_->grains(), engine_->time(), engine_->steps());
+}
+
+void Loop::stop_interrupted() {
+  con_.clear_progress();
+  checkpoint();
+  const std::string why = fmt::format("interrupted at step {} (t = {:.6g} s)", steps(), time());
+  h5_.abandon(why);
+  con_.line("Interrupted: " + why +
+            (engine_ ? "; checkpoint written to " + dir_ + "/checkpoint.h5 (continue with --resume)"
+                     : std::string()) +
+            "; results left as " + h5_.partial_path());
+  throw Interrupted(why);
+}
+
+}  // namespace sandfish::run

@@ -1,0 +1,36 @@
+#pragma once
+// What every kind's run shares: its folder (locked for the run), console,
+// thread count and start time; the summary's header; and writing the
+// results, in the one order that never leaves a complete-looking file
+// beside a missing one: the summary into run.h5, run.h5 renamed complete,
+// the XDMF sidecar, summary.json, then the checkpoint removed.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sandfish/io/h5md.hpp"
+#include "sandfish/run/console.hpp"
+#include "sandfish/run/runner.hpp"
+
+namespace sandfish::run {
+
+struct RunContext {
+  const scene::Scene& s;
+  const RunOptions& opt;
+  Console& con;
+  std::string dir;
+  int threads = 1;   // OpenMP threads of the run
+  double wall0 = 0;  // s, wall clock at the start
+  io::RunInfo info() const { return {s.resolved_yaml, opt.command_line, s.seed}; }
+};
+
+// "scene", "kind" and "sandfish_version".
+nlohmann::json summary_header(const scene::Scene& s);
+
+// Write the results (see above). `snapshots`: the grain snapshot times and
+// grain count for the XDMF sidecar (none: no sidecar). Lists the files
+// written on the console.
+RunResult write_results(RunContext& ctx, io::H5mdFile& h5, const nlohmann::json& summary,
+                        const std::vector<double>& snapshots = {}, std::size_t grains = 0);
+
+}  // namespace sandfish::run
