@@ -12,11 +12,12 @@ e.g.   /usr/bin/python3 scripts/bench_ab.py bench/work/n181469/bed.h5 /tmp/old/s
 (scripts/bench_dem.py writes its trimmed beds under bench/work/).
 """
 import argparse
-import json
 import os
-import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sandfish_tools as sf  # noqa: E402
 
 DT = 2.42674763157e-06  # bench_dem.py's dt for the paper's grains: t_contact / 50
 
@@ -40,10 +41,10 @@ def main():
         for _ in range(a.rounds):
             for k, exe in enumerate(a.exe):
                 out = os.path.join(work, f"run{k}")
-                p = subprocess.run([exe, "run", scene, "-o", out, "-q"], capture_output=True, text=True)
-                if p.returncode != 0:
-                    sys.exit(f"{exe} failed:\n{p.stderr}")
-                s = json.load(open(os.path.join(out, "summary.json")))
+                try:
+                    s = sf.run(scene, out, sandfish=exe).summary
+                except sf.RunFailed as e:
+                    sys.exit(f"{exe} failed:\n{e.tail}")
                 perf, scale = s["performance"], 1e9 / (s["grains"] * s["time"]["steps"])
                 row = {"total": perf["loop_s"] * scale,
                        **{q: v * scale for q, v in perf["phases_s"].items() if v > 0}}

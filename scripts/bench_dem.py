@@ -37,6 +37,8 @@ import numpy as np
 
 K, GN, MU_PP, MU_PW, RHO, KAPPA = 2e6, 15.0, 0.10, 0.10, 2470.0, 0.1
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import sandfish_tools as sf  # noqa: E402
 EXE = [os.path.join(ROOT, "build", "sandfish")]  # --sandfish replaces it
 
 
@@ -144,10 +146,10 @@ def run_sandfish(bed_path, dt, steps, threads, work):
                 f"bed: {{file: {os.path.abspath(bed_path)}}}\n"
                 "output: {thermo_interval: 1000, observables_interval: 1000, checkpoint_interval: 0}\n")
     out = os.path.join(work, f"run_t{threads}")
-    p = subprocess.run([EXE[0], "run", scene, "-o", out, "-q"], capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit("sandfish failed:\n" + p.stderr)
-    s = json.load(open(os.path.join(out, "summary.json")))
+    try:
+        s = sf.run(scene, out, sandfish=EXE[0]).summary
+    except sf.RunFailed as e:
+        sys.exit("sandfish failed:\n" + e.tail)
     return s["performance"]["loop_s"], s["time"]["steps"], s["performance"]["phases_s"]
 
 

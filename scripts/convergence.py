@@ -24,16 +24,14 @@ Examples (docs/swimming.md):
         --knob time.steps_per_contact --values 12.5,25,50,100
 """
 import argparse
-import json
-import math
 import os
-import subprocess
 import sys
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_swim  # noqa: E402
+import sandfish_tools as sf  # noqa: E402
 
 import matplotlib  # noqa: E402
 
@@ -45,17 +43,8 @@ SCALARS = ["mean_forward_speed_m_s", "wave_efficiency", "mean_head_drag_n",
 
 
 def run(a, value, out):
-    summary = os.path.join(out, "summary.json")
-    if os.path.exists(summary) and not a.rerun:
-        print(f"{a.knob} = {value}: reusing {out}", flush=True)
-    else:
-        cmd = [a.sandfish, "run", a.scene, "-o", out, "-q", "--threads", str(a.threads),
-               "--set", f"{a.knob}={value}"]
-        for s in a.set or []:
-            cmd += ["--set", s]
-        print(" ".join(cmd), flush=True)
-        subprocess.run(cmd, check=True)
-    s = json.load(open(summary))
+    s = sf.run(a.scene, out, sets=[f"{a.knob}={value}"] + (a.set or []), threads=a.threads,
+               sandfish=a.sandfish, reuse=not a.rerun, echo=True).summary
     prof = plot_swim.analyse(out)["prof"]
     return {"value": value, "wall_s": s["performance"]["wall_s"], "swim": s["swim"],
             "y_rms": np.array(prof["y_rms_m"])}

@@ -8,10 +8,9 @@ convergence and writes convergence_collision.png.
 usage: /usr/bin/python3 scripts/convergence_collision.py [OUT_DIR] [--k K --G_n G]
 """
 import argparse
-import json
 import math
 import os
-import subprocess
+import sys
 
 import h5py
 import matplotlib
@@ -21,8 +20,8 @@ from scipy.integrate import solve_ivp
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXE = os.path.join(ROOT, "build", "sandfish")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sandfish_tools as sf  # noqa: E402
 R, RHO, V = 1.5e-3, 2470.0, 0.1
 
 
@@ -61,8 +60,7 @@ grains:
   velocities: [[{V / 2}, 0, 0], [{-V / 2}, 0, 0]]
 output: {{snapshot_interval: {dt:.12g}, observables_interval: 1, thermo_interval: 1}}
 """)
-    subprocess.run([EXE, "run", scene, "-q", "-o", d], check=True)
-    s = json.load(open(os.path.join(d, "summary.json")))
+    s = sf.run(scene, d).summary
     with h5py.File(os.path.join(d, "run.h5"), "r") as h:
         x = h["particles/grains/position/value"][:, :, 0]
         vx = h["particles/grains/velocity/value"][:, :, 0]
@@ -76,7 +74,7 @@ output: {{snapshot_interval: {dt:.12g}, observables_interval: 1, thermo_interval
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("out", nargs="?", default=os.path.join(ROOT, "runs", "convergence_collision"))
+    ap.add_argument("out", nargs="?", default=os.path.join(sf.ROOT, "runs", "convergence_collision"))
     ap.add_argument("--k", type=float, default=2e6)
     ap.add_argument("--G_n", type=float, default=15.0)
     a = ap.parse_args()

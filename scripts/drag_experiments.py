@@ -25,9 +25,8 @@ steady force of each half-cycle and the fraction of it needed to reach 90 %
 of that force; oscillate.md, oscillate.png (Fig. 8).
 """
 import argparse
-import json
 import os
-import subprocess
+import sys
 
 import h5py
 import matplotlib
@@ -37,21 +36,17 @@ from scipy.optimize import curve_fit
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sandfish_tools as sf  # noqa: E402
+
 TABLE2 = {"body": (5.57, 2.30, -1.74, 1.93), "head": (19.52, 1.24, -0.99, 0.14)}
 
 
 def run(a, scene, name, sets):
     out = os.path.join(a.out, name)
-    summary = os.path.join(out, "summary.json")
-    if not os.path.exists(summary) or a.rerun:
-        cmd = [a.sandfish, "run", scene, "-o", out, "-q", "--threads", str(a.threads),
-               "--set", f"bed.file={a.bed}"]
-        for s in list(sets) + (a.set or []):
-            cmd += ["--set", s]
-        print(" ".join(cmd), flush=True)
-        subprocess.run(cmd, check=True)
-    with open(summary) as f:
-        return json.load(f), out
+    r = sf.run(scene, out, sets=[f"bed.file={a.bed}"] + list(sets) + (a.set or []),
+               threads=a.threads, sandfish=a.sandfish, reuse=not a.rerun, echo=True)
+    return r.summary, out
 
 
 def f_perp(psi, C_S, gamma):

@@ -18,8 +18,11 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
+import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sandfish_tools as sf  # noqa: E402
 
 KEYS = [
     "mean_forward_speed_m_s",
@@ -39,13 +42,9 @@ K = 4.0
 def run(exe, seed, tmp):
     bed = os.path.join(tmp, f"bed{seed}")
     swim = os.path.join(tmp, f"swim{seed}")
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    subprocess.run([exe, "run", "tests/golden/bed.yaml", "-o", bed, "-q", "--set", f"seed={seed}"],
-                   check=True, env=env)
-    subprocess.run([exe, "run", "tests/golden/swim.yaml", "-o", swim, "-q", "--set",
-                    f"bed.file={bed}/bed.h5"], check=True, env=env)
-    with open(os.path.join(swim, "summary.json")) as f:
-        s = json.load(f)
+    sf.run("tests/golden/bed.yaml", bed, sets=[f"seed={seed}"], threads=1, sandfish=exe)
+    s = sf.run("tests/golden/swim.yaml", swim, sets=[f"bed.file={bed}/bed.h5"], threads=1,
+               sandfish=exe).summary
     return s["swim"], s["performance"]["wall_s"]
 
 

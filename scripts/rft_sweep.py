@@ -5,9 +5,7 @@ tables and writes rft_sweep.png into OUT_DIR.
 
 usage: /usr/bin/python3 scripts/rft_sweep.py [OUT_DIR]   (default runs/rft_sweep)
 """
-import json
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -15,16 +13,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXE = os.path.join(ROOT, "build", "sandfish")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sandfish_tools as sf  # noqa: E402
 
 
 def run(body, model, a, f, out):
     d = os.path.join(out, f"{body}_{model}_{a:.3f}_{f:g}")
-    subprocess.run([EXE, "run", os.path.join(ROOT, "scenes", f"rft_{body}.yaml"), "-q", "-o", d,
-                    "--set", f"rft.model={model}", "--set", f"swimmer.a_over_lambda={a}",
-                    "--set", f"swimmer.frequency={f}"], check=True)
-    return json.load(open(os.path.join(d, "summary.json")))["rft"]
+    sets = [f"rft.model={model}", f"swimmer.a_over_lambda={a}", f"swimmer.frequency={f}"]
+    return sf.run(f"scenes/rft_{body}.yaml", d, sets=sets).summary["rft"]
 
 
 def main(out):
@@ -58,4 +54,4 @@ def main(out):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "runs", "rft_sweep"))
+    main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(sf.ROOT, "runs", "rft_sweep"))

@@ -66,11 +66,19 @@ def command(scene, out, sets=(), threads=None, resume=False, extra=(), sandfish=
 
 
 def run(scene, out, sets=(), threads=None, resume=False, extra=(), sandfish=None, env=None,
-        check=True):
-    """Run a scene into `out` (-q); returns a Run. With check, a failure raises RunFailed."""
+        check=True, reuse=False, echo=False):
+    """Run a scene into `out` (-q); returns a Run. With check, a failure raises
+    RunFailed (without, it returns None). With reuse, a folder that already
+    holds a summary.json is read instead of run again. With echo, the command
+    line is printed first."""
     import time
 
+    if reuse and os.path.exists(os.path.join(out, "summary.json")):
+        print(f"reusing {out}", flush=True)
+        return Run(out)
     cmd = command(scene, out, sets, threads, resume, extra, sandfish)
+    if echo:
+        print(" ".join(cmd), flush=True)
     e = dict(os.environ)
     e.update(env or {})
     if threads:

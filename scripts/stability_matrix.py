@@ -16,8 +16,11 @@ import argparse
 import json
 import os
 import re
-import subprocess
+import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sandfish_tools as sf  # noqa: E402
 
 SCENE = "tests/golden/swim.yaml"
 
@@ -48,8 +51,7 @@ CASES = [
 def bed(a):
     path = os.path.join(a.out, "bed", "bed.h5")
     if not os.path.exists(path):
-        subprocess.run([a.sandfish, "run", "tests/golden/bed.yaml", "-o",
-                        os.path.dirname(path), "-q", "--threads", "1"], check=True)
+        sf.run("tests/golden/bed.yaml", os.path.dirname(path), threads=1, sandfish=a.sandfish)
     return path
 
 
@@ -60,18 +62,16 @@ def run_case(a, bed_file, name, sets, swim_time):
         if s.startswith("swimmer.frequency="):
             f = float(s.split("=")[1])
     T = swim_time if swim_time is not None else min(1 / f, 0.125)
-    cmd = [a.sandfish, "run", SCENE, "-o", out, "-q", "--threads", "1",
-           "--set", f"bed.file={bed_file}", "--set", f"time.duration={0.02 + T}"]
-    for s in sets:
-        cmd += ["--set", s]
     t0 = time.time()
-    p = subprocess.run(cmd, capture_output=True, text=True)
+    try:
+        s = sf.run(SCENE, out, sets=[f"bed.file={bed_file}", f"time.duration={0.02 + T}"] + list(sets),
+                   threads=1, sandfish=a.sandfish).summary
+        rc, msg = 0, ""
+    except sf.RunFailed as e:
+        s, rc, msg = None, e.code, (e.tail.strip().splitlines() or [""])[-1]
     wall = time.time() - t0
-    msg = (p.stderr.strip().splitlines() or [""])[-1]
-    row = {"name": name, "rc": p.returncode, "wall_s": wall, "message": msg}
-    sp = os.path.join(out, "summary.json")
-    if p.returncode == 0 and os.path.exists(sp):
-        s = json.load(open(sp))
+    row = {"name": name, "rc": rc, "wall_s": wall, "message": msg}
+    if s is not None:
         sw = s.get("swim", {})
         row.update(status="ran", overlap=s["error"]["max_overlap_over_diameter"],
                    body_overlap=sw.get("max_body_overlap_over_diameter"),
@@ -81,12 +81,12 @@ def run_case(a, bed_file, name, sets, swim_time):
                    medium=s.get("energy", {}).get("residual"),
                    momentum=sw.get("momentum_balance_residual"),
                    speed=sw.get("mean_forward_speed_m_s"))
-    elif p.returncode == 65:
+    elif rc == 65:
         row["status"] = "refused"
-    elif p.returncode == 1:
+    elif rc == 1:
         row["status"] = "stopped by a guard"
     else:
-        row["status"] = f"failed (exit {p.returncode})"
+        row["status"] = f"failed (exit {rc})"
     return row
 
 

@@ -40,6 +40,9 @@ target_link_libraries(sandfish_lib PUBLIC
   fmt::fmt nlohmann_json::nlohmann_json)
 if(SANDFISH_OPENMP)
   target_link_libraries(sandfish_lib PUBLIC OpenMP::OpenMP_CXX)
+else()
+  # Serial build: the kernels' `omp simd` loops still vectorise; the thread pragmas are ignored.
+  target_compile_options(sandfish_lib PRIVATE -fopenmp-simd -Wno-unknown-pragmas)
 endif()
 # sqrt without errno lets the contact kernels vectorise; results are unchanged.
 target_compile_options(sandfish_lib PRIVATE -Wall -Wextra -fno-math-errno)

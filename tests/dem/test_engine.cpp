@@ -3,7 +3,6 @@
 // elastic frictionless law, momentum in a free cloud, forces against a
 // brute-force O(N^2) evaluation, and bit-identical results across threads.
 #include <gtest/gtest.h>
-#include "sandfish/parallel.hpp"
 
 #include <cstring>
 #include <random>
@@ -11,6 +10,7 @@
 #include "../support.hpp"
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/dem/engine.hpp"
+#include "sandfish/parallel.hpp"
 
 using namespace sandfish;
 
@@ -126,15 +126,37 @@ TEST(Friction, SlidingSphereDeceleratesAtMuGThenRollsAtFiveSevenths) {
 }
 
 TEST(Friction, RegularisationLimitIsExactCoulomb) {
-  // Halving dt halves the regularisation speed; the rolling speed converges to 5/7 v0.
-  double prev_err = 1;
-  for (double dt : {8e-6, 4e-6, 2e-6}) {
-    dem::Engine e = grain_on_floor(0.1, 0.1, dt);
-    while (e.time() < 0.06) e.step();
-    const double err = std::abs(e.grains().vx[0] / (5.0 / 7.0 * 0.1) - 1);
-    EXPECT_LE(err, prev_err * 1.01 + 1e-6) << dt;
-    EXPECT_LT(err, 0.005) << dt;
-    prev_err = err;
+  // A sphere sliding on the floor: exact Coulomb friction brings the slip
+  // speed s = v_x - w_y r linearly to zero at t_slip = 2 v0 / (7 mu g). The
+  // regularisation (contact/hertz.hpp) turns friction viscous below
+  // v* = mu F_n dt / (kappa m_t), which the slip reaches dt / kappa before
+  // t_slip; from there s decays as exp(-kappa t / dt), so at t_slip it is
+  // about v* / e. The residual slip is first order in dt and vanishes with it.
+  // (The final rolling speed is no test of the law: angular momentum about
+  // the contact point fixes it at 5/7 v0 for any friction law.)
+  const double v0 = 0.1, mu = 0.1, g = 9.81, r = 1.5e-3, kappa = 0.1;
+  const double t_slip = 2 * v0 / (7 * mu * g);
+  std::vector<double> slip;
+  for (double dt : {8e-6, 4e-6, 2e-6, 1e-6}) {
+    dem::Engine e = grain_on_floor(v0, mu, dt);
+    while (e.time() < t_slip - 0.5 * dt) e.step();
+    const double s = e.grains().vx[0] - e.grains().wy[0] * r;
+    const double v_star = mu * g * dt / (kappa * 2.0 / 7.0);  // F_n = m g, m_t = (2/7) m
+    std::cout << "dt " << dt << ": slip at t_slip " << s << " m/s, v*/e " << v_star / std::exp(1)
+              << "\n";
+    // The slip is below v* by then (measured 0.87-1.13 v*/e: the explicit
+    // step's decay, 0.9 per step, is not exactly exp(-kappa), and a part of
+    // about 1.5e-6 m/s does not depend on dt).
+    EXPECT_LT(s, v_star) << dt;
+    EXPECT_GT(s, 0.2 * v_star) << dt;
+    slip.push_back(s);
+  }
+  // First order: differences of successive halvings (which cancel the part
+  // that does not depend on dt) halve with dt; measured orders 0.91 and 1.09.
+  for (size_t k = 2; k < slip.size(); ++k) {
+    const double order = std::log2((slip[k - 2] - slip[k - 1]) / (slip[k - 1] - slip[k]));
+    std::cout << "order " << order << "\n";
+    EXPECT_NEAR(order, 1.0, 0.2) << k;
   }
 }
 

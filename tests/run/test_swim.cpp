@@ -107,3 +107,50 @@ TEST(SwimRegression, PhysicsAndGoldenSummary) {
     check_golden(sw);
   }
 }
+
+// The paths the regression run leaves out, in one run: the tapered body (its
+// head is the last sixth of the segments), the multibody coupled every 10
+// DEM steps with the loads averaged over them, and an active region 2 cm
+// around the body. The same physics checks hold.
+TEST(SwimPaths, TaperedSubstepsAndActiveRegion) {
+  const std::string out = std::string(SANDFISH_TEST_OUT) + "/swim_paths";
+  fs::remove_all(out);
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = out + "/bed";
+  run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
+  opt.out_dir = out + "/swim";
+  const auto s = scene::load_scene(kSrc + "/tests/golden/swim.yaml",
+                                   {"bed.file=" + out + "/bed/bed.h5", "swimmer.body=tapered",
+                                    "swimmer.coupling_substeps=10", "swimmer.active_margin=0.02"});
+  const json sum = run::run_scene(s, opt).summary;
+  const json& sw = sum["swim"];
+  std::cout << sw.dump(1) << "\n";
+  EXPECT_EQ(sw["coupling_substeps"].get<int>(), 10);
+  EXPECT_EQ(sw["active_margin_m"].get<double>(), 0.02);
+  EXPECT_LT(sum["active_grains_at_end"].get<double>(), sum["grains"].get<double>());
+  auto get = [&sw](const char* key) { return sw[key].get<double>(); };
+  ASSERT_EQ(sw["whole_cycles"].get<int>(), 1);
+  EXPECT_GT(sw["forward_direction"][0].get<double>(), 0.95);  // head first
+  EXPECT_GT(get("wave_efficiency"), 0.2);
+  EXPECT_LT(get("max_tracking_error_rad"), 1e-6);
+  // The tapered head (the last sixth of the segments) meets the drag and a
+  // part of the power; the body does the rest.
+  EXPECT_GT(get("mean_head_drag_n"), 0);
+  EXPECT_GT(get("head_power_share"), 0);
+  EXPECT_LT(get("head_power_share"), 1);
+  // With substeps the multibody feels each load averaged over 10 DEM steps and
+  // one multibody step late, and the grains feel segments that move with
+  // extrapolated velocities in between: the balances close less well than in
+  // the regression run (substeps 1: 4e-5, 1.4 %, 0.55 %). Measured here
+  // 2.7e-3, 6.6 % and 2.5 % (the medium's own account 1.7 %, with the
+  // region's exchange); bounds about twice that.
+  EXPECT_LT(get("momentum_balance_residual"), 6e-3);
+  const auto& net = sw["mean_net_force_n"];
+  EXPECT_LT(std::hypot(net[0].get<double>(), net[1].get<double>(), net[2].get<double>()),
+            0.12 * get("mean_head_drag_n"));
+  EXPECT_LT(std::abs(get("body_energy_balance_residual")), 0.02);  // measured 0.8 %
+  EXPECT_LT(std::abs(get("energy_balance_residual")), 0.05);
+  EXPECT_GT(get("dissipated_share_of_actuator_work"), 0.5);
+  EXPECT_LT(get("dissipated_share_of_actuator_work"), 1.0);
+}

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sandfish/errors.hpp"
+#include "sandfish/io/grainfile.hpp"
 #include "sandfish/run/setup.hpp"
 #include "sandfish/scene/scene.hpp"
 #include "sandfish/scene/schema.hpp"
@@ -105,19 +106,35 @@ TEST(GoodScenes, ResolvedSceneRoundTrips) {
 }
 
 TEST(GoodScenes, ShippedScenesAreValid) {
-  int n = 0;
+  // Swimming and drag scenes load a bed (RFT-along scenes a swim run) that
+  // another scene writes under runs/, absent on a fresh clone: those scenes
+  // are validated with the file pointed at a small bed this test writes, so
+  // every other key of every shipped scene is still checked.
+  const fs::path dir = fs::path(SANDFISH_TEST_OUT) / "shipped";
+  fs::create_directories(dir);
+  const std::string bed = (dir / "bed.h5").string();
+  io::GrainFile f;
+  f.format = "sandfish-bed-1";
+  f.phase = "bed";
+  f.container = {0.35, 0.15, 0.10};
+  f.density = 2470;
+  for (int i = 0; i < 4; ++i)
+    f.grains.add(0.01 + 0.004 * i, 0.01, 0.0016, 0.0015 + 0.0002 * (i % 2));
+  io::write_grain_file(bed, f);
+  int n = 0, files = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(kSrc) / "scenes")) {
     if (entry.path().extension() != ".yaml") continue;
-    const std::string e = error_of(entry.path().string());
-    // Swimming and drag scenes load a bed (RFT-along scenes a swim run) that
-    // another scene writes under runs/: valid apart from that file until it exists.
-    if (e.find("bed.file: file '../runs/") != std::string::npos ||
-        e.find("rft.kinematics: file '../runs/") != std::string::npos)
-      continue;
+    ++files;
+    std::string e = error_of(entry.path().string());
+    if (e.find("bed.file: file '../runs/") != std::string::npos)
+      e = error_of(entry.path().string(), {"bed.file=" + bed});
+    else if (e.find("rft.kinematics: file '../runs/") != std::string::npos)
+      e = error_of(entry.path().string(), {"rft.kinematics=" + bed});
     EXPECT_EQ(e, "(no error)") << entry.path();
     ++n;
   }
-  EXPECT_GE(n, 7);
+  EXPECT_EQ(n, files);
+  EXPECT_GE(files, 17);
 }
 
 TEST(Schema, ReferencePageMatchesSchema) {

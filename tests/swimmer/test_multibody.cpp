@@ -113,9 +113,19 @@ TEST(Multibody, ExternalForceAcceleratesCentreOfMassByFOverM) {
   swimmer::Swimmer s(c);
   const swimmer::V3 f{0.02, -0.01, 0.5};  // the 0.5 N normal part must not reach Bullet
   const int steps = 500;
+  // The torque of the in-plane force about the COM, integrated over the steps
+  // (at the start and end of each: trapezoid rule), is the angular momentum
+  // the body gains: dL/dt = ((p_30 - c) x f)_z.
+  auto torque = [&] {
+    const auto p = s.link(30).pos, c = s.com();
+    return (p[0] - c[0]) * f[1] - (p[1] - c[1]) * f[0];
+  };
+  double L_expected = 0;
   for (int i = 0; i < steps; ++i) {
+    const double t0 = torque();
     s.add_external(30, f, {0, 0, 0});
     s.step();
+    L_expected += 0.5 * (t0 + torque()) * 1e-4;
   }
   const auto v = s.com_velocity();
   const double T = steps * 1e-4, M = s.total_mass();
@@ -124,8 +134,13 @@ TEST(Multibody, ExternalForceAcceleratesCentreOfMassByFOverM) {
   EXPECT_NEAR(v[2], 0, 1e-12);
   EXPECT_NEAR(M, 0.014, 1e-15);
   EXPECT_NEAR(s.out_of_plane_force()[30][2], 0.5, 1e-15);
-  // It turned: the force acts 1.2 cm behind... or ahead of the COM.
-  EXPECT_GT(std::abs(s.angular_momentum()[2]), 0);
+  // It turned by the torque of the force about the COM (segment 30 is not at
+  // the COM). Bullet's first-order step: measured relative error printed; bound 1e-3.
+  const double L = s.angular_momentum()[2];
+  std::cout << "L_z " << L << " expected " << L_expected << " relative error "
+            << (L - L_expected) / L_expected << "\n";
+  EXPECT_GT(std::abs(L_expected), 1e-9);
+  EXPECT_NEAR(L / L_expected, 1.0, 1e-3);
 }
 
 TEST(Multibody, InclinedPlaneSlidesTheBodyAtGSinTheta) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sandfish/contact/hertz.hpp"
+#include "sandfish/linalg.hpp"
 
 namespace sandfish::contact {
 
@@ -26,9 +27,7 @@ V3 rotate(const SegmentPose& p, const V3& local) {
     for (int d = 0; d < 3; ++d) w[d] += p.R[a][d] * local[a];
   return w;
 }
-V3 cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+using sandfish::cross;
 
 // World bounding box of a prism, grown by `pad`.
 void bounds(const Prism& pr, const SegmentPose& p, double pad, std::array<double, 3>& lo,

@@ -6,15 +6,14 @@
 #include <string>
 
 #include "sandfish/errors.hpp"
+#include "sandfish/linalg.hpp"
 
 namespace sandfish::contact {
 
 namespace {
 V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+using sandfish::cross;
 double norm(const V3& a) { return std::sqrt(dot(a, a)); }
 
 // Newell's method: a robust outward normal for a planar polygon.

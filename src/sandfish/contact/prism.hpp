@@ -19,8 +19,8 @@ enum class FaceKind { Side, TopBottom, TailCap, SnoutCap, Joint };
 
 struct Prism {
   struct Face {
-    V3 normal;             // outward unit normal
-    double offset;         // plane: normal . x = offset
+    V3 normal{0, 0, 0};    // outward unit normal
+    double offset = 0;     // plane: normal . x = offset
     std::vector<int> idx;  // vertex indices, counter-clockwise seen from outside
     FaceKind kind;
   };

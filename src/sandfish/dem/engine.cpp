@@ -93,7 +93,7 @@ Engine::Engine(const EngineParams& params, Grains grains) : p_(params), g_(std::
 }
 
 void Engine::invalidate() {
-  settle();
+  apply_pending_kick();
   dirty_ = true;
   regrained_ = true;
   forces_valid_ = false;
@@ -120,7 +120,7 @@ void Engine::refresh_mass() {
 }
 
 void Engine::rebuild() {
-  settle();
+  apply_pending_kick();
   const std::size_t n = g_.size();
   ++rebuilds_;
   // Energy moved in or out of the account by active-region changes: the
@@ -390,7 +390,7 @@ inline void Engine::pack_one(std::int64_t i) {
 }
 
 void Engine::pack() {
-  settle();
+  apply_pending_kick();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
   if (!packed_) {
@@ -714,7 +714,7 @@ void Engine::compute_forces() {
   forces_valid_ = true;
 }
 
-void Engine::settle() const {
+void Engine::apply_pending_kick() const {
   if (!kick_pending_) return;
   // Logically const: the state is the same velocity-Verlet step either way.
   auto* self = const_cast<Engine*>(this);
@@ -733,7 +733,7 @@ void Engine::settle() const {
 void Engine::finish_step() {
   // The second half-kick is deferred: the next begin_step() applies it in the
   // same sweep as its own (the same two roundings, one pass over memory), and
-  // anything that reads the grains before then gets it first (settle()).
+  // anything that reads the grains before then gets it first (apply_pending_kick()).
   kick_pending_ = true;
   // The energy account: the powers of this step's force pass over the step.
   double diss = wall_dissipation_ + ext_dissipation_;
@@ -778,7 +778,7 @@ void Engine::grains_in_box(const std::array<double, 3>& lo, const std::array<dou
 }
 
 Thermo Engine::thermo() const {
-  settle();
+  apply_pending_kick();
   Thermo t;
   const std::size_t n = g_.size();
   for (std::size_t i = 0; i < n; ++i) {

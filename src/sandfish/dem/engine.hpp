@@ -18,7 +18,7 @@
 //
 // Speed (docs/benchmark.md): the first half-kick's sweep also writes the
 // packed copies the force kernels read (streaming stores); finish_step()'s
-// half-kick is deferred into the next sweep (settle() applies it first for any
+// half-kick is deferred into the next sweep (apply_pending_kick() applies it first for any
 // reader); with AVX-512 the pair kernel loads eight packed records whole and
 // transposes them instead of gathering field by field, and adds each
 // contact's force and torque to a grain as one vector, with the scalar
@@ -115,11 +115,11 @@ class Engine {
   // Both apply a deferred half-kick first (finish_step()), so the velocities
   // are those of time().
   const Grains& grains() const {
-    settle();
+    apply_pending_kick();
     return g_;
   }
   Grains& grains_mutable() {
-    settle();
+    apply_pending_kick();
     return g_;
   }
   const EngineParams& params() const { return p_; }
@@ -182,8 +182,8 @@ class Engine {
       const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);
   void refresh_mass();
   void pack();
-  void settle() const;            // applies a deferred second half-kick
-  void pack_one(std::int64_t i);  // packed copies of grain i, its wrench set to gravity
+  void apply_pending_kick() const;  // applies a deferred second half-kick
+  void pack_one(std::int64_t i);    // packed copies of grain i, its wrench set to gravity
   void mark_active();
   void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
   // Kinetic + potential energy of all grains plus the elastic energy of the

@@ -1,5 +1,6 @@
 #include "sandfish/rft/rft_swimming.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -196,7 +197,7 @@ SwimResult swim(const SwimConfig& cfg) {
         residual(V, W, res);
         const double norm = std::abs(res[0]) + std::abs(res[1]) + std::abs(res[2]);
         if (norm < 1e-12) break;
-        double J[3][3];
+        Eigen::Matrix3d J;
         const double h[3] = {1e-7 * vw, 1e-7 * vw, 1e-7 * vw / cfg.body.length};
         for (int c = 0; c < 3; ++c) {
           V2 Vp = V;
@@ -207,23 +208,12 @@ SwimResult swim(const SwimConfig& cfg) {
             Wp += h[c];
           std::array<double, 3> rp;
           residual(Vp, Wp, rp);
-          for (int row = 0; row < 3; ++row) J[row][c] = (rp[row] - res[row]) / h[c];
+          for (int row = 0; row < 3; ++row) J(row, c) = (rp[row] - res[row]) / h[c];
         }
-        // Solve J d = -res (Cramer's rule, 3x3).
-        auto det3 = [](double a[3][3]) {
-          return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                 a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                 a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-        };
-        const double D = det3(J);
-        if (std::abs(D) < 1e-300) break;
-        double d[3];
-        for (int c = 0; c < 3; ++c) {
-          double A[3][3];
-          for (int row = 0; row < 3; ++row)
-            for (int cc = 0; cc < 3; ++cc) A[row][cc] = cc == c ? -res[row] : J[row][cc];
-          d[c] = det3(A) / D;
-        }
+        // Solve J d = -res (LU with partial pivoting).
+        const Eigen::PartialPivLU<Eigen::Matrix3d> lu(J);
+        if (std::abs(lu.determinant()) < 1e-300) break;
+        const Eigen::Vector3d d = lu.solve(-Eigen::Vector3d(res[0], res[1], res[2]));
         // Backtracking: accept the largest step 2^-m that reduces the residual.
         const double n0 = norm;
         double lam = 1;

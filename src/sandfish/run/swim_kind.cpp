@@ -6,6 +6,7 @@
 
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
+#include "sandfish/linalg.hpp"
 #include "sandfish/run/ledger.hpp"
 #include "sandfish/run/placement.hpp"
 #include "sandfish/run/setup.hpp"
@@ -14,11 +15,7 @@
 namespace sandfish::run {
 using nlohmann::json;
 
-namespace {
-contact::V3 cross(const contact::V3& a, const contact::V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-}  // namespace
+using sandfish::cross;
 
 SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) : s_(s) {
   const auto& w = *s.swimmer;

@@ -14,6 +14,7 @@
 #include <numbers>
 
 #include "sandfish/errors.hpp"
+#include "sandfish/linalg.hpp"
 
 namespace sandfish::swimmer {
 
@@ -21,9 +22,7 @@ namespace {
 btVector3 bt(const V3& v) { return btVector3(v[0], v[1], v[2]); }
 V3 arr(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+using sandfish::cross;
 }  // namespace
 
 struct Swimmer::Impl {
