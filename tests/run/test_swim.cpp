@@ -25,18 +25,22 @@ using nlohmann::json;
 namespace {
 const std::string kSrc = SANDFISH_SOURCE_DIR;
 
-// The regression run's swim summary.
-json run_golden_scenes() {
-  const std::string out = std::string(SANDFISH_TEST_OUT) + "/swim_golden";
+// The regression bed (tests/golden/bed.yaml) in out/bed, then the regression
+// swim (tests/golden/swim.yaml, with `sets`) in it, in out/swim: the summary.
+json golden_bed_and_swim(const std::string& out, std::vector<std::string> sets = {}) {
   fs::remove_all(out);
   run::RunOptions opt;
   opt.quiet = true;
   opt.out_dir = out + "/bed";
   run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
   opt.out_dir = out + "/swim";
-  const auto s =
-      scene::load_scene(kSrc + "/tests/golden/swim.yaml", {"bed.file=" + out + "/bed/bed.h5"});
-  json sw = run::run_scene(s, opt).summary["swim"];
+  sets.push_back("bed.file=" + out + "/bed/bed.h5");
+  return run::run_scene(scene::load_scene(kSrc + "/tests/golden/swim.yaml", sets), opt).summary;
+}
+
+// The regression run's swim summary.
+json run_golden_scenes() {
+  json sw = golden_bed_and_swim(std::string(SANDFISH_TEST_OUT) + "/swim_golden")["swim"];
   std::cout << sw.dump(1) << "\n";
   return sw;
 }
@@ -113,17 +117,9 @@ TEST(SwimRegression, PhysicsAndGoldenSummary) {
 // DEM steps with the loads averaged over them, and an active region 2 cm
 // around the body. The same physics checks hold.
 TEST(SwimPaths, TaperedSubstepsAndActiveRegion) {
-  const std::string out = std::string(SANDFISH_TEST_OUT) + "/swim_paths";
-  fs::remove_all(out);
-  run::RunOptions opt;
-  opt.quiet = true;
-  opt.out_dir = out + "/bed";
-  run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
-  opt.out_dir = out + "/swim";
-  const auto s = scene::load_scene(kSrc + "/tests/golden/swim.yaml",
-                                   {"bed.file=" + out + "/bed/bed.h5", "swimmer.body=tapered",
-                                    "swimmer.coupling_substeps=10", "swimmer.active_margin=0.02"});
-  const json sum = run::run_scene(s, opt).summary;
+  const json sum = golden_bed_and_swim(
+      std::string(SANDFISH_TEST_OUT) + "/swim_paths",
+      {"swimmer.body=tapered", "swimmer.coupling_substeps=10", "swimmer.active_margin=0.02"});
   const json& sw = sum["swim"];
   std::cout << sw.dump(1) << "\n";
   EXPECT_EQ(sw["coupling_substeps"].get<int>(), 10);
