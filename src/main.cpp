@@ -7,8 +7,8 @@
 
 #include "sandfish/errors.hpp"
 #include "sandfish/run/console.hpp"
-#include "sandfish/run/setup.hpp"
 #include "sandfish/run/runner.hpp"
+#include "sandfish/run/setup.hpp"
 #include "sandfish/scene/scene.hpp"
 #include "sandfish/scene/schema.hpp"
 #include "sandfish/version.hpp"
@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   run->add_flag("--resume", resume, "Continue from <run folder>/checkpoint.h5 if present");
   run->add_flag("-q,--quiet", quiet, "Print nothing (log.txt is still written)");
+  std::uint64_t stop_after = 0;
+  run->add_option("--stop-after-step", stop_after,
+                  "Stop as Ctrl-C does right after step N: checkpoint, results left partial "
+                  "(continue with --resume)");
 
   auto* check = app.add_subcommand("check", "Validate a scene and print it resolved");
   check->add_option("scene", scene_path, "Scene file (YAML)")->required();
@@ -90,6 +94,7 @@ int main(int argc, char** argv) {
     opt.threads = threads;
     opt.resume = resume;
     opt.quiet = quiet;
+    opt.interrupt_after_step = stop_after;
     opt.command_line = cmdline;
     sandfish::run::run_scene(scene, opt);
     return kOk;

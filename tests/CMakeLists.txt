@@ -17,6 +17,7 @@ set(SANDFISH_TEST_SOURCES
   contact/test_body_layer.cpp
   run/test_swim.cpp
   run/test_drag.cpp
+  run/test_resume.cpp
 )
 add_executable(sandfish_tests ${SANDFISH_TEST_SOURCES})
 target_link_libraries(sandfish_tests PRIVATE sandfish_lib GTest::gtest GTest::gtest_main)

@@ -66,6 +66,21 @@ expect(s["grains"] == 4, "summary grains")
 xmf = open(f"{d}/run.xmf").read()
 expect("run.h5:/particles/grains/position/value" in xmf and "Temporal" in xmf, "xdmf sidecar")
 
+# --stop-after-step stops as Ctrl-C does (exit 130, a checkpoint, results
+# left partial); --resume finishes the run, the same as an uninterrupted one.
+r = f"{out}/resumed"
+rc, _, err = run("run", f"{src}/scenes/falling_grains.yaml", "-o", r, "--set", "time.duration=0.05",
+                 "--stop-after-step", "200")
+expect(rc == 130, f"--stop-after-step exits 130 ({rc}: {err})")
+expect(os.path.exists(f"{r}/checkpoint.h5") and os.path.exists(f"{r}/run.h5.partial")
+       and not os.path.exists(f"{r}/summary.json"), "stopped: checkpoint and partial results")
+rc, _, err = run("run", f"{src}/scenes/falling_grains.yaml", "-o", r, "--set", "time.duration=0.05",
+                 "--resume")
+expect(rc == 0 and not os.path.exists(f"{r}/checkpoint.h5"), f"resumed to the end ({rc}: {err})")
+with h5py.File(f"{d}/run.h5", "r") as a, h5py.File(f"{r}/run.h5", "r") as b:
+    for k in ("particles/grains/position/value", "observables/total_energy/value"):
+        expect(np.array_equal(a[k][()], b[k][()]), f"resumed {k} equals the uninterrupted run's")
+
 passed = 0 if failures else 1
 print(f"{passed} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)

@@ -271,6 +271,7 @@ void Engine::rebuild() {
   dirty_ = false;
   regrained_ = false;
   region_at_build_ = region_.has_value();
+  build_region_ = region_;
   if (account) exchanged_ += tracked_energy() - e_before;
 }
 
@@ -806,6 +807,106 @@ Thermo Engine::thermo() const {
   t.max_overlap = std::max(t.max_overlap, wall_overlap_);
   t.wall_contacts = wall_contacts_;
   return t;
+}
+
+namespace {
+std::vector<double> region_values(const std::optional<Region>& r) {
+  if (!r) return {};
+  return {r->lo[0], r->lo[1], r->lo[2], r->hi[0], r->hi[1], r->hi[2]};
+}
+std::optional<Region> region_from(const std::vector<double>& v) {
+  if (v.size() != 6) return std::nullopt;
+  return Region{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
+}
+}  // namespace
+
+void Engine::save_state(StateMap& s) const {
+  apply_pending_kick();  // the grains' velocities are those of time()
+  const std::size_t n = g_.size();
+  s.put("engine.time", time_);
+  s.put("engine.steps", static_cast<double>(steps_));
+  s.put("engine.rebuilds", static_cast<double>(rebuilds_));
+  s.put("engine.dirty", dirty_ || regrained_ ? 1.0 : 0.0);
+  s.put("engine.forces_valid", forces_valid_ ? 1.0 : 0.0);
+  s.put("engine.region", region_values(region_));
+  s.put("engine.region_at_build", region_values(build_region_));
+  std::vector<double> p0(3 * n), w(6 * n);
+  for (std::size_t i = 0; i < n && x0_.size() == n; ++i) {
+    p0[3 * i] = x0_[i];
+    p0[3 * i + 1] = y0_[i];
+    p0[3 * i + 2] = z0_[i];
+  }
+  for (std::size_t i = 0; i < n && wrench.size() == n; ++i)
+    for (int d = 0; d < 3; ++d) {
+      w[6 * i + d] = wrench[i].f[d];
+      w[6 * i + 3 + d] = wrench[i].t[d];
+    }
+  s.put("engine.position_at_build", std::move(p0));
+  s.put("engine.wrench", std::move(w));
+  s.put("engine.slab_elastic", slab_elastic_);
+  s.put("engine.slab_overlap", slab_overlap_);
+  s.put("engine.slab_dissipation", slab_dissipation_);
+  s.put("engine.slab_contacts", std::vector<double>(slab_contacts_.begin(), slab_contacts_.end()));
+  s.put("engine.wall",
+        {wall_elastic_, wall_overlap_, wall_dissipation_, static_cast<double>(wall_contacts_)});
+  s.put("engine.external", {ext_power_, ext_dissipation_, ext_elastic_});
+  s.put("engine.account", {dissipated_, input_work_, exchanged_});
+}
+
+void Engine::restore_state(const StateMap& s) {
+  const std::size_t n = g_.size();
+  const std::optional<Region> now = region_from(s.vec("engine.region"));
+  if (s.get("engine.dirty") == 0) {
+    // Rebuild at the last build's positions and region: the same grid, the
+    // same (identity) sort, the same list, flags, halo and near-wall set.
+    const auto& p0 = s.vec("engine.position_at_build", 3 * n);
+    const Grains at = g_;
+    for (std::size_t i = 0; i < n; ++i) {
+      g_.x[i] = p0[3 * i];
+      g_.y[i] = p0[3 * i + 1];
+      g_.z[i] = p0[3 * i + 2];
+    }
+    region_ = region_from(s.vec("engine.region_at_build"));
+    regrained_ = true;  // no energy-account entry for this rebuild
+    rebuild();
+    if (g_.id != at.id)
+      throw IoError(
+          "checkpoint: the grains are not in the order of their last neighbour build (a "
+          "checkpoint of another version?); run without --resume");
+    g_.x = at.x;
+    g_.y = at.y;
+    g_.z = at.z;
+    g_.vx = at.vx, g_.vy = at.vy, g_.vz = at.vz;
+    g_.wx = at.wx, g_.wy = at.wy, g_.wz = at.wz;
+  }
+  region_ = now;
+  time_ = s.get("engine.time");
+  steps_ = static_cast<std::uint64_t>(s.get("engine.steps"));
+  rebuilds_ = static_cast<std::uint64_t>(s.get("engine.rebuilds"));
+  forces_valid_ = s.get("engine.forces_valid") != 0;
+  kick_pending_ = false;
+  const auto& w = s.vec("engine.wrench", 6 * n);
+  wrench.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) {
+      wrench[i].f[d] = w[6 * i + d];
+      wrench[i].t[d] = w[6 * i + 3 + d];
+    }
+  if (!dirty_) {
+    const std::size_t ns = slab_elastic_.size();
+    slab_elastic_ = s.vec("engine.slab_elastic", ns);
+    slab_overlap_ = s.vec("engine.slab_overlap", ns);
+    slab_dissipation_ = s.vec("engine.slab_dissipation", ns);
+    const auto& c = s.vec("engine.slab_contacts", ns);
+    slab_contacts_.assign(c.begin(), c.end());
+  }
+  const auto& wl = s.vec("engine.wall", 4);
+  wall_elastic_ = wl[0], wall_overlap_ = wl[1], wall_dissipation_ = wl[2];
+  wall_contacts_ = static_cast<std::size_t>(wl[3]);
+  const auto& ex = s.vec("engine.external", 3);
+  ext_power_ = ex[0], ext_dissipation_ = ex[1], ext_elastic_ = ex[2];
+  const auto& ac = s.vec("engine.account", 3);
+  dissipated_ = ac[0], input_work_ = ac[1], exchanged_ = ac[2];
 }
 
 }  // namespace sandfish::dem

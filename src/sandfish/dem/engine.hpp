@@ -32,6 +32,7 @@
 
 #include "sandfish/contact/hertz.hpp"
 #include "sandfish/dem/grains.hpp"
+#include "sandfish/state.hpp"
 
 namespace sandfish::dem {
 
@@ -176,6 +177,15 @@ class Engine {
   Ledger ledger(const Thermo& t) const;
   Ledger ledger() const { return ledger(thermo()); }
 
+  // The evolving state beyond grains() (checkpoints): the clock, the
+  // neighbour list's reference positions and region, the last force pass's
+  // wrenches and sums, the energy account. An engine made from the
+  // checkpoint's grains (in the order grains() had) and given this state
+  // continues bit for bit: the neighbour list is rebuilt at the positions of
+  // its last build, which reproduces it and the grains' order exactly.
+  void save_state(StateMap& s) const;
+  void restore_state(const StateMap& s);
+
  private:
   void rebuild();
   void for_each_contact_impl(
@@ -226,7 +236,8 @@ class Engine {
   // Active region: per grain 1 = integrated (all 1 without a region), the
   // active grains, and the frozen grains that share a pair with one.
   std::optional<Region> region_;
-  bool region_at_build_ = false;  // the last rebuild had a region
+  std::optional<Region> build_region_;  // the region of the last rebuild
+  bool region_at_build_ = false;        // the last rebuild had a region
   std::vector<std::uint8_t> active_;
   std::vector<std::uint32_t> active_idx_, halo_;
   bool full_pack_ = true;      // frozen grains' packed copies are stale

@@ -51,6 +51,10 @@ void write_grain_file(const std::string& path, const GrainFile& f) {
     write_doubles(g, "angular_velocity", interleave(s.wx, s.wy, s.wz), {n, 3}, "rad s-1");
     write_doubles(g, "radius", s.r, {n}, "m");
     write_ints(g, "id", std::vector<std::int64_t>(s.id.begin(), s.id.end()), {n});
+    if (!f.state.empty()) {
+      Handle st = require_group(file, "/state");
+      for (const auto& [name, v] : f.state.all()) write_doubles(st, name, v, {v.size()});
+    }
     H5Fflush(file, H5F_SCOPE_GLOBAL);
   }
   std::error_code ec;
@@ -80,6 +84,18 @@ GrainFile read_grain_file(const std::string& path) {
   s.r = read_doubles(g, "radius");
   auto ids = read_ints(g, "id");
   s.id.assign(ids.begin(), ids.end());
+  if (exists(file, "/state")) {
+    Handle st = open_group(file, "/state");
+    std::vector<std::string> names;
+    H5Literate(
+        st, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+        [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+          static_cast<std::vector<std::string>*>(out)->push_back(name);
+          return 0;
+        },
+        &names);
+    for (const auto& name : names) f.state.put(name, read_doubles(st, name));
+  }
   const size_t n = s.x.size();
   if (s.vx.size() != n || s.wx.size() != n || s.r.size() != n || s.id.size() != n)
     throw IoError(path + ": grain arrays have different lengths");

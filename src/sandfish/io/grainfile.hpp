@@ -4,11 +4,14 @@
 //   /grains/{position, velocity, angular_velocity} (N x 3), radius, id (N)
 //   root attributes: format, time, step, phase, container (x, y, z), density
 //   /scene: the resolved scene that wrote it
+//   /state/<name>: a checkpoint's whole state beyond the grains (state.hpp;
+//   format sandfish-checkpoint-2), the grains then in the engine's order
 // Written to <path>.partial and renamed, so a file is whole or absent.
 #include <array>
 #include <string>
 
 #include "sandfish/dem/grains.hpp"
+#include "sandfish/state.hpp"
 
 namespace sandfish::io {
 
@@ -21,6 +24,7 @@ struct GrainFile {
   std::array<double, 3> container{0, 0, 0};
   double density = 0;
   std::string scene_yaml;
+  StateMap state;  // empty for bed files and grains-only checkpoints
 };
 
 void write_grain_file(const std::string& path, const GrainFile& f);

@@ -312,6 +312,23 @@ Extendable::Extendable(hid_t loc, const std::string& name, hid_t type,
                H5Dclose);
 }
 
+Extendable Extendable::reopen(hid_t loc, const std::string& name, hid_t type, hsize_t keep) {
+  Extendable e;
+  e.type_ = type;
+  e.ds_ =
+      Handle(check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), loc, "cannot open dataset " + name),
+             H5Dclose);
+  Handle space(H5Dget_space(e.ds_), H5Sclose);
+  std::vector<hsize_t> dims(H5Sget_simple_extent_ndims(space));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  if (dims.empty() || keep > dims[0]) fail(e.ds_, "cannot cut dataset " + name);
+  e.sample_.assign(dims.begin() + 1, dims.end());
+  dims[0] = keep;
+  if (H5Dset_extent(e.ds_, dims.data()) < 0) fail(e.ds_, "cannot cut dataset " + name);
+  e.n_ = keep;
+  return e;
+}
+
 void Extendable::append(const void* data) {
   std::vector<hsize_t> dims{n_ + 1}, start{n_}, count{1};
   for (auto s : sample_) {

@@ -71,6 +71,8 @@ class Extendable {
  public:
   Extendable() = default;
   Extendable(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& sample);
+  // An existing one, cut to its first `keep` samples (appends continue there).
+  static Extendable reopen(hid_t loc, const std::string& name, hid_t type, hsize_t keep);
   // Append one sample (product of `sample` elements of the dataset type).
   void append(const void* data);
   hid_t id() const { return ds_.get(); }

@@ -30,6 +30,41 @@ H5mdFile::H5mdFile(const std::string& final_path, const RunInfo& info)
   attr_int(params, "seed", static_cast<std::int64_t>(info.seed));
 }
 
+H5mdFile::H5mdFile(const std::string& final_path, const RunInfo& info, std::int64_t step)
+    : final_(final_path), partial_(final_path + ".partial") {
+  std::filesystem::remove(final_);
+  file_ = open_file(partial_, true);
+  attr_string(file_, "sandfish_status", "partial: running");
+  {
+    Handle params = require_group(file_, "/parameters");
+    for (const char* name : {"scene", "command_line", "summary"})
+      if (exists(file_, std::string("/parameters/") + name)) H5Ldelete(params, name, H5P_DEFAULT);
+    write_string(params, "scene", info.scene_yaml);
+    write_string(params, "command_line", info.command_line);
+  }
+  // Every group holding step, time and value is a time series.
+  std::vector<std::string> names;
+  H5Lvisit(
+      file_, H5_INDEX_NAME, H5_ITER_INC,
+      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+        static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &names);
+  for (const auto& g : names) {
+    const std::string p = "/" + g;
+    if (!exists(file_, p + "/step") || !exists(file_, p + "/time") || !exists(file_, p + "/value"))
+      continue;
+    Handle grp = open_group(file_, p);
+    const auto steps = read_ints(grp, "step");
+    hsize_t keep = 0;
+    while (keep < steps.size() && steps[keep] <= step) ++keep;
+    elements_.emplace(p, Element{Extendable::reopen(grp, "step", H5T_NATIVE_INT64, keep),
+                                 Extendable::reopen(grp, "time", H5T_NATIVE_DOUBLE, keep),
+                                 Extendable::reopen(grp, "value", H5T_NATIVE_DOUBLE, keep)});
+  }
+}
+
 void H5mdFile::write_summary(const std::string& json_text) {
   Handle params = require_group(file_, "/parameters");
   write_string(params, "summary", json_text);

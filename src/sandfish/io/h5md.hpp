@@ -27,6 +27,11 @@ struct RunInfo {
 class H5mdFile {
  public:
   H5mdFile(const std::string& final_path, const RunInfo& info);
+  // Continue the partial file of an interrupted run (<final>.partial): every
+  // time series is cut after the samples of `step` (the checkpoint's) and
+  // appends continue from there, so the finished file is the one an
+  // uninterrupted run writes. /parameters holds the resumed run's scene.
+  H5mdFile(const std::string& final_path, const RunInfo& info, std::int64_t step);
   ~H5mdFile();
   H5mdFile(const H5mdFile&) = delete;
   H5mdFile& operator=(const H5mdFile&) = delete;

@@ -28,15 +28,20 @@ double slow_fraction(const dem::Engine& e, double speed) {
 // is only tested after they could have fallen to the floor.
 void pour_and_settle(RunContext& ctx, Loop& loop, dem::Engine& e, json& bed) {
   const auto& p = *ctx.s.pour;
-  const auto& gv = ctx.s.gravity;
-  double ztop = 0;
-  for (double z : e.grains().z) ztop = std::max(ztop, z);
-  const double g = std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
-  const double t_fall = g > 0 ? std::sqrt(2 * ztop / g) : 0;
+  StateMap& ks = loop.kind_state();
+  if (!ks.has("bed.fall_time")) {
+    const auto& gv = ctx.s.gravity;
+    double ztop = 0;
+    for (double z : e.grains().z) ztop = std::max(ztop, z);
+    const double g = std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
+    ks.put("bed.fall_time", g > 0 ? std::sqrt(2 * ztop / g) : 0);
+  }
+  const double t_fall = ks.get("bed.fall_time");
   constexpr double kCheckInterval = 1e-3;  // s
   loop.set_phase("pour");
-  for (bool settled = false; !settled;) {
-    if (e.time() >= p.settle_time_max) {
+  std::optional<double> target = loop.take_resumed_target();  // a resumed check interval
+  for (bool settled = false; !settled; target.reset()) {
+    if (!target && e.time() >= p.settle_time_max) {
       loop.checkpoint();
       loop.abandon("bed did not settle");
       throw InstabilityError(fmt::format(
@@ -46,13 +51,14 @@ void pour_and_settle(RunContext& ctx, Loop& loop, dem::Engine& e, json& bed) {
           "continue from {}/checkpoint.h5 with --resume",
           p.settle_time_max, e.thermo().max_speed, p.settle_speed, p.settle_quantile, ctx.dir));
     }
-    loop.run_until(e.time() + kCheckInterval);
+    loop.run_until(target.value_or(e.time() + kCheckInterval));
     settled = e.time() > t_fall + 0.02 && slow_fraction(e, p.settle_speed) >= p.settle_quantile;
   }
   ctx.con.line(fmt::format(
       "Settled at t = {:.4g} s ({:.4g} of the grains below {:g} m/s; fastest {:.3g} m/s)", e.time(),
       slow_fraction(e, p.settle_speed), p.settle_speed, e.thermo().max_speed));
   bed["settle_time_s"] = e.time();
+  ks.put("bed.settle_time", e.time());
 }
 
 // Phase 2: remove the grains above the target height.
@@ -71,6 +77,14 @@ void trim(RunContext& ctx, dem::Engine& e, double height, json& bed) {
   ctx.con.line(fmt::format("Removed {} grains above {:g} m", removed, height));
   bed["removed_grains"] = removed;
   e.compute_forces();  // the trimmed bed's elastic energy
+}
+
+// The pour's results, for a run resumed in the relax phase.
+void pour_results(Loop& loop, json& bed) {
+  StateMap& ks = loop.kind_state();
+  if (ks.has("bed.settle_time")) bed["settle_time_s"] = ks.get("bed.settle_time");
+  if (ks.has("bed.removed_grains"))
+    bed["removed_grains"] = static_cast<std::size_t>(ks.get("bed.removed_grains"));
 }
 
 // Creep: mean vertical velocity of the top layer (four smallest radii).
@@ -131,18 +145,21 @@ void write_bed_file(RunContext& ctx, const dem::Engine& e) {
 }  // namespace
 
 void prepare_bed(RunContext& ctx, Loop& loop, dem::Engine& e, const std::string& resume_phase,
-                 json& summary, Account& account) {
+                 json& summary) {
   const auto& p = *ctx.s.pour;
   loop.enable_snapshots(false);  // a bed's snapshot is the finished bed
   if (resume_phase.empty() || resume_phase == "pour") {
     pour_and_settle(ctx, loop, e, summary["bed"]);
     if (p.target_height) {
       trim(ctx, e, *p.target_height, summary["bed"]);
-      account.reset(e);
+      loop.kind_state().put("bed.removed_grains", summary["bed"]["removed_grains"].get<double>());
+      loop.account().reset(e);
     }
+  } else {
+    pour_results(loop, summary["bed"]);
   }
   loop.set_phase("relax");
-  loop.run_until(e.time() + p.relax_time);
+  loop.run_until(loop.take_resumed_target().value_or(e.time() + p.relax_time));
   measure(ctx, e, smallest_radius(ctx.s), summary["bed"]);
   write_bed_file(ctx, e);
 }

@@ -11,20 +11,12 @@
 
 namespace sandfish::run {
 
-// The medium's energy account of a run from a reference state on.
-struct Account {
-  dem::Ledger from;  // the state the summary's balance starts at
-  double from_time = 0;
-  void reset(const dem::Engine& e) {
-    from = e.ledger();
-    from_time = e.time();
-  }
-};
-
 // Run the bed's phases in `loop` from `resume_phase` ("" or "pour": from the
 // start; "relax": after the trim), fill summary["bed"] and write bed.h5. A
-// trim resets `account` (the removed grains leave the medium).
+// trim resets the loop's account (the removed grains leave the medium). A
+// run resumed from a checkpoint continues the phase it was in towards the
+// same times (the loop's resumed target, the fall time in its kind state).
 void prepare_bed(RunContext& ctx, Loop& loop, dem::Engine& e, const std::string& resume_phase,
-                 nlohmann::json& summary, Account& account);
+                 nlohmann::json& summary);
 
 }  // namespace sandfish::run

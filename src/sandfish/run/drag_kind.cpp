@@ -13,18 +13,27 @@
 namespace sandfish::run {
 using nlohmann::json;
 
-DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con) : s_(s), c_(*s.drag) {
+DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const StateMap* restore)
+    : s_(s), c_(*s.drag) {
   const body::SegmentedBody rod =
       body::segment_body(body::load_mesh(c_.mesh, c_.scale, 0.005, 1.0), 1, 1.0);
   const auto& seg = rod.segments[0];
   reach_ = 0.5 * std::hypot(seg.length, seg.width, seg.height);
-  const dem::BedStats st = dem::measure_bed(e, 2 * 1.5e-3);
   const double deg = M_PI / 180;
   const double h = c_.heading_deg * deg;
   move_ = {std::cos(h), std::sin(h), 0};
   // constant: the axis is at psi from the velocity; oscillate: normal to it.
   const double a = c_.motion == "constant" ? h - c_.angle_deg * deg : h - M_PI / 2;
   axis_ = {std::cos(a), std::sin(a), 0};
+  layer_ = std::make_unique<contact::BodyContactLayer>(rod, s.material.k, s.material.G_n,
+                                                       s.material.mu_bp, s.material.slip_kappa);
+  poses_[0].R = {axis_, contact::V3{-axis_[1], axis_[0], 0}, contact::V3{0, 0, 1}};
+  if (restore) {
+    check_active_margin(s, "drag.active_margin", c_.active_margin, e);
+    this->restore(*restore);  // the restored engine has its region
+    return;
+  }
+  const dem::BedStats st = dem::measure_bed(e, 2 * 1.5e-3);
   p0_ = {c_.position[0], c_.position[1], st.surface_height - c_.depth};
   if (p0_[2] - 0.5 * seg.height < 0)
     throw SceneError(s.resolved.at_path("drag.depth")->mark, "drag.depth",
@@ -32,10 +41,6 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con) : s_(s), c
                                  "at {:.4g} m); use a depth below {:.3g} m",
                                  0.5 * seg.height - p0_[2], st.surface_height,
                                  st.surface_height - 0.5 * seg.height));
-  auto& pose = poses_[0];
-  pose.R = {axis_, contact::V3{-axis_[1], axis_[0], 0}, contact::V3{0, 0, 1}};
-  layer_ = std::make_unique<contact::BodyContactLayer>(rod, s.material.k, s.material.G_n,
-                                                       s.material.mu_bp, s.material.slip_kappa);
   set_pose(e.time());
   const std::size_t removed = remove_overlapping(*layer_, e, poses_);
   con.line(fmt::format(
@@ -45,6 +50,47 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con) : s_(s), c
       e.grains().size()));
   check_active_margin(s, "drag.active_margin", c_.active_margin, e);
   if (c_.active_margin > 0) e.set_active_region(region_around(poses_, reach_, c_.active_margin));
+}
+
+void DragRod::save(StateMap& s) const {
+  const auto& p = poses_[0];
+  const auto& L = loads_[0];
+  std::vector<double> pose, load, samples;
+  for (const auto* v : {&p.pos, &p.vel, &L.force, &L.torque})
+    pose.insert(pose.end(), v->begin(), v->end());
+  for (const auto& f : L.by_face) load.insert(load.end(), f.begin(), f.end());
+  for (const auto& [t, q] : samples_)
+    for (double x :
+         {t, q.long_par, q.long_perp, q.long_z, q.cap_par, q.cap_perp, q.cap_z, q.drag, q.lateral})
+      samples.push_back(x);
+  s.put("rod.origin", {p0_[0], p0_[1], p0_[2]});
+  s.put("rod.pose_and_load", std::move(pose));
+  s.put("rod.load_by_face", std::move(load));
+  s.put("rod.counters",
+        {max_overlap_, static_cast<double>(contacts_), static_cast<double>(L.contacts)});
+  s.put("rod.samples", std::move(samples));
+}
+
+void DragRod::restore(const StateMap& s) {
+  const auto& o = s.vec("rod.origin", 3);
+  p0_ = {o[0], o[1], o[2]};
+  auto& p = poses_[0];
+  auto& L = loads_[0];
+  const double* x = s.vec("rod.pose_and_load", 12).data();
+  for (auto* v : {&p.pos, &p.vel, &L.force, &L.torque})
+    for (double& c : *v) c = *x++;
+  x = s.vec("rod.load_by_face", 15).data();
+  for (auto& f : L.by_face)
+    for (double& c : f) c = *x++;
+  const auto& c = s.vec("rod.counters", 3);
+  max_overlap_ = c[0];
+  contacts_ = static_cast<int>(c[1]);
+  L.contacts = static_cast<int>(c[2]);
+  const auto& q = s.vec("rod.samples");
+  samples_.clear();
+  for (std::size_t i = 0; i + 9 <= q.size(); i += 9)
+    samples_.emplace_back(q[i], Parts{q[i + 1], q[i + 2], q[i + 3], q[i + 4], q[i + 5], q[i + 6],
+                                      q[i + 7], q[i + 8]});
 }
 
 void DragRod::set_pose(double t) {

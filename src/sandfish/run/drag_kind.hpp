@@ -22,7 +22,11 @@ namespace sandfish::run {
 
 class DragRod : public Body {
  public:
-  DragRod(const scene::Scene& s, dem::Engine& engine, Console& con);
+  // Places the rod and removes the grains it overlaps; from a checkpoint's
+  // state (`restore`), where it was, removing nothing.
+  DragRod(const scene::Scene& s, dem::Engine& engine, Console& con,
+          const StateMap* restore = nullptr);
+  void save(StateMap& s) const override;
   void step(dem::Engine* engine) override;
   void record(io::H5mdFile& h5, std::int64_t step, double t) override;
   // summary["drag"] (below), the rod's overlap under summary["error"], the closing lines.
@@ -33,6 +37,7 @@ class DragRod : public Body {
  private:
   // Pose and velocity of the rod at time t.
   void set_pose(double t);
+  void restore(const StateMap& s);
   // Resistive components of the last load: (F_par, F_perp, F_z) of the long
   // faces and of the caps; par/perp are against the velocity's components
   // along and across the axis (positive = resisting), z is the lift (up > 0).

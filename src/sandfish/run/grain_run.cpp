@@ -29,31 +29,45 @@ struct Start {
   std::string phase;  // "" for a fresh run, else the checkpoint's phase
   double time = 0;
   std::uint64_t step = 0;
+  // A whole-state checkpoint (format 2): the run continues bit for bit.
+  std::optional<StateMap> state;
 };
 
 void resume_from_checkpoint(RunContext& ctx, Start& st) {
   const std::string ckpt = ctx.dir + "/checkpoint.h5";
-  if (!ctx.opt.resume || !fs::exists(ckpt)) return;
-  if (ctx.s.kind == "swim" || ctx.s.kind == "drag")
-    throw UsageError("--resume is not supported for " + ctx.s.kind + " scenes yet");
-  io::GrainFile f = io::read_grain_file(ckpt);
-  const std::string conflict = scene::resume_conflict(f.scene_yaml, ctx.s);
-  if (!conflict.empty())
-    throw UsageError(fmt::format(
-        "{} was written by a scene that differs at '{}'; a resumed run may change only "
-        "time.duration, the pour.settle_* criteria, output.*, threads and name. Restore '{}', "
-        "or remove the checkpoint (or run without --resume) to start again",
-        ckpt, conflict, conflict));
+  std::optional<io::GrainFile> file = checkpoint_to_resume(ctx);
+  if (!file) return;
+  io::GrainFile& f = *file;
+  const bool whole = f.format == "sandfish-checkpoint-2";
+  if (!whole && (ctx.s.kind == "swim" || ctx.s.kind == "drag"))
+    throw UsageError(ckpt +
+                     " holds the grains only (the last state that passed the guards, or "
+                     "an older version's checkpoint): a " +
+                     ctx.s.kind +
+                     " run resumes from a whole-state checkpoint only; run without --resume");
   st.grains = std::move(f.grains);
   st.phase = f.phase;
   st.time = f.time;
   st.step = f.step;
-  ctx.con.line(fmt::format("Resuming from {} at step {} (t = {:.6g} s, phase {})", ckpt, f.step,
-                           f.time, f.phase));
+  ctx.con.line(fmt::format("Resuming from {} at step {} (t = {:.6g} s, phase {}{})", ckpt, f.step,
+                           f.time, f.phase, whole ? "" : "; grains only, not bit for bit"));
+  if (whole) {
+    st.state = std::move(f.state);
+    return;
+  }
   const std::string old = ctx.dir + "/run.h5.partial";
   std::error_code ec;
   if (fs::exists(old))
     fs::rename(old, fmt::format("{}/run.before-step-{}.h5.partial", ctx.dir, f.step), ec);
+}
+
+// run.h5: new, or the interrupted run's partial file continued after the
+// checkpoint's step.
+std::unique_ptr<io::H5mdFile> results_file(RunContext& ctx, const Start& st) {
+  const std::string path = ctx.dir + "/run.h5";
+  if (st.state && fs::exists(path + ".partial"))
+    return std::make_unique<io::H5mdFile>(path, ctx.info(), static_cast<std::int64_t>(st.step));
+  return std::make_unique<io::H5mdFile>(path, ctx.info());
 }
 
 Start set_up(RunContext& ctx) {
@@ -73,9 +87,9 @@ Start set_up(RunContext& ctx) {
 }
 
 // The body the kind moves through the grains (none for grains and bed).
-std::unique_ptr<Body> make_body(RunContext& ctx, dem::Engine& e) {
-  if (ctx.s.kind == "swim") return std::make_unique<SwimCoupling>(ctx.s, e, ctx.con);
-  if (ctx.s.kind == "drag") return std::make_unique<DragRod>(ctx.s, e, ctx.con);
+std::unique_ptr<Body> make_body(RunContext& ctx, dem::Engine& e, const StateMap* restore) {
+  if (ctx.s.kind == "swim") return std::make_unique<SwimCoupling>(ctx.s, e, ctx.con, restore);
+  if (ctx.s.kind == "drag") return std::make_unique<DragRod>(ctx.s, e, ctx.con, restore);
   return nullptr;
 }
 
@@ -155,34 +169,42 @@ RunResult run_with_grains(RunContext& ctx) {
   Start st = set_up(ctx);
   dem::Engine engine(st.params, std::move(st.grains));
   engine.set_clock(st.time, st.step);
-  const std::unique_ptr<Body> body = make_body(ctx, engine);
-  io::H5mdFile h5(ctx.dir + "/run.h5", ctx.info());
+  const StateMap* restore = st.state ? &*st.state : nullptr;
+  const std::unique_ptr<Body> body = make_body(ctx, engine, restore);
+  if (restore) engine.restore_state(*restore);  // after the body: it sets the region anew
+  const std::unique_ptr<io::H5mdFile> h5 = results_file(ctx, st);
   const bool bed = s.kind == "bed";
-  Loop loop(s, ctx.con, h5, ctx.dir, &engine, body.get(), st.ts.dt,
+  Loop loop(s, ctx.con, *h5, ctx.dir, &engine, body.get(), st.ts.dt,
             bed ? s.pour->settle_time_max : s.time.duration);
-  // The force pass of the initial state: its elastic energy is part of the
-  // first observation (a bed loaded from its file holds it from step 0), and
-  // the first half-kick needs it anyway.
-  engine.compute_forces();
+  loop.interrupt_after(ctx.opt.interrupt_after_step);
+  if (restore) {
+    loop.restore(*restore);
+  } else {
+    // The force pass of the initial state: its elastic energy is part of the
+    // first observation (a bed loaded from its file holds it from step 0),
+    // and the first half-kick needs it anyway.
+    engine.compute_forces();
+    // The medium's energy account from here (after a bed's trim: from
+    // there; a grains-only resume: since the resume).
+    loop.account().reset(engine);
+  }
   loop.start(st.phase.empty(), !bed);
   json summary = summary_header(s);
-  // The medium's energy account from here (after a bed's trim: from there).
-  Account account;
-  account.reset(engine);
   if (bed) {
-    prepare_bed(ctx, loop, engine, st.phase, summary, account);
+    prepare_bed(ctx, loop, engine, st.phase, summary);
   } else {
-    if (body) loop.set_work_input(account.from);  // the body puts work in: guard the account
+    // The body puts work in: guard the account.
+    if (body) loop.set_work_input(loop.account().from);
     loop.run_until(s.time.duration);
   }
-  // Energy balance of the medium over the run (a resumed run: since the resume).
+  const Account& account = loop.account();
   summary["energy"] = medium_balance(account.from, engine.ledger()).json();
   summary["energy"]["from_time_s"] = account.from_time;
   loop.finish();
   closing_lines(ctx.con, engine, loop.loop_seconds(), ctx.threads, loop.loop_steps());
   common_summary(ctx, engine, loop, st.ts, summary);
   if (body) body->summarize(summary, ctx.con);
-  return write_results(ctx, h5, summary, loop.snapshot_times(), loop.snapshot_grains());
+  return write_results(ctx, *h5, summary, loop.snapshot_times(), loop.snapshot_grains());
 }
 
 }  // namespace sandfish::run

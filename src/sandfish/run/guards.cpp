@@ -89,4 +89,20 @@ std::optional<Guards::Failure> Guards::energy_guards(const dem::Engine& e, const
   return std::nullopt;
 }
 
+void Guards::save(StateMap& s) const {
+  std::vector<double> v{max_overlap_, scale_, e_min_, base_ ? 1.0 : 0.0};
+  if (base_)
+    for (double x : {base_->kinetic, base_->potential, base_->elastic, base_->dissipated,
+                     base_->input_work, base_->exchanged})
+      v.push_back(x);
+  s.put("guards", std::move(v));
+}
+
+void Guards::restore(const StateMap& s) {
+  const auto& v = s.vec("guards");
+  if (v.size() != 4 && v.size() != 10) throw IoError("checkpoint: state 'guards' is malformed");
+  max_overlap_ = v[0], scale_ = v[1], e_min_ = v[2];
+  if (v[3] != 0) base_ = dem::Ledger{v[4], v[5], v[6], v[7], v[8], v[9]};
+}
+
 }  // namespace sandfish::run

@@ -11,6 +11,7 @@
 
 #include "sandfish/dem/engine.hpp"
 #include "sandfish/scene/scene.hpp"
+#include "sandfish/state.hpp"
 
 namespace sandfish::run {
 
@@ -38,6 +39,10 @@ class Guards {
   // Largest contact overlap over the grains' mean diameter, any state checked.
   double max_overlap() const { return max_overlap_; }
   void note_overlap(double o) { max_overlap_ = std::max(max_overlap_, o); }
+
+  // The running state (checkpoints); the last good grains are not kept.
+  void save(StateMap& s) const;
+  void restore(const StateMap& s);
 
   static constexpr double kMaxOverlap = 0.10;
 

@@ -42,10 +42,12 @@ void Loop::start(bool fresh, bool snapshot_now) {
   } else {
     con_.line(body_->thermo_header());
   }
-  if (body_) body_->record(h5_, static_cast<std::int64_t>(steps()), time());
+  // (A resumed run's file holds its samples up to the checkpoint already.)
+  if (body_ && fresh) body_->record(h5_, static_cast<std::int64_t>(steps()), time());
 }
 
 void Loop::run_until(double t_end) {
+  target_ = t_end;
   const double t0 = wall_seconds();
   const std::uint64_t s0 = steps();
   try {
@@ -71,14 +73,13 @@ void Loop::after_step() {
   if (body_ && step % n_obs_ == 0) body_->record(h5_, step, time());
   if (step % n_thermo_ == 0) thermo_line();
   if (engine_ && snapshots_ && n_snap_ > 0 && step % n_snap_ == 0) snapshot();
-  if (engine_ && s_.output.checkpoint_interval > 0 &&
-      t0 - last_checkpoint_ > s_.output.checkpoint_interval) {
+  if (s_.output.checkpoint_interval > 0 && t0 - last_checkpoint_ > s_.output.checkpoint_interval) {
     checkpoint();
     last_checkpoint_ = wall_seconds();
   }
   if (engine_) engine_->times_mutable().output += wall_seconds() - t0;
   con_.progress(time(), end_, steps());
-  if (interrupted()) stop_interrupted();
+  if (interrupted() || (interrupt_after_ > 0 && steps() == interrupt_after_)) stop_interrupted();
 }
 
 void Loop::finish() {
@@ -178,6 +179,8 @@ void Loop::snapshot() {
   snap_times_.push_back(engine_->time());
 }
 
+// The last state that passed the guards, grains only (format 1): a run that
+// failed a guard is not continued as it was, so this is for looking at.
 void Loop::write_checkpoint(const dem::Grains& g, double t, std::uint64_t step) {
   io::GrainFile f;
   f.grains = g;
@@ -192,18 +195,56 @@ void Loop::write_checkpoint(const dem::Grains& g, double t, std::uint64_t step) 
 }
 
 void Loop::checkpoint() {
-  if (engine_) write_checkpoint(engine_->grains(), engine_->time(), engine_->steps());
+  io::GrainFile f;
+  if (engine_) {
+    f.grains = engine_->grains();
+    f.container = engine_->params().box;
+    f.density = engine_->params().density;
+    engine_->save_state(f.state);
+  }
+  f.time = time();
+  f.step = steps();
+  f.phase = phase_;
+  f.format = "sandfish-checkpoint-2";
+  f.scene_yaml = s_.resolved_yaml;
+  if (body_) body_->save(f.state);
+  save(f.state);
+  io::write_grain_file(dir_ + "/checkpoint.h5", f);
+}
+
+void Loop::save(StateMap& s) const {
+  guards_.save(s);
+  for (const auto& [k, v] : kind_state_.all()) s.put("kind." + k, v);
+  s.put("loop.snapshot_times", snap_times_);
+  s.put("loop.counters",
+        {static_cast<double>(snap_n_), loop_s_, static_cast<double>(loop_steps_), target_});
+  const auto& a = account_.from;
+  s.put("loop.account", {a.kinetic, a.potential, a.elastic, a.dissipated, a.input_work, a.exchanged,
+                         account_.from_time});
+}
+
+void Loop::restore(const StateMap& s) {
+  guards_.restore(s);
+  for (const auto& [k, v] : s.all())
+    if (k.rfind("kind.", 0) == 0) kind_state_.put(k.substr(5), v);
+  snap_times_ = s.vec("loop.snapshot_times");
+  const auto& c = s.vec("loop.counters", 4);
+  snap_n_ = static_cast<std::size_t>(c[0]);
+  loop_s_ = c[1];
+  loop_steps_ = static_cast<std::uint64_t>(c[2]);
+  resumed_target_ = c[3];
+  const auto& a = s.vec("loop.account", 7);
+  account_.from = dem::Ledger{a[0], a[1], a[2], a[3], a[4], a[5]};
+  account_.from_time = a[6];
 }
 
 void Loop::stop_interrupted() {
   con_.clear_progress();
-  checkpoint();
+  checkpoint();  // also without grains: a vacuum run resumes too
   const std::string why = fmt::format("interrupted at step {} (t = {:.6g} s)", steps(), time());
   h5_.abandon(why);
-  con_.line("Interrupted: " + why +
-            (engine_ ? "; checkpoint written to " + dir_ + "/checkpoint.h5 (continue with --resume)"
-                     : std::string()) +
-            "; results left as " + h5_.partial_path());
+  con_.line("Interrupted: " + why + "; checkpoint written to " + dir_ +
+            "/checkpoint.h5 (continue with --resume); results left as " + h5_.partial_path());
   throw Interrupted(why);
 }
 

@@ -15,6 +15,7 @@
 //   progress; on Ctrl-C: checkpoint, results left partial, Interrupted
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/guards.hpp"
 #include "sandfish/scene/scene.hpp"
+#include "sandfish/state.hpp"
 
 namespace sandfish::run {
 
@@ -37,12 +39,25 @@ class Body {
   virtual void record(io::H5mdFile& h5, std::int64_t step, double t) = 0;
   // Its part of the summary, and its closing console lines.
   virtual void summarize(nlohmann::json& summary, Console& con) const = 0;
+  // Its evolving state, for checkpoints (a kind restores it when it builds
+  // the body from a checkpoint).
+  virtual void save(StateMap& s) const = 0;
   // The clock of a run without grains.
   virtual double time() const { return 0; }
   virtual std::uint64_t steps() const { return 0; }
   // The thermo table of a run without grains.
   virtual std::string thermo_header() const { return {}; }
   virtual std::string thermo_row() const { return {}; }
+};
+
+// The medium's energy account of a run from a reference state on.
+struct Account {
+  dem::Ledger from;  // the state the summary's balance starts at
+  double from_time = 0;
+  void reset(const dem::Engine& e) {
+    from = e.ledger();
+    from_time = e.time();
+  }
 };
 
 class Loop {
@@ -55,11 +70,13 @@ class Loop {
   // Where the run is, stored in checkpoints ("run", or a bed's "pour" / "relax").
   void set_phase(const std::string& p) { phase_ = p; }
   void enable_snapshots(bool on) { snapshots_ = on; }
+  // Stop as on Ctrl-C right after this step (0: never).
+  void interrupt_after(std::uint64_t step) { interrupt_after_ = step; }
   // A body works on the grains from the account state `base` on.
   void set_work_input(const dem::Ledger& base) { guards_.set_work_input(base); }
 
   // The thermo header and, for a fresh run, the first observation, thermo
-  // line and (with `snapshot`) snapshot; the body's first record.
+  // line and (with `snapshot`) snapshot, and the body's first record.
   void start(bool fresh, bool snapshot);
   // Step until the clock reaches t_end (to half a step).
   void run_until(double t_end);
@@ -68,7 +85,24 @@ class Loop {
 
   double time() const { return engine_ ? engine_->time() : body_->time(); }
   std::uint64_t steps() const { return engine_ ? engine_->steps() : body_->steps(); }
+  // checkpoint.h5: the grains and the whole state beyond them (engine,
+  // body, loop), from which --resume continues bit for bit.
   void checkpoint();
+  // The loop's own state (guards, snapshots, account, the current target).
+  void save(StateMap& s) const;
+  void restore(const StateMap& s);
+  // After a restore: the time the interrupted run_until() was heading for
+  // (a kind's phases continue towards it before planning further).
+  std::optional<double> take_resumed_target() {
+    auto t = resumed_target_;
+    resumed_target_.reset();
+    return t;
+  }
+  // A kind's own running values (a bed's fall time, settle time, ...),
+  // checkpointed with the loop.
+  StateMap& kind_state() { return kind_state_; }
+  Account& account() { return account_; }
+  const Account& account() const { return account_; }
   // Leave the results partial with a reason (a kind's own failure).
   void abandon(const std::string& why) { h5_.abandon(why); }
   // Wall seconds inside run_until() so far, and the steps taken there.
@@ -104,6 +138,11 @@ class Loop {
   std::size_t snap_n_ = 0;
   double loop_s_ = 0;
   std::uint64_t loop_steps_ = 0;
+  double target_ = 0;  // the current run_until()'s end
+  std::uint64_t interrupt_after_ = 0;
+  std::optional<double> resumed_target_;
+  Account account_;
+  StateMap kind_state_;
 };
 
 // Steps of `interval` at `dt` (at least 1).

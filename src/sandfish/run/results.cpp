@@ -1,12 +1,29 @@
 #include "sandfish/run/results.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 
+#include "sandfish/errors.hpp"
 #include "sandfish/io/atomic.hpp"
 #include "sandfish/io/xdmf.hpp"
 #include "sandfish/version.hpp"
 
 namespace sandfish::run {
+
+std::optional<io::GrainFile> checkpoint_to_resume(RunContext& ctx) {
+  const std::string ckpt = ctx.dir + "/checkpoint.h5";
+  if (!ctx.opt.resume || !std::filesystem::exists(ckpt)) return std::nullopt;
+  io::GrainFile f = io::read_grain_file(ckpt);
+  const std::string conflict = scene::resume_conflict(f.scene_yaml, ctx.s);
+  if (!conflict.empty())
+    throw UsageError(fmt::format(
+        "{} was written by a scene that differs at '{}'; a resumed run may change only "
+        "time.duration, the pour.settle_* criteria, output.*, threads and name. Restore '{}', "
+        "or remove the checkpoint (or run without --resume) to start again",
+        ckpt, conflict, conflict));
+  return f;
+}
 
 nlohmann::json summary_header(const scene::Scene& s) {
   nlohmann::json j;

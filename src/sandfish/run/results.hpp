@@ -5,9 +5,11 @@
 // beside a missing one: the summary into run.h5, run.h5 renamed complete,
 // the XDMF sidecar, summary.json, then the checkpoint removed.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "sandfish/io/grainfile.hpp"
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/runner.hpp"
@@ -23,6 +25,11 @@ struct RunContext {
   double wall0 = 0;  // s, wall clock at the start
   io::RunInfo info() const { return {s.resolved_yaml, opt.command_line, s.seed}; }
 };
+
+// With --resume, the folder's checkpoint.h5 if there is one, after checking
+// that the scene changed only what a resumed run may change (UsageError
+// otherwise, naming the key).
+std::optional<io::GrainFile> checkpoint_to_resume(RunContext& ctx);
 
 // "scene", "kind" and "sandfish_version".
 nlohmann::json summary_header(const scene::Scene& s);

@@ -16,6 +16,9 @@ struct RunOptions {
   bool resume = false;       // continue from <dir>/checkpoint.h5 if present
   bool quiet = false;        // no console output (tests)
   std::string command_line;  // stored in the outputs
+  // Stop as Ctrl-C would, right after this step (0: never): tests of
+  // --resume, and a user's way to cut a run at a known point.
+  std::uint64_t interrupt_after_step = 0;
 };
 
 struct RunResult {

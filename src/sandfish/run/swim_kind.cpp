@@ -17,12 +17,17 @@ using nlohmann::json;
 
 using sandfish::cross;
 
-SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) : s_(s) {
+SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con,
+                           const StateMap* restore)
+    : s_(s) {
   const auto& w = *s.swimmer;
   substeps_ = w.coupling_substeps;
   swimmer::SwimmerConfig cfg = swimmer_config(s, e.params().dt * substeps_);
-  // Height of the body axis: the top surface `depth` below the bed surface.
-  if (w.depth) {
+  if (restore) {
+    const auto& o = restore->vec("swim.origin", 3);
+    cfg.origin = {o[0], o[1], o[2]};
+  } else if (w.depth) {
+    // Height of the body axis: the top surface `depth` below the bed surface.
     const dem::BedStats st = dem::measure_bed(e, 2 * 1.5e-3);  // TODO grain size
     double h = 0;
     for (const auto& seg : cfg.body.segments) h = std::max(h, seg.height);
@@ -43,14 +48,19 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
   layer_ = std::make_unique<contact::BodyContactLayer>(cfg.body, s.material.k, s.material.G_n,
                                                        s.material.mu_bp, s.material.slip_kappa);
   sw_ = std::make_unique<swimmer::Swimmer>(cfg);
-  refresh_poses();
-  const std::size_t removed = remove_overlapping(*layer_, e, poses_);
-  con.line(
-      fmt::format("Swimmer placed: {} grains overlapping it removed, {} left; multibody "
-                  "every {} DEM steps",
-                  removed, e.grains().size(), substeps_));
+  origin_ = cfg.origin;
   acc_.assign(sw_->links(), contact::SegmentLoad{});
   loads_ = acc_;
+  if (restore) {
+    this->restore(*restore);
+  } else {
+    refresh_poses();
+    const std::size_t removed = remove_overlapping(*layer_, e, poses_);
+    con.line(
+        fmt::format("Swimmer placed: {} grains overlapping it removed, {} left; multibody "
+                    "every {} DEM steps",
+                    removed, e.grains().size(), substeps_));
+  }
   // Active region: the body's contacts must reach active grains only.
   margin_ = w.active_margin;
   for (const auto& seg : cfg.body.segments) {
@@ -60,10 +70,126 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con) 
   }
   snout_cap_offset_ = cfg.body.segments.back().x1 - cfg.body.segments.back().com[0];
   check_active_margin(s, "swimmer.active_margin", margin_, e);
-  if (margin_ > 0) {
+  if (margin_ > 0 && !restore) {  // a restored engine has its region
     update_region(e);
     e.invalidate();
     con.line(fmt::format("Active region: {:g} m around the body", margin_));
+  }
+}
+
+namespace {
+// Poses and loads as flat arrays: per segment pos, R (3 x 3), vel, omega;
+// force, torque, force by face (5 x 3), contacts.
+std::vector<double> flat(const std::vector<contact::SegmentPose>& poses) {
+  std::vector<double> v;
+  for (const auto& p : poses) {
+    v.insert(v.end(), p.pos.begin(), p.pos.end());
+    for (const auto& c : p.R) v.insert(v.end(), c.begin(), c.end());
+    v.insert(v.end(), p.vel.begin(), p.vel.end());
+    v.insert(v.end(), p.omega.begin(), p.omega.end());
+  }
+  return v;
+}
+void unflat(const std::vector<double>& v, std::vector<contact::SegmentPose>& poses) {
+  const double* x = v.data();
+  auto take = [&x](contact::V3& a) {
+    for (double& c : a) c = *x++;
+  };
+  for (auto& p : poses) {
+    take(p.pos);
+    for (auto& c : p.R) take(c);
+    take(p.vel);
+    take(p.omega);
+  }
+}
+std::vector<double> flat(const std::vector<contact::SegmentLoad>& loads) {
+  std::vector<double> v;
+  for (const auto& L : loads) {
+    v.insert(v.end(), L.force.begin(), L.force.end());
+    v.insert(v.end(), L.torque.begin(), L.torque.end());
+    for (const auto& f : L.by_face) v.insert(v.end(), f.begin(), f.end());
+    v.push_back(L.contacts);
+  }
+  return v;
+}
+void unflat(const std::vector<double>& v, std::vector<contact::SegmentLoad>& loads) {
+  const double* x = v.data();
+  auto take = [&x](contact::V3& a) {
+    for (double& c : a) c = *x++;
+  };
+  for (auto& L : loads) {
+    take(L.force);
+    take(L.torque);
+    for (auto& f : L.by_face) take(f);
+    L.contacts = static_cast<int>(*x++);
+  }
+}
+constexpr std::size_t kPose = 18, kLoad = 22, kMark = 22, kSample = 7;
+}  // namespace
+
+void SwimCoupling::save(StateMap& s) const {
+  sw_->save_state(s, "swim.mb.");
+  s.put("swim.origin", {origin_[0], origin_[1], origin_[2]});
+  s.put("swim.poses", flat(poses_));
+  s.put("swim.loads", flat(loads_));
+  s.put("swim.accumulated", flat(acc_));
+  s.put("swim.counters", {static_cast<double>(count_), static_cast<double>(steps_), max_overlap_,
+                          max_track_, static_cast<double>(contacts_), act_power_});
+  auto sums = [](const Sums& u) {
+    return std::vector<double>{u.actuator_work,     u.medium_work,    u.head_work,
+                               u.head_drag_impulse, u.net_impulse[0], u.net_impulse[1],
+                               u.net_impulse[2]};
+  };
+  s.put("swim.sums", sums(acc_sum_));
+  std::vector<double> m, q;
+  for (const auto& k : marks_) {
+    const auto& L = k.medium;
+    for (double x :
+         {k.t, k.body_energy, L.kinetic, L.potential, L.elastic, L.dissipated, L.input_work,
+          L.exchanged, k.com[0], k.com[1], k.com[2], k.com_vel[0], k.com_vel[1], k.com_vel[2]})
+      m.push_back(x);
+    const auto u = sums(k.sums);
+    m.insert(m.end(), u.begin(), u.end());
+    m.push_back(0);  // spare
+  }
+  for (const auto& a : samples_)
+    for (double x : {a.t, a.v[0], a.v[1], a.v[2], a.axis[0], a.axis[1], a.axis[2]}) q.push_back(x);
+  s.put("swim.marks", std::move(m));
+  s.put("swim.samples", std::move(q));
+}
+
+void SwimCoupling::restore(const StateMap& s) {
+  const std::size_t n = sw_->links();
+  sw_->restore_state(s, "swim.mb.");
+  poses_.resize(n);
+  unflat(s.vec("swim.poses", kPose * n), poses_);
+  unflat(s.vec("swim.loads", kLoad * n), loads_);
+  unflat(s.vec("swim.accumulated", kLoad * n), acc_);
+  const auto& c = s.vec("swim.counters", 6);
+  count_ = static_cast<int>(c[0]);
+  steps_ = static_cast<std::uint64_t>(c[1]);
+  max_overlap_ = c[2], max_track_ = c[3];
+  contacts_ = static_cast<int>(c[4]);
+  act_power_ = c[5];
+  auto sums = [](const double* u) { return Sums{u[0], u[1], u[2], u[3], {u[4], u[5], u[6]}}; };
+  acc_sum_ = sums(s.vec("swim.sums", 7).data());
+  const auto& m = s.vec("swim.marks");
+  marks_.clear();
+  for (std::size_t i = 0; i + kMark <= m.size(); i += kMark) {
+    const double* x = m.data() + i;
+    Mark k;
+    k.t = x[0], k.body_energy = x[1];
+    k.medium = dem::Ledger{x[2], x[3], x[4], x[5], x[6], x[7]};
+    k.com = {x[8], x[9], x[10]};
+    k.com_vel = {x[11], x[12], x[13]};
+    k.sums = sums(x + 14);
+    marks_.push_back(k);
+  }
+  const auto& q = s.vec("swim.samples");
+  samples_.clear();
+  for (std::size_t i = 0; i + kSample <= q.size(); i += kSample) {
+    const double* x = q.data() + i;
+    samples_.push_back(Sample{x[0], {x[1], x[2], x[3]}, {x[4], x[5], x[6]}});
   }
 }
 

@@ -28,8 +28,12 @@ void record_swimmer(io::H5mdFile& h5, const swimmer::Swimmer& sw, std::int64_t s
 
 class SwimCoupling : public Body {
  public:
-  // Places the swimmer and removes the grains it overlaps (call before any output).
-  SwimCoupling(const scene::Scene& s, dem::Engine& engine, Console& con);
+  // Places the swimmer and removes the grains it overlaps (call before any
+  // output); from a checkpoint's state (`restore`), rebuilds it where it was
+  // and removes nothing.
+  SwimCoupling(const scene::Scene& s, dem::Engine& engine, Console& con,
+               const StateMap* restore = nullptr);
+  void save(StateMap& s) const override;
   // One coupled step of the engine and the swimmer.
   void step(dem::Engine* engine) override;
   // Swimmer time series at the current step.
@@ -44,6 +48,8 @@ class SwimCoupling : public Body {
 
  private:
   void refresh_poses();
+  void restore(const StateMap& s);
+  swimmer::V3 origin_{0, 0, 0};  // the swimmer's placement (tail tip at t = 0)
   void extrapolate(double dt);
   // Sets the engine's active region around the body (no-op when margin_ is 0).
   void update_region(dem::Engine& e) const;

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
+#include <memory>
 
 #include "sandfish/errors.hpp"
 #include "sandfish/run/loop.hpp"
@@ -59,6 +61,20 @@ class VacuumSwimmer : public Body {
   }
 
   void record(io::H5mdFile& h5, std::int64_t step, double t) override;
+  void save(StateMap& s) const override {
+    sw_.save_state(s, "vacuum.mb.");
+    s.put("vacuum.counters", {static_cast<double>(steps_), c0_[0], c0_[1], c0_[2], ke0_,
+                              worst_track_, drift_, lmax_, work_, mb_time_});
+    s.put("vacuum.torque_squared", tau_sq_);
+  }
+  void restore(const StateMap& s) {
+    sw_.restore_state(s, "vacuum.mb.");
+    const auto& c = s.vec("vacuum.counters", 10);
+    steps_ = static_cast<std::uint64_t>(c[0]);
+    c0_ = {c[1], c[2], c[3]};
+    ke0_ = c[4], worst_track_ = c[5], drift_ = c[6], lmax_ = c[7], work_ = c[8], mb_time_ = c[9];
+    tau_sq_ = s.vec("vacuum.torque_squared", n_ - 1);
+  }
   void summarize(json& summary, Console& con) const override;
   double time() const override { return sw_.time(); }
   std::uint64_t steps() const override { return steps_; }
@@ -156,16 +172,33 @@ RunResult run_vacuum(RunContext& ctx) {
                   "f = {:g} Hz; dt = {:.4g} s; solver {}",
                   s.swimmer->body, sw.links(), sw.total_mass(), gait.wavelength(), gait.amplitude(),
                   gait.frequency(), ts.dt, s.swimmer->solver));
-  io::H5mdFile h5(ctx.dir + "/run.h5", ctx.info());
-  Loop loop(s, ctx.con, h5, ctx.dir, nullptr, &body, ts.dt, s.time.duration);
-  loop.start(true, false);
+  // A checkpoint: the swimmer, its sums and the loop where they were; the
+  // partial run.h5 continued after the checkpoint's step.
+  const std::optional<io::GrainFile> ckpt = checkpoint_to_resume(ctx);
+  if (ckpt && ckpt->format != "sandfish-checkpoint-2")
+    throw UsageError(ctx.dir +
+                     "/checkpoint.h5 is not a whole-state checkpoint; run without --resume");
+  if (ckpt) body.restore(ckpt->state);
+  const std::string path = ctx.dir + "/run.h5";
+  const std::unique_ptr<io::H5mdFile> h5 =
+      ckpt && std::filesystem::exists(path + ".partial")
+          ? std::make_unique<io::H5mdFile>(path, ctx.info(), static_cast<std::int64_t>(ckpt->step))
+          : std::make_unique<io::H5mdFile>(path, ctx.info());
+  Loop loop(s, ctx.con, *h5, ctx.dir, nullptr, &body, ts.dt, s.time.duration);
+  loop.interrupt_after(ctx.opt.interrupt_after_step);
+  if (ckpt) {
+    loop.restore(ckpt->state);
+    ctx.con.line(fmt::format("Resuming from {}/checkpoint.h5 at step {} (t = {:.6g} s)", ctx.dir,
+                             ckpt->step, ckpt->time));
+  }
+  loop.start(!ckpt, false);
   loop.run_until(s.time.duration);
   json summary = summary_header(s);
   summary["performance"] = {{"loop_s", loop.loop_seconds()}};
   body.summarize(summary, ctx.con);
   ctx.con.line(
       fmt::format("Loop time of {:.4g} s for {} steps", loop.loop_seconds(), loop.loop_steps()));
-  return write_results(ctx, h5, summary);
+  return write_results(ctx, *h5, summary);
 }
 
 }  // namespace sandfish::run

@@ -179,6 +179,9 @@ void Swimmer::step() {
   impl_->world->stepSimulation(cfg_.dt, 0, cfg_.dt);
   time_ = t_next;
   stepped_ = true;
+  tau_.assign(n_ - 1, 0.0);
+  for (int j = 1; j < n_; ++j)
+    tau_[j - 1] = joint_sign(j) * impl_->motors[j - 1]->getAppliedImpulse(0) / cfg_.dt;
 }
 
 std::vector<LinkState> Swimmer::links_state() const {
@@ -220,11 +223,50 @@ std::vector<double> Swimmer::prescribed_angles(double t) const {
 }
 
 std::vector<double> Swimmer::joint_torques() const {
-  std::vector<double> tau(n_ - 1, 0.0);
-  if (!stepped_) return tau;  // no constraint rows before the first step
-  for (int j = 1; j < n_; ++j)
-    tau[j - 1] = joint_sign(j) * impl_->motors[j - 1]->getAppliedImpulse(0) / cfg_.dt;
-  return tau;
+  if (!stepped_) return std::vector<double>(n_ - 1, 0.0);  // no constraint rows before a step
+  return tau_;
+}
+
+void Swimmer::save_state(StateMap& s, const std::string& prefix) const {
+  const btMultiBody& mb = *impl_->mb;
+  std::vector<double> q, qd;
+  for (int b = 0; b < mb.getNumLinks(); ++b) {
+    const auto& L = mb.getLink(b);
+    for (int k = 0; k < L.m_posVarCount; ++k) q.push_back(mb.getJointPosMultiDof(b)[k]);
+    for (int k = 0; k < L.m_dofCount; ++k) qd.push_back(mb.getJointVelMultiDof(b)[k]);
+  }
+  s.put(prefix + "time", time_);
+  s.put(prefix + "stepped", stepped_ ? 1.0 : 0.0);
+  s.put(prefix + "joint_position", std::move(q));
+  s.put(prefix + "joint_velocity", std::move(qd));
+  s.put(prefix + "torque", stepped_ ? tau_ : std::vector<double>(n_ - 1, 0.0));
+}
+
+void Swimmer::restore_state(const StateMap& s, const std::string& prefix) {
+  btMultiBody& mb = *impl_->mb;
+  std::size_t nq = 0, nd = 0;
+  for (int b = 0; b < mb.getNumLinks(); ++b) {
+    nq += mb.getLink(b).m_posVarCount;
+    nd += mb.getLink(b).m_dofCount;
+  }
+  const auto& q = s.vec(prefix + "joint_position", nq);
+  const auto& qd = s.vec(prefix + "joint_velocity", nd);
+  std::size_t iq = 0, id = 0;
+  for (int b = 0; b < mb.getNumLinks(); ++b) {
+    mb.setJointPosMultiDof(b, q.data() + iq);
+    mb.setJointVelMultiDof(b, qd.data() + id);
+    iq += mb.getLink(b).m_posVarCount;
+    id += mb.getLink(b).m_dofCount;
+  }
+  time_ = s.get(prefix + "time");
+  stepped_ = s.get(prefix + "stepped") != 0;
+  tau_ = s.vec(prefix + "torque", n_ - 1);
+  btAlignedObjectArray<btQuaternion> wq;
+  btAlignedObjectArray<btVector3> wv;
+  wq.resize(n_ + 1);
+  wv.resize(n_ + 1);
+  mb.forwardKinematics(wq, wv);
+  mb.updateCollisionObjectWorldTransforms(wq, wv);
 }
 
 Swimmer::Tracking Swimmer::tracking() const {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sandfish/body/segments.hpp"
+#include "sandfish/state.hpp"
 #include "sandfish/swimmer/gait.hpp"
 
 namespace sandfish::swimmer {
@@ -95,6 +96,12 @@ class Swimmer {
   // Out-of-plane force and in-plane torque of the last add_external() calls (recorded only).
   const std::vector<V3>& out_of_plane_force() const { return oop_force_; }
 
+  // The evolving state (checkpoints): clock, every joint's coordinates and
+  // rates, the last step's torques. A swimmer made from the same config and
+  // given this state continues bit for bit.
+  void save_state(StateMap& s, const std::string& prefix) const;
+  void restore_state(const StateMap& s, const std::string& prefix);
+
  private:
   double gait_time(double t) const {
     return t < cfg_.actuation_start ? 0 : t - cfg_.actuation_start;
@@ -112,6 +119,7 @@ class Swimmer {
   int n_;
   double time_ = 0, mass_ = 0;
   bool stepped_ = false;
+  std::vector<double> tau_;  // joint torques of the last step, N m
   V3 normal_{}, ex_{}, ey_{};
   std::vector<V3> oop_force_;
 };

@@ -1,0 +1,164 @@
+// A run interrupted (as by Ctrl-C) and resumed from its checkpoint ends
+// bit-identical to the same run uninterrupted: every dataset of run.h5
+// (outside /h5md and /parameters), the bed file, and every number of the
+// summary outside `performance`. One case per kind that steps time: grains
+// (a pour), bed (pour, trim, relax; interrupted in the pour and in the
+// relax), vacuum, swim (tapered, coupling substeps and an active region:
+// the most state) and drag (oscillating).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include "sandfish/io/h5.hpp"
+#include "sandfish/run/console.hpp"
+#include "sandfish/run/runner.hpp"
+#include "sandfish/scene/scene.hpp"
+
+using namespace sandfish;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+const std::string kSrc = SANDFISH_SOURCE_DIR;
+const std::string kOut = std::string(SANDFISH_TEST_OUT) + "/resume";
+
+// Every dataset of an HDF5 file outside /h5md and /parameters, as doubles.
+std::map<std::string, std::vector<double>> datasets(const std::string& path) {
+  io::Handle f = io::open_file(path);
+  std::vector<std::string> names;
+  H5Lvisit(
+      f, H5_INDEX_NAME, H5_ITER_INC,
+      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+        static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &names);
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& n : names) {
+    if (n.rfind("h5md", 0) == 0 || n.rfind("parameters", 0) == 0) continue;
+    const io::Handle obj(H5Oopen(f, n.c_str(), H5P_DEFAULT), H5Oclose);
+    if (!obj.valid() || H5Iget_type(obj) != H5I_DATASET) continue;
+    out[n] = io::read_doubles(f, n);
+  }
+  return out;
+}
+
+json physics(json s) {
+  s.erase("performance");
+  s.erase("sandfish_version");
+  return s;
+}
+
+void expect_same_files(const std::string& a, const std::string& b, const std::string& file) {
+  const auto A = datasets(a + "/" + file), B = datasets(b + "/" + file);
+  ASSERT_EQ(A.size(), B.size()) << file;
+  ASSERT_GT(A.size(), 0u) << file;
+  for (const auto& [name, va] : A) {
+    ASSERT_TRUE(B.count(name)) << file << ": " << name;
+    const auto& vb = B.at(name);
+    ASSERT_EQ(va.size(), vb.size()) << file << ": " << name;
+    EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)), 0)
+        << file << ": " << name << " differs";
+  }
+}
+
+// Run `s` whole into <case>/whole, and interrupted after each step of
+// `stops` then resumed into <case>/resumed; compare.
+void check_resume(const std::string& name, const scene::Scene& s,
+                  const std::vector<std::uint64_t>& stops) {
+  const std::string whole = kOut + "/" + name + "/whole", resumed = kOut + "/" + name + "/resumed";
+  fs::remove_all(kOut + "/" + name);
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = whole;
+  const json a = run::run_scene(s, opt).summary;
+  opt.out_dir = resumed;
+  for (const auto stop : stops) {
+    opt.interrupt_after_step = stop;
+    EXPECT_THROW(run::run_scene(s, opt), Interrupted) << name << " stop " << stop;
+    run::reset_interrupt();
+    ASSERT_TRUE(fs::exists(resumed + "/checkpoint.h5"));
+    ASSERT_FALSE(fs::exists(resumed + "/summary.json"));
+    opt.resume = true;
+  }
+  opt.interrupt_after_step = 0;
+  const json b = run::run_scene(s, opt).summary;
+  EXPECT_FALSE(fs::exists(resumed + "/checkpoint.h5"));
+  EXPECT_EQ(physics(a).dump(1), physics(b).dump(1)) << name;
+  expect_same_files(whole, resumed, "run.h5");
+  if (fs::exists(whole + "/bed.h5")) expect_same_files(whole, resumed, "bed.h5");
+}
+
+const char* kBed = R"(
+kind: bed
+time: {impact_speed: 0.5, steps_per_contact: 25}
+container: {size: [0.04, 0.03, 0.03]}
+pour: {diameters: [4.0e-3, 4.5e-3], settle_speed: 0.05, relax_time: 0.005, target_height: 0.02}
+output: {thermo_interval: 0.01, observables_interval: 0.001}
+)";
+
+// The golden regression bed, made once per test process.
+std::string golden_bed() {
+  const std::string out = kOut + "/golden_bed";
+  if (!fs::exists(out + "/bed.h5")) {
+    run::RunOptions opt;
+    opt.quiet = true;
+    opt.out_dir = out;
+    run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
+  }
+  return out + "/bed.h5";
+}
+}  // namespace
+
+TEST(Resume, GrainsPour) {
+  const auto s = scene::scene_from_text(R"(
+kind: grains
+time: {duration: 0.03, impact_speed: 0.5, steps_per_contact: 25}
+container: {size: [0.03, 0.03, 0.04]}
+pour: {count: 300, diameters: [3.0e-3], fractions: [1.0]}
+output: {observables_interval: 0.001, thermo_interval: 0.01, snapshot_interval: 0.005}
+)",
+                                        "grains");
+  check_resume("grains", s, {777, 1500});
+}
+
+TEST(Resume, BedInPourAndInRelax) {
+  const auto s = scene::scene_from_text(kBed, "bed");
+  // Measure where the phases are: the whole run's settle time.
+  const std::string probe = kOut + "/bed_probe";
+  fs::remove_all(probe);
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = probe;
+  const json sum = run::run_scene(s, opt).summary;
+  const double dt = sum["time"]["dt_s"].get<double>();
+  const auto settle = static_cast<std::uint64_t>(sum["bed"]["settle_time_s"].get<double>() / dt);
+  const auto total = sum["time"]["steps"].get<std::uint64_t>();
+  ASSERT_GT(total, settle + 10);
+  check_resume("bed", s, {settle / 2 + 3, settle + (total - settle) / 2});
+}
+
+TEST(Resume, Vacuum) {
+  const auto s = scene::load_scene(kSrc + "/scenes/vacuum_tapered.yaml", {"time.duration=0.1"});
+  check_resume("vacuum", s, {437});
+}
+
+TEST(Resume, SwimTaperedSubstepsActiveRegion) {
+  const auto s = scene::load_scene(
+      kSrc + "/tests/golden/swim.yaml",
+      {"bed.file=" + golden_bed(), "swimmer.body=tapered", "swimmer.coupling_substeps=10",
+       "swimmer.active_margin=0.02", "swimmer.frequency=25", "time.duration=0.061"});
+  // In the held phase, then mid-cycle between two multibody steps.
+  check_resume("swim", s, {1203, 5007});
+}
+
+TEST(Resume, DragOscillating) {
+  const auto s = scene::load_scene(
+      kSrc + "/scenes/drag_oscillate.yaml",
+      {"bed.file=" + golden_bed(), "drag.scale=0.0005", "drag.position=[0.05,0.025,0]",
+       "drag.depth=0.015", "drag.amplitude=0.004", "drag.frequency=25", "time.duration=0.05",
+       "time.impact_speed=0.5", "time.steps_per_contact=25", "drag.active_margin=0.02"});
+  check_resume("drag", s, {4400});  // while the rod moves (from t = 0.02 s)
+}
