@@ -4,6 +4,11 @@ add_library(sandfish_lib
   sandfish/scene/scene.cpp
   sandfish/dem/grains.cpp
   sandfish/dem/engine.cpp
+  sandfish/dem/neighbours.cpp
+  sandfish/dem/active_region.cpp
+  sandfish/dem/integrator.cpp
+  sandfish/dem/pair_kernel.cpp
+  sandfish/dem/walls.cpp
   sandfish/dem/bed.cpp
   sandfish/io/h5.cpp
   sandfish/io/h5md.cpp

@@ -83,7 +83,7 @@ TEST(BodyLayer, HertzForceEqualAndOppositeWithTorqueBalance) {
   const auto st = layer.apply(e, poses, loads);
   ASSERT_EQ(st.contacts, 1);
   const double fn = 2e6 * std::pow(delta, 1.5);
-  const auto& W = e.wrench[0];
+  const auto& W = e.wrench_on(0);
   EXPECT_NEAR(W.f[0], fn * sp.R[1][0], 1e-12 * fn);
   EXPECT_NEAR(W.f[1], fn * sp.R[1][1], 1e-12 * fn);
   EXPECT_NEAR(W.f[2], 0, 1e-12 * fn);
@@ -117,8 +117,8 @@ TEST(BodyLayer, SlidingGrainFeelsBodyFriction) {
   std::vector<contact::SegmentLoad> loads;
   layer.apply(e, poses, loads);
   const double fn = 2e6 * std::pow(delta, 1.5);
-  EXPECT_NEAR(e.wrench[0].f[2], fn, 1e-12 * fn);
-  EXPECT_NEAR(e.wrench[0].f[1], -0.27 * fn, 1e-12 * fn);
+  EXPECT_NEAR(e.wrench_on(0).f[2], fn, 1e-12 * fn);
+  EXPECT_NEAR(e.wrench_on(0).f[1], -0.27 * fn, 1e-12 * fn);
   EXPECT_NEAR(loads[30].by_face[static_cast<int>(contact::FaceKind::TopBottom)][1], 0.27 * fn,
               1e-12 * fn);
 }

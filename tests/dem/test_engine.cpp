@@ -274,7 +274,7 @@ TEST(Neighbours, ForcesMatchBruteForce) {
       const double v[3] = {s.vx[i] - s.vx[j] - (w[1] * nn[2] - w[2] * nn[1]),
                            s.vy[i] - s.vy[j] - (w[2] * nn[0] - w[0] * nn[2]),
                            s.vz[i] - s.vz[j] - (w[0] * nn[1] - w[1] * nn[0])};
-      const double mi = e.mass[i], mj = e.mass[j];
+      const double mi = e.grain_mass(i), mj = e.grain_mass(j);
       law.c_max = p.kappa / p.dt * (2.0 / 7.0) * mi * mj / (mi + mj);
       double fij[3];
       contact::contact_force(law, delta, nn, v, fij);
@@ -288,9 +288,9 @@ TEST(Neighbours, ForcesMatchBruteForce) {
   double fmax = 0;
   for (double x : f) fmax = std::max(fmax, std::abs(x));
   for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_NEAR(e.wrench[i].f[0], f[3 * i], 1e-12 * fmax) << i;
-    EXPECT_NEAR(e.wrench[i].f[1], f[3 * i + 1], 1e-12 * fmax) << i;
-    EXPECT_NEAR(e.wrench[i].f[2], f[3 * i + 2], 1e-12 * fmax) << i;
+    EXPECT_NEAR(e.wrench_on(i).f[0], f[3 * i], 1e-12 * fmax) << i;
+    EXPECT_NEAR(e.wrench_on(i).f[1], f[3 * i + 1], 1e-12 * fmax) << i;
+    EXPECT_NEAR(e.wrench_on(i).f[2], f[3 * i + 2], 1e-12 * fmax) << i;
   }
 }
 

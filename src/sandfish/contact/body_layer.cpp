@@ -79,16 +79,14 @@ BodyContactStats BodyContactLayer::apply(dem::Engine& e, const std::vector<Segme
                            g.vy[i] + wg_r[1] - p.vel[1] - ws_r[1],
                            g.vz[i] + wg_r[2] - p.vel[2] - ws_r[2]};
       const double nn[3] = {n[0], n[1], n[2]};
-      LawParams law{k_, G_n_, mu_, kc * e.mass[i]};
+      LawParams law{k_, G_n_, mu_, kc * e.grain_mass(i)};
       double f[3];
       contact_force(law, delta, nn, v, f);
       const V3 F{f[0], f[1], f[2]};
       // On the grain: F at lever rg; on the segment: -F at lever rs.
       const V3 tg = cross(rg, F), ts = cross(rs, F);
-      dem::Wrench& W = e.wrench[i];
+      e.add_wrench(i, F.data(), tg.data());
       for (int d = 0; d < 3; ++d) {
-        W.f[d] += F[d];
-        W.t[d] += tg[d];
         loads[s].force[d] -= F[d];
         loads[s].torque[d] -= ts[d];
         loads[s].by_face[static_cast<int>(c.kind)][d] -= F[d];

@@ -99,6 +99,19 @@ struct Region {
   std::array<double, 3> lo, hi;
 };
 
+// The engine's interface, which the run layer (run/grain_run.cpp, the
+// loop) and other contact layers (contact/body_layer.cpp) use, and which
+// another backend (LAMMPS, a GPU) would implement:
+//   stepping    step(), or begin_step() / compute_forces() / finish_step()
+//               with add_wrench() and add_external_contacts() in between
+//   the grains  grains(), grains_mutable() + invalidate(), grain_mass(),
+//               max_radius(), grains_in_box(), for_each_contact()
+//   region      set_active_region(), active_region(), active_count()
+//   measuring   thermo(), ledger(), time(), steps(), rebuilds(), times()
+//   checkpoints save_state() / restore_state(), set_clock()
+// The implementation is split by concern: engine.cpp (construction, thermo,
+// account, state), neighbours.cpp, active_region.cpp, integrator.cpp,
+// pair_kernel.cpp, walls.cpp.
 class Engine {
  public:
   Engine(const EngineParams& params, Grains grains);
@@ -160,12 +173,18 @@ class Engine {
   // Active grains at the last rebuild (all when no region is set).
   std::size_t active_count() const { return region_ ? active_idx_.size() : g_.size(); }
 
-  // Per-grain force and torque of the last force pass; other contact layers
-  // add theirs between compute_forces() and finish_step(). With an active
-  // region it is kept only for active grains and their frozen neighbours.
-  std::vector<Wrench> wrench;
-  // Per-grain mass and inverse moment of inertia (kept in grain order).
-  std::vector<double> mass, inv_mass, inv_inertia;
+  // Another contact layer (a body) adds its force (N) and torque (N m) on
+  // grain i between compute_forces() and finish_step(); i indexes grains().
+  void add_wrench(std::uint32_t i, const double f[3], const double t[3]) {
+    Wrench& w = wrench[i];
+    for (int d = 0; d < 3; ++d) {
+      w.f[d] += f[d];
+      w.t[d] += t[d];
+    }
+  }
+  double grain_mass(std::uint32_t i) const { return mass[i]; }  // kg
+  // Force and torque on grain i from the last force pass and the layers'.
+  const Wrench& wrench_on(std::uint32_t i) const { return wrench[i]; }
 
   // An external contact layer (a body) reports its contacts of this force
   // pass: the power it delivers to the medium (W), the power its contacts
@@ -187,6 +206,13 @@ class Engine {
   void restore_state(const StateMap& s);
 
  private:
+  // Per-grain force and torque of the last force pass (plus other layers').
+  // With an active region it is kept only for active grains and their
+  // frozen neighbours.
+  std::vector<Wrench> wrench;
+  // Per-grain mass and inverse moment of inertia (kept in grain order).
+  std::vector<double> mass, inv_mass, inv_inertia;
+
   void rebuild();
   void for_each_contact_impl(
       const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);

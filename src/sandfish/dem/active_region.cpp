@@ -1,0 +1,55 @@
+// The active region (docs/physics.md): which grains are integrated, and the
+// tracked energy that keeps the account closed when it changes.
+#include "sandfish/dem/engine_detail.hpp"
+
+namespace sandfish::dem {
+using detail::kParallelMin;
+using detail::store_fence;
+
+double Engine::tracked_energy() const {
+  const std::size_t n = g_.size();
+  const Thermo t = thermo();
+  double E = t.kinetic + t.potential;
+  auto hertz = [k = p_.k](double d) { return d > 0 ? contact::elastic_energy(k, d) : 0.0; };
+  if (nbr_start_.size() == n + 1)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t q = nbr_start_[i]; q < nbr_start_[i + 1]; ++q) {
+        const std::uint32_t j = nbr_[q];
+        const double dx = g_.x[i] - g_.x[j], dy = g_.y[i] - g_.y[j], dz = g_.z[i] - g_.z[j];
+        E += hertz(g_.r[i] + g_.r[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
+      }
+  if (p_.walls && active_.size() == n)
+    for (std::size_t i = 0; i < n; ++i)
+      if (active_[i]) {
+        const double r = g_.r[i];
+        E += hertz(r - g_.z[i]) + hertz(r - g_.x[i]) + hertz(r - (p_.box[0] - g_.x[i])) +
+             hertz(r - g_.y[i]) + hertz(r - (p_.box[1] - g_.y[i]));
+      }
+  return E;
+}
+
+void Engine::set_active_region(const std::optional<Region>& r) {
+  if (r.has_value() != region_.has_value()) dirty_ = true;
+  region_ = r;
+}
+
+void Engine::mark_active() {
+  const std::size_t n = g_.size();
+  active_.assign(n, 1);
+  active_idx_.clear();
+  if (!region_) return;
+  const Region& b = *region_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool in = g_.x[i] >= b.lo[0] && g_.x[i] <= b.hi[0] && g_.y[i] >= b.lo[1] &&
+                    g_.y[i] <= b.hi[1] && g_.z[i] >= b.lo[2] && g_.z[i] <= b.hi[2];
+    if (in) {
+      active_idx_.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      active_[i] = 0;
+      g_.vx[i] = g_.vy[i] = g_.vz[i] = 0;
+      g_.wx[i] = g_.wy[i] = g_.wz[i] = 0;
+    }
+  }
+}
+
+}  // namespace sandfish::dem

@@ -1,0 +1,165 @@
+// Velocity Verlet: the packed copies the force kernels read, the half-kicks
+// (the second deferred into the next sweep) and the drift.
+#include "sandfish/dem/engine_detail.hpp"
+#include "sandfish/wall_clock.hpp"
+
+namespace sandfish::dem {
+using detail::kParallelMin;
+using detail::store_fence;
+
+inline void Engine::pack_one(std::int64_t i) {
+  const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
+  const double m = mass[i];
+#if defined(__AVX512F__)
+  // Streaming stores: the force pass reads these only after the whole sweep,
+  // long after they would have left the cache, so they need not be read first.
+  _mm256_stream_pd(&sph_[i].x, _mm256_set_pd(g_.r[i], g_.z[i], g_.y[i], g_.x[i]));
+  _mm512_stream_pd(&mot_[i].vx,
+                   _mm512_set_pd(0, g_.wz[i], g_.wy[i], g_.wx[i], m, g_.vz[i], g_.vy[i], g_.vx[i]));
+  _mm512_stream_pd(wrench[i].f, _mm512_set_pd(0, 0, 0, 0, 0, m * gz, m * gy, m * gx));
+#else
+  sph_[i] = {g_.x[i], g_.y[i], g_.z[i], g_.r[i]};
+  mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], m, g_.wx[i], g_.wy[i], g_.wz[i]};
+  wrench[i] = Wrench{{m * gx, m * gy, m * gz}, {0, 0, 0}};
+#endif
+}
+
+void Engine::pack() {
+  apply_pending_kick();
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
+  if (!packed_) {
+    sph_.resize(n);
+    mot_.resize(n);
+    if (!region_ || full_pack_) {
+#pragma omp parallel if (n >= kParallelMin)
+      {
+#pragma omp for schedule(static)
+        for (std::int64_t i = 0; i < n; ++i) pack_one(i);
+        store_fence();
+      }
+      full_pack_ = false;
+      return;
+    }
+    // Frozen grains do not move: only the active ones and the forces on their
+    // frozen neighbours need refreshing.
+    const std::int64_t na = static_cast<std::int64_t>(active_idx_.size());
+#pragma omp parallel if (na >= kParallelMin)
+    {
+#pragma omp for schedule(static)
+      for (std::int64_t q = 0; q < na; ++q) pack_one(active_idx_[q]);
+      store_fence();
+    }
+  }
+  packed_ = false;  // begin_step() packed the moving grains as it moved them
+  for (const std::uint32_t i : halo_) {
+    wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
+  }
+}
+
+inline void Engine::half_kick(std::int64_t i, double h) {
+  const double im = inv_mass[i], ii = inv_inertia[i];
+  const Wrench& w = wrench[i];
+  g_.vx[i] += h * w.f[0] * im;
+  g_.vy[i] += h * w.f[1] * im;
+  g_.vz[i] += h * w.f[2] * im;
+  g_.wx[i] += h * w.t[0] * ii;
+  g_.wy[i] += h * w.t[1] * ii;
+  g_.wz[i] += h * w.t[2] * ii;
+}
+
+void Engine::begin_step() {
+  // Velocity Verlet needs F(t) for the first half-kick.
+  if (!forces_valid_) compute_forces();
+  const double t0 = wall_seconds();
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  const double h = 0.5 * p_.dt, dt = p_.dt;
+  double maxd2 = 0;
+  // Only active grains move (all grains without a region).
+  const bool all = !region_;
+  const std::int64_t na = all ? n : static_cast<std::int64_t>(active_idx_.size());
+  const std::uint32_t* idx = active_idx_.data();
+  // The force pass's packed copies are written here, while the grain is in
+  // cache, unless a rebuild is due anyway or the frozen grains' copies are stale.
+  const bool fuse = !dirty_ && !full_pack_ && sph_.size() == g_.size();
+  // The last step's second half-kick, if deferred, then this step's first.
+  const bool pending = kick_pending_;
+  kick_pending_ = false;
+#pragma omp parallel if (na >= kParallelMin) reduction(max : maxd2)
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t q = 0; q < na; ++q) {
+      const std::int64_t i = all ? q : idx[q];
+      if (pending) half_kick(i, h);
+      half_kick(i, h);
+      g_.x[i] += dt * g_.vx[i];
+      g_.y[i] += dt * g_.vy[i];
+      g_.z[i] += dt * g_.vz[i];
+      if (!dirty_) {
+        const double dx = g_.x[i] - x0_[i], dy = g_.y[i] - y0_[i], dz = g_.z[i] - z0_[i];
+        maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
+      }
+      if (fuse) pack_one(i);
+    }
+    if (fuse) store_fence();
+  }
+  packed_ = fuse;
+  const double t1 = wall_seconds();
+  times_.integrate += t1 - t0;
+  if (dirty_ || maxd2 > 0.25 * p_.skin * p_.skin) {
+    rebuild();
+    times_.neighbor += wall_seconds() - t1;
+  }
+}
+
+void Engine::compute_forces() {
+  if (dirty_) rebuild();
+  const double t0 = wall_seconds();
+  pack();  // also sets the wrenches to the weight
+  pair_forces();
+  const double t1 = wall_seconds();
+  times_.pair += t1 - t0;
+  wall_elastic_ = wall_dissipation_ = 0;
+  if (p_.walls) wall_forces();
+  ext_power_ = ext_dissipation_ = ext_elastic_ = 0;
+  times_.wall += wall_seconds() - t1;
+  forces_valid_ = true;
+}
+
+void Engine::apply_pending_kick() const {
+  if (!kick_pending_) return;
+  // Logically const: the state is the same velocity-Verlet step either way.
+  auto* self = const_cast<Engine*>(this);
+  self->kick_pending_ = false;
+  const double t0 = wall_seconds();
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  const double h = 0.5 * p_.dt;
+  const bool all = !region_;
+  const std::int64_t na = all ? n : static_cast<std::int64_t>(active_idx_.size());
+  const std::uint32_t* idx = active_idx_.data();
+#pragma omp parallel for schedule(static) if (na >= kParallelMin)
+  for (std::int64_t q = 0; q < na; ++q) self->half_kick(all ? q : idx[q], h);
+  self->times_.integrate += wall_seconds() - t0;
+}
+
+void Engine::finish_step() {
+  // The second half-kick is deferred: the next begin_step() applies it in the
+  // same sweep as its own (the same two roundings, one pass over memory), and
+  // anything that reads the grains before then gets it first (apply_pending_kick()).
+  kick_pending_ = true;
+  // The energy account: the powers of this step's force pass over the step.
+  double diss = wall_dissipation_ + ext_dissipation_;
+  for (const double d : slab_dissipation_) diss += d;
+  dissipated_ += p_.dt * diss;
+  input_work_ += p_.dt * ext_power_;
+  time_ += p_.dt;
+  ++steps_;
+}
+
+void Engine::step() {
+  begin_step();
+  compute_forces();
+  finish_step();
+}
+
+}  // namespace sandfish::dem

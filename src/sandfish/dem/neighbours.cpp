@@ -1,0 +1,195 @@
+// Neighbour lists: the cell grid, the counting sort by cell, the half list
+// (engine.hpp), and the broad phase for other contact layers.
+#include <array>
+#include <vector>
+
+#include "sandfish/dem/engine_detail.hpp"
+
+namespace sandfish::dem {
+using detail::kParallelMin;
+using detail::store_fence;
+
+void Engine::rebuild() {
+  apply_pending_kick();
+  const std::size_t n = g_.size();
+  ++rebuilds_;
+  // Energy moved in or out of the account by active-region changes: the
+  // tracked energy just before (old list and flags) and after this rebuild,
+  // at the same positions. Without grains changed from outside, the old list
+  // holds every contact (no grain has moved more than half a skin).
+  const bool account = !regrained_ && (region_ || region_at_build_);
+  const double e_before = account ? tracked_energy() : 0.0;
+  // Grid over the grains' bounding box; cells at least one cutoff wide.
+  const double cell = 2.0 * r_max_ + p_.skin;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c[3] = {g_.x[i], g_.y[i], g_.z[i]};
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], c[d]);
+      hi[d] = std::max(hi[d], c[d]);
+    }
+  }
+  int nc[3];
+  for (int d = 0; d < 3; ++d) {
+    if (n == 0) lo[d] = hi[d] = 0;
+    nc[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
+  }
+  const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  std::vector<std::uint32_t> cell_of(n), count(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int ix = std::min(nc[0] - 1, static_cast<int>((g_.x[i] - lo[0]) / cell));
+    const int iy = std::min(nc[1] - 1, static_cast<int>((g_.y[i] - lo[1]) / cell));
+    const int iz = std::min(nc[2] - 1, static_cast<int>((g_.z[i] - lo[2]) / cell));
+    cell_of[i] = (static_cast<std::uint32_t>(ix) * nc[1] + iy) * nc[2] + iz;
+    ++count[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
+  // Counting sort by cell (stable: keeps the previous order inside a cell).
+  std::vector<std::uint32_t> perm(n), cell_start(count.begin(), count.end());
+  {
+    std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) perm[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  grid_cell_ = cell;
+  for (int d = 0; d < 3; ++d) {
+    grid_lo_[d] = lo[d];
+    grid_nc_[d] = nc[d];
+  }
+  cell_start_ = cell_start;
+  // Forces need no permuting: the force pass that follows every rebuild overwrites them.
+  g_.permute(perm);
+  refresh_mass();
+  mark_active();
+  // Slabs: one per x cell.
+  slab_start_.resize(nc[0] + 1);
+  for (int s = 0; s <= nc[0]; ++s)
+    slab_start_[s] = cell_start[static_cast<std::size_t>(s) * nc[1] * nc[2]];
+  // Half neighbour list, two passes (count, fill).
+  std::vector<std::uint32_t> sorted_cell(n);
+  for (std::size_t c = 0; c < ncell; ++c)
+    for (std::uint32_t i = cell_start[c]; i < cell_start[c + 1]; ++i)
+      sorted_cell[i] = static_cast<std::uint32_t>(c);
+  // Forward stencil: own cell (j > i) and the 13 cells after it in x-major order.
+  std::vector<std::array<int, 3>> stencil;
+  for (int dx = 0; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (dx > 0 || dy > 0 || (dy == 0 && dz >= 0)) stencil.push_back({dx, dy, dz});
+  const double* X = g_.x.data();
+  const double* Y = g_.y.data();
+  const double* Z = g_.z.data();
+  const double* R = g_.r.data();
+  const double skin = p_.skin;
+  // With an active region only pairs with an active grain are listed, and
+  // only grains within a cutoff of the region can have one.
+  const std::uint8_t* act = active_.data();
+  std::vector<std::uint8_t> near;
+  if (region_) {
+    near.assign(n, 0);
+    const double c = 2 * r_max_ + skin;
+    for (std::size_t i = 0; i < n; ++i)
+      near[i] = act[i] || (X[i] > region_->lo[0] - c && X[i] < region_->hi[0] + c &&
+                           Y[i] > region_->lo[1] - c && Y[i] < region_->hi[1] + c &&
+                           Z[i] > region_->lo[2] - c && Z[i] < region_->hi[2] + c);
+  }
+  const bool all = !region_;
+  const std::uint8_t* nr = near.data();
+  auto visit = [&](std::uint32_t i, auto&& emit) {
+    if (!all && !nr[i]) return;
+    const std::uint32_t c = sorted_cell[i];
+    const int iz = c % nc[2], iy = (c / nc[2]) % nc[1], ix = c / (nc[2] * nc[1]);
+    for (const auto& s : stencil) {
+      const int jx = ix + s[0], jy = iy + s[1], jz = iz + s[2];
+      if (jx >= nc[0] || jy < 0 || jy >= nc[1] || jz < 0 || jz >= nc[2]) continue;
+      const std::uint32_t cj = (static_cast<std::uint32_t>(jx) * nc[1] + jy) * nc[2] + jz;
+      std::uint32_t j0 = cell_start[cj];
+      if (cj == c) j0 = i + 1;
+      for (std::uint32_t j = j0; j < cell_start[cj + 1]; ++j) {
+        const double dx = X[i] - X[j], dy = Y[i] - Y[j], dz = Z[i] - Z[j];
+        const double cut = R[i] + R[j] + skin;
+        if (dx * dx + dy * dy + dz * dz < cut * cut && (all || act[i] || act[j])) emit(j);
+      }
+    }
+  };
+  nbr_start_.assign(n + 1, 0);
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
+  for (std::int64_t i = 0; i < sn; ++i) {
+    std::uint32_t k = 0;
+    visit(static_cast<std::uint32_t>(i), [&k](std::uint32_t) { ++k; });
+    nbr_start_[i + 1] = k;
+  }
+  for (std::size_t i = 0; i < n; ++i) nbr_start_[i + 1] += nbr_start_[i];
+  nbr_.resize(nbr_start_[n]);
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
+  for (std::int64_t i = 0; i < sn; ++i) {
+    std::uint32_t k = nbr_start_[i];
+    visit(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { nbr_[k++] = j; });
+  }
+  near_wall_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!act[i]) continue;
+    const double reach = g_.r[i] + p_.skin;
+    if (g_.z[i] < reach || g_.x[i] < reach || p_.box[0] - g_.x[i] < reach || g_.y[i] < reach ||
+        p_.box[1] - g_.y[i] < reach)
+      near_wall_.push_back(static_cast<std::uint32_t>(i));
+  }
+  owner_.resize(nbr_.size());
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
+  for (std::int64_t i = 0; i < sn; ++i)
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
+      owner_[k] = static_cast<std::uint32_t>(i);
+  halo_.clear();
+  if (region_) {
+    std::vector<std::uint8_t> in_halo(n, 0);
+    for (std::size_t k = 0; k < nbr_.size(); ++k) {
+      if (!act[owner_[k]]) in_halo[owner_[k]] = 1;
+      if (!act[nbr_[k]]) in_halo[nbr_[k]] = 1;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (in_halo[i]) halo_.push_back(static_cast<std::uint32_t>(i));
+  }
+  full_pack_ = true;
+  packed_ = false;
+  x0_ = g_.x;
+  y0_ = g_.y;
+  z0_ = g_.z;
+  slab_elastic_.assign(nc[0], 0.0);
+  slab_overlap_.assign(nc[0], 0.0);
+  slab_dissipation_.assign(nc[0], 0.0);
+  slab_contacts_.assign(nc[0], 0);
+  dirty_ = false;
+  regrained_ = false;
+  region_at_build_ = region_.has_value();
+  build_region_ = region_;
+  if (account) exchanged_ += tracked_energy() - e_before;
+}
+
+void Engine::grains_in_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                           std::vector<std::uint32_t>& out) {
+  if (dirty_) rebuild();
+  out.clear();
+  if (g_.size() == 0) return;
+  // Grains sit in the cell of their position at the last rebuild and have moved
+  // less than half a skin since.
+  int c0[3], c1[3];
+  for (int d = 0; d < 3; ++d) {
+    c0[d] = std::max(
+        0, static_cast<int>(std::floor((lo[d] - 0.5 * p_.skin - grid_lo_[d]) / grid_cell_)));
+    c1[d] =
+        std::min(grid_nc_[d] - 1,
+                 static_cast<int>(std::floor((hi[d] + 0.5 * p_.skin - grid_lo_[d]) / grid_cell_)));
+    if (c1[d] < c0[d]) return;
+  }
+  for (int ix = c0[0]; ix <= c1[0]; ++ix)
+    for (int iy = c0[1]; iy <= c1[1]; ++iy)
+      for (int iz = c0[2]; iz <= c1[2]; ++iz) {
+        const std::size_t c = (static_cast<std::size_t>(ix) * grid_nc_[1] + iy) * grid_nc_[2] + iz;
+        for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i)
+          if (g_.x[i] >= lo[0] && g_.x[i] <= hi[0] && g_.y[i] >= lo[1] && g_.y[i] <= hi[1] &&
+              g_.z[i] >= lo[2] && g_.z[i] <= hi[2])
+            out.push_back(i);
+      }
+}
+
+}  // namespace sandfish::dem

@@ -1,0 +1,271 @@
+// The grain-grain pair kernel: the contact law over the half list, slab by
+// slab in two colours (engine.hpp), vectorised in chunks.
+#include <functional>
+
+#include "sandfish/dem/engine_detail.hpp"
+
+namespace sandfish::dem {
+using detail::kParallelMin;
+using detail::store_fence;
+
+namespace {
+// The pair kernel takes a slab's pairs kChunk at a time (its buffers, with the
+// staged inputs, fit L1; the prefetch runs one chunk ahead).
+constexpr int kChunk = 64;
+
+#if defined(__AVX512F__)
+// GCC 12's AVX-512 intrinsics pass an undefined vector as the unused merge
+// source and then warn that it may be used uninitialised.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// w[k] lane l = r[l] lane k.
+inline void transpose8(const __m512d r[8], __m512d w[8]) {
+  __m512d t[8], u[8];
+  for (int l = 0; l < 8; l += 2) {
+    t[l] = _mm512_unpacklo_pd(r[l], r[l + 1]);
+    t[l + 1] = _mm512_unpackhi_pd(r[l], r[l + 1]);
+  }
+  const __m512i i0 = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i i1 = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  for (int l = 0; l < 8; l += 4)
+    for (int h = 0; h < 2; ++h) {
+      u[l + h] = _mm512_permutex2var_pd(t[l + h], i0, t[l + h + 2]);
+      u[l + h + 2] = _mm512_permutex2var_pd(t[l + h], i1, t[l + h + 2]);
+    }
+  const __m512i j0 = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
+  const __m512i j1 = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+  for (int h = 0; h < 4; ++h) {
+    w[h] = _mm512_permutex2var_pd(u[h], j0, u[h + 4]);
+    w[h + 4] = _mm512_permutex2var_pd(u[h], j1, u[h + 4]);
+  }
+}
+#endif
+
+// col[k][q] = rec[idx[q] * kStride + k] for the first kFields fields of the
+// records of grains idx[0..n): the packed records of eight grains are loaded
+// whole and transposed (faster than gathering field by field: docs/benchmark.md).
+template <int kFields, int kStride>
+inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
+                          double (*col)[kChunk]) {
+  static_assert(kFields <= kStride && (kStride == 4 || kStride == 8));
+  int q = 0;
+#if defined(__AVX512F__)
+  for (; q + 8 <= n; q += 8) {
+    __m512d r[8], w[8];
+    for (int l = 0; l < 8; ++l) {
+      const double* p = rec + static_cast<std::size_t>(idx[q + l]) * kStride;
+      // A 4-double record fills the low half; the high half is never read.
+      if constexpr (kStride == 8)
+        r[l] = _mm512_load_pd(p);
+      else
+        r[l] = _mm512_zextpd256_pd512(_mm256_load_pd(p));
+    }
+    transpose8(r, w);
+    for (int k = 0; k < kFields; ++k) _mm512_store_pd(&col[k][q], w[k]);
+  }
+#endif
+  for (; q < n; ++q)
+    for (int k = 0; k < kFields; ++k)
+      col[k][q] = rec[static_cast<std::size_t>(idx[q]) * kStride + k];
+}
+#if defined(__AVX512F__)
+#pragma GCC diagnostic pop
+#endif
+
+// Contact between grains i and j, if they overlap: the force on i (f), the
+// unit normal n from j to i, the lever arms a_i, a_j and the overlap. The
+// lever arms a = r - delta/2 put both grains' contact point at one place, so
+// angular momentum is conserved exactly.
+template <typename S, typename M>
+inline bool pair_contact(const S* sph, const M* mot, contact::LawParams& law, double kc,
+                         std::uint32_t i, std::uint32_t j, double f[3], double n[3], double& ai,
+                         double& aj, double& delta) {
+  const S& a = sph[i];
+  const S& b = sph[j];
+  const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+  const double rs = a.r + b.r;
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  if (d2 >= rs * rs) return false;
+  const double dist = std::sqrt(d2);
+  delta = rs - dist;
+  const double inv = 1.0 / dist;
+  n[0] = dx * inv;
+  n[1] = dy * inv;
+  n[2] = dz * inv;
+  ai = a.r - 0.5 * delta;
+  aj = b.r - 0.5 * delta;
+  const M& u = mot[i];
+  const M& w = mot[j];
+  // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
+  const double sx = ai * u.wx + aj * w.wx, sy = ai * u.wy + aj * w.wy, sz = ai * u.wz + aj * w.wz;
+  const double v[3] = {u.vx - w.vx - (sy * n[2] - sz * n[1]), u.vy - w.vy - (sz * n[0] - sx * n[2]),
+                       u.vz - w.vz - (sx * n[1] - sy * n[0])};
+  law.c_max = kc * u.m * w.m / (u.m + w.m);
+  contact::contact_force(law, delta, n, v, f);
+  return true;
+}
+}  // namespace
+
+void Engine::for_each_contact_impl(
+    const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn) {
+  if (dirty_) rebuild();
+  pack();
+  contact::LawParams law{p_.k, p_.G_n, p_.mu_pp, 0};
+  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
+  for (std::uint32_t i = 0; i + 1 < nbr_start_.size(); ++i)
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+      const std::uint32_t j = nbr_[k];
+      double f[3], n[3], ai, aj, delta;
+      if (!pair_contact(sph_.data(), mot_.data(), law, kc, i, j, f, n, ai, aj, delta)) continue;
+      const double l[3] = {g_.x[i] - g_.x[j], g_.y[i] - g_.y[j], g_.z[i] - g_.z[j]};
+      fn(i, j, f, l);
+    }
+  compute_forces();  // restore the force pass of the current state
+}
+
+void Engine::pair_forces() {
+  const Sphere* sph = sph_.data();
+  const Motion* mot = mot_.data();
+  static_assert(sizeof(Sphere) == 4 * sizeof(double) && sizeof(Motion) == 8 * sizeof(double));
+  const double* S = &sph->x;  // grain i's sphere at S[4 i], its motion at M[8 i]
+  const double* M = &mot->vx;
+  Wrench* W = wrench.data();
+  const std::uint32_t* start = nbr_start_.data();
+  const std::uint32_t* nbr = nbr_.data();
+  const std::uint32_t* own = owner_.data();
+  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
+  const double k = p_.k, G_n = p_.G_n, mu = p_.mu_pp;
+  const int nslab = static_cast<int>(slab_start_.size()) - 1;
+  // A slab's pairs are processed in chunks: first the contact law for every
+  // pair of the chunk (reads only, so it vectorises), then the forces are
+  // added to both grains in list order (so the sums do not depend on threads).
+  auto slab = [&](int s) {
+    double elastic = 0, overlap = 0, dissipation = 0;
+    std::size_t contacts = 0;
+    // Per pair: the force on i (col 0-2), n x f (3-5), the lever arms a_i, a_j (6, 7).
+    alignas(64) double col[8][kChunk];
+    alignas(64) double bd[kChunk], bp[kChunk], be[kChunk], bo[kChunk];
+    std::uint16_t touch[kChunk];
+    const std::uint32_t p0 = start[slab_start_[s]], p1 = start[slab_start_[s + 1]];
+    for (std::uint32_t c0 = p0; c0 < p1; c0 += kChunk) {
+      const int m = static_cast<int>(std::min<std::uint32_t>(kChunk, p1 - c0));
+      // Partners' data for the next chunk, into L2 while this one computes:
+      // the hardware prefetchers miss these first touches.
+      for (std::uint32_t q = c0 + kChunk; q < std::min(p1, c0 + 2 * kChunk); ++q) {
+        const std::uint32_t j = nbr[q];
+        __builtin_prefetch(&sph[j], 0, 2);
+        __builtin_prefetch(&mot[j], 0, 2);
+        __builtin_prefetch(&W[j], 1, 2);
+      }
+      const std::uint32_t* oc = own + c0;
+      const std::uint32_t* nc = nbr + c0;
+      alignas(64) double si[4][kChunk], sj[4][kChunk], mi[7][kChunk], mj[7][kChunk];
+      stage_columns<4, 4>(S, oc, m, si);
+      stage_columns<4, 4>(S, nc, m, sj);
+      stage_columns<7, 8>(M, oc, m, mi);
+      stage_columns<7, 8>(M, nc, m, mj);
+#pragma omp simd
+      for (int q = 0; q < m; ++q) {
+        const double ar = si[3][q], br = sj[3][q];
+        const double dx = si[0][q] - sj[0][q], dy = si[1][q] - sj[1][q], dz = si[2][q] - sj[2][q];
+        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double rs = ar + br;
+        const double delta = std::max(0.0, rs - dist);  // 0: not touching
+        const double inv = 1.0 / dist;
+        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+        const double ai = ar - 0.5 * delta, aj = br - 0.5 * delta;
+        // Relative velocity of i's contact point w.r.t. j's: v_i - v_j - (a_i w_i + a_j w_j) x n.
+        const double sx = ai * mi[4][q] + aj * mj[4][q], sy = ai * mi[5][q] + aj * mj[5][q],
+                     sz = ai * mi[6][q] + aj * mj[6][q];
+        const double vx = mi[0][q] - mj[0][q] - (sy * nz - sz * ny);
+        const double vy = mi[1][q] - mj[1][q] - (sz * nx - sx * nz);
+        const double vz = mi[2][q] - mj[2][q] - (sx * ny - sy * nx);
+        const double mass_i = mi[3][q], mass_j = mj[3][q];
+        double fx, fy, fz;
+        contact::contact_force(k, G_n, mu, kc * mass_i * mass_j / (mass_i + mass_j), delta, nx, ny,
+                               nz, vx, vy, vz, fx, fy, fz);
+        col[0][q] = fx;
+        col[1][q] = fy;
+        col[2][q] = fz;
+        // n x f; the torque on i is -a_i n x f, on j -a_j n x f.
+        col[3][q] = ny * fz - nz * fy;
+        col[4][q] = nz * fx - nx * fz;
+        col[5][q] = nx * fy - ny * fx;
+        bd[q] = delta;
+        col[6][q] = ai;
+        col[7][q] = aj;
+        bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
+                                          fx * vx + fy * vy + fz * vz);
+        be[q] = contact::elastic_energy(k, delta);
+        bo[q] = delta * inv;  // delta / (r_i + r_j) = x / (1 + x), x = delta / dist
+      }
+      // The touching pairs of the chunk, without a branch per pair (which
+      // mispredicts: about a third of the listed pairs do not touch).
+      int nt = 0;
+      for (int q = 0; q < m; ++q) {
+        touch[nt] = static_cast<std::uint16_t>(q);
+        nt += bd[q] > 0;
+      }
+#if defined(__AVX512F__)
+      // Each pair's eight numbers as one record, then one vector
+      // read-modify-write per grain: W_i -= A_i * rec and W_j -= A_j * rec with
+      // A_i = (-1, -1, -1, a_i, a_i, a_i, 0, 0), A_j = (1, 1, 1, a_j, a_j, a_j, 0, 0):
+      // the same roundings as the scalar sums (f exact times 1, the torque one FMA).
+      alignas(64) double rec[kChunk][8];
+      int q8 = 0;
+      for (; q8 + 8 <= m; q8 += 8) {
+        __m512d r[8], w[8];
+        for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&col[l][q8]);
+        transpose8(r, w);
+        for (int l = 0; l < 8; ++l) _mm512_store_pd(rec[q8 + l], w[l]);
+      }
+      for (; q8 < m; ++q8)
+        for (int l = 0; l < 8; ++l) rec[q8][l] = col[l][q8];
+      const __m512d minus = _mm512_set1_pd(-1.0), plus = _mm512_set1_pd(1.0);
+      constexpr __mmask8 kTorque = 0x38, kUsed = 0x3f;
+      for (int t = 0; t < nt; ++t) {
+        const int q = touch[t];
+        const __m512d R = _mm512_load_pd(rec[q]);
+        const __m512d Ai = _mm512_maskz_mov_pd(
+            kUsed, _mm512_mask_blend_pd(kTorque, minus, _mm512_set1_pd(rec[q][6])));
+        const __m512d Aj = _mm512_maskz_mov_pd(
+            kUsed, _mm512_mask_blend_pd(kTorque, plus, _mm512_set1_pd(rec[q][7])));
+        double* wi = W[oc[q]].f;
+        _mm512_store_pd(wi, _mm512_fnmadd_pd(Ai, R, _mm512_load_pd(wi)));
+        double* wj = W[nc[q]].f;
+        _mm512_store_pd(wj, _mm512_fnmadd_pd(Aj, R, _mm512_load_pd(wj)));
+        elastic += be[q];
+        dissipation += bp[q];
+        overlap = std::max(overlap, bo[q]);
+      }
+#else
+      for (int t = 0; t < nt; ++t) {
+        const int q = touch[t];
+        Wrench& wi = W[oc[q]];
+        Wrench& wj = W[nc[q]];
+        for (int d = 0; d < 3; ++d) {
+          wi.f[d] += col[d][q];
+          wi.t[d] -= col[6][q] * col[3 + d][q];
+          wj.f[d] -= col[d][q];
+          wj.t[d] -= col[7][q] * col[3 + d][q];
+        }
+        elastic += be[q];
+        dissipation += bp[q];
+        overlap = std::max(overlap, bo[q]);
+      }
+#endif
+      contacts += nt;
+    }
+    slab_elastic_[s] = elastic;
+    slab_dissipation_[s] = dissipation;
+    slab_overlap_[s] = overlap / (1 + overlap);  // x / (1 + x) increases with x
+    slab_contacts_[s] = contacts;
+  };
+  for (int colour = 0; colour < 2; ++colour) {
+#pragma omp parallel for schedule(dynamic, \
+                                  1) if (static_cast <std::int64_t>(g_.size()) >= kParallelMin)
+    for (int s = colour; s < nslab; s += 2) slab(s);
+  }
+}
+
+}  // namespace sandfish::dem

@@ -1,0 +1,70 @@
+// Grain-wall contacts: the floor and four side walls, the same law with the
+// wall as an infinite mass.
+#include "sandfish/dem/engine_detail.hpp"
+
+namespace sandfish::dem {
+using detail::kParallelMin;
+using detail::store_fence;
+
+void Engine::wall_forces() {
+  // Only grains that were within a skin of a wall at the last rebuild can touch one.
+  const std::int64_t n = static_cast<std::int64_t>(near_wall_.size());
+  const double L[3] = {p_.box[0], p_.box[1], p_.box[2]};
+  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
+  const contact::LawParams base{p_.k, p_.G_n, p_.mu_pw, 0};
+  double elastic = 0, overlap = 0, dissipation = 0;
+  std::size_t contacts = 0;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) \
+    reduction(+ : elastic, contacts, dissipation) reduction(max : overlap)
+  for (std::int64_t q = 0; q < n; ++q) {
+    const std::uint32_t i = near_wall_[q];
+    // Grains near walls lie scattered through memory: fetch ahead.
+    if (q + 16 < n) {
+      const std::uint32_t a = near_wall_[q + 16];
+      __builtin_prefetch(&sph_[a], 0, 2);
+      __builtin_prefetch(&mot_[a], 0, 2);
+      __builtin_prefetch(&wrench[a], 1, 2);
+    }
+    const Sphere& s = sph_[i];
+    const double r = s.r;
+    // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).
+    const double gap[5] = {s.z, s.x, L[0] - s.x, s.y, L[1] - s.y};
+    if (std::min({gap[0], gap[1], gap[2], gap[3], gap[4]}) >= r) continue;
+    static constexpr int axis[5] = {2, 0, 0, 1, 1};
+    static constexpr double sign[5] = {1, 1, -1, 1, -1};
+    const Motion& m = mot_[i];
+    for (int w = 0; w < 5; ++w) {
+      const double delta = r - gap[w];
+      if (delta <= 0) continue;
+      double nrm[3] = {0, 0, 0};
+      nrm[axis[w]] = sign[w];
+      const double a = r - delta;  // centre to contact point on the wall plane
+      // Contact point velocity: v + w x (-a n).
+      const double v[3] = {m.vx - a * (m.wy * nrm[2] - m.wz * nrm[1]),
+                           m.vy - a * (m.wz * nrm[0] - m.wx * nrm[2]),
+                           m.vz - a * (m.wx * nrm[1] - m.wy * nrm[0])};
+      contact::LawParams law = base;
+      law.c_max = kc * m.m;
+      double f[3];
+      contact::contact_force(law, delta, nrm, v, f);
+      Wrench& W = wrench[i];
+      for (int d = 0; d < 3; ++d) W.f[d] += f[d];
+      // Torque (-a n) x f.
+      W.t[0] -= a * (nrm[1] * f[2] - nrm[2] * f[1]);
+      W.t[1] -= a * (nrm[2] * f[0] - nrm[0] * f[2]);
+      W.t[2] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
+      elastic += contact::elastic_energy(p_.k, delta);
+      dissipation +=
+          contact::dissipated_power(p_.k, delta, v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2],
+                                    f[0] * v[0] + f[1] * v[1] + f[2] * v[2]);
+      overlap = std::max(overlap, delta / (2 * r));
+      ++contacts;
+    }
+  }
+  wall_elastic_ = elastic;
+  wall_dissipation_ = dissipation;
+  wall_overlap_ = overlap;
+  wall_contacts_ = contacts;
+}
+
+}  // namespace sandfish::dem
