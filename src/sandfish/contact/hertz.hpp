@@ -22,11 +22,12 @@
 
 namespace sandfish::contact {
 
+// Every caller gives all four (no defaults: the material comes from the scene).
 struct LawParams {
-  double k = 2e6;       // kg s^-2 m^-1/2
-  double G_n = 15;      // kg m^-1/2 s^-1
-  double mu = 0.1;      // sliding friction coefficient
-  double c_max = 1e30;  // kg/s, cap on the stick-phase damping rate (kappa m_t / dt)
+  double k;      // kg s^-2 m^-1/2
+  double G_n;    // kg m^-1/2 s^-1
+  double mu;     // sliding friction coefficient
+  double c_max;  // kg/s, cap on the stick-phase damping rate (kappa m_t / dt)
 };
 
 // Normal force magnitude for overlap d > 0 and normal relative velocity v_n.

@@ -6,18 +6,19 @@
 #include <cstdint>
 #include <vector>
 
+#include "sandfish/defaults.hpp"
 #include "sandfish/dem/engine.hpp"
 #include "sandfish/dem/grains.hpp"
 
 namespace sandfish::dem {
 
 struct PourSpec {
-  std::vector<double> diameters{3.0e-3, 3.4e-3};
-  std::vector<double> fractions{0.5, 0.5};
+  std::vector<double> diameters{defaults::pour_diameters.begin(), defaults::pour_diameters.end()};
+  std::vector<double> fractions{defaults::pour_fractions.begin(), defaults::pour_fractions.end()};
   std::int64_t count = 0;
-  double spacing = 1.15;  // lattice spacing in largest diameters
-  double jitter = 0.05;   // in largest diameters
-  double drop_speed = 0;  // m/s, downward
+  double spacing = defaults::pour_spacing;  // lattice spacing in largest diameters
+  double jitter = defaults::pour_jitter;    // in largest diameters
+  double drop_speed = 0;                    // m/s, downward
   std::uint64_t seed = 1;
 };
 

@@ -31,23 +31,24 @@
 #include <vector>
 
 #include "sandfish/contact/hertz.hpp"
+#include "sandfish/defaults.hpp"
 #include "sandfish/dem/grains.hpp"
 #include "sandfish/state.hpp"
 
 namespace sandfish::dem {
 
 struct EngineParams {
-  double density = 2470;                        // kg/m^3
-  double k = 2e6;                               // kg s^-2 m^-1/2
-  double G_n = 15;                              // kg m^-1/2 s^-1
-  double mu_pp = 0.10;                          // grain-grain friction
-  double mu_pw = 0.10;                          // grain-wall friction
-  double kappa = 0.1;                           // friction regularisation (see contact/hertz.hpp)
-  double dt = 2e-6;                             // s
-  std::array<double, 3> gravity{0, 0, -9.81};   // m/s^2
-  std::array<double, 3> box{0.35, 0.15, 0.10};  // container inner size, m
-  bool walls = true;                            // floor and side walls; false: free space (tests)
-  double skin = 3e-4;                           // Verlet skin, m
+  double density = defaults::density;   // kg/m^3
+  double k = defaults::k;               // kg s^-2 m^-1/2
+  double G_n = defaults::G_n;           // kg m^-1/2 s^-1
+  double mu_pp = defaults::mu_pp;       // grain-grain friction
+  double mu_pw = defaults::mu_pw;       // grain-wall friction
+  double kappa = defaults::slip_kappa;  // friction regularisation (see contact/hertz.hpp)
+  double dt = 2e-6;                     // s
+  std::array<double, 3> gravity = defaults::gravity;  // m/s^2
+  std::array<double, 3> box = defaults::container;    // container inner size, m
+  bool walls = true;   // floor and side walls; false: free space (tests)
+  double skin = 3e-4;  // Verlet skin, m
 };
 
 // Wall-clock seconds spent in each phase of the step loop.

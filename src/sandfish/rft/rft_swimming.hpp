@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sandfish/body/segments.hpp"
+#include "sandfish/defaults.hpp"
 #include "sandfish/rft/rft.hpp"
 #include "sandfish/swimmer/gait.hpp"
 
@@ -21,11 +22,11 @@ namespace sandfish::rft {
 struct SwimConfig {
   body::SegmentedBody body;
   swimmer::GaitParams gait;
-  std::string model = "3dof";  // "forward" or "3dof"
-  double depth = 0.047;        // m, depth of the body axis at its centre
-  double incline_deg = 0;      // the body axis descends at this angle (depth varies along it)
-  int cycles = 3;
-  int steps_per_cycle = 200;
+  std::string model = defaults::rft_model;  // "forward" or "3dof"
+  double depth = defaults::rft_depth;       // m, depth of the body axis at its centre
+  double incline_deg = 0;  // the body axis descends at this angle (depth varies along it)
+  int cycles = defaults::rft_cycles;
+  int steps_per_cycle = defaults::rft_steps_per_cycle;
   Reference ref;
   ForceLaw body_law = kBodyLaw, head_law = kHeadLaw;
 };

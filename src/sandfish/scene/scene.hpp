@@ -1,6 +1,9 @@
 #pragma once
 // The typed, validated, immutable scene: what the run builds and measures.
-// Built from a resolved scene tree (schema.hpp); every value is SI.
+// Built from a resolved scene tree (schema.hpp); every value is SI. The
+// structs carry no defaults: build_scene() fills every field from the
+// resolved tree, where the schema put each default (written once, in
+// scene/schema.cpp or sandfish/defaults.hpp).
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -14,17 +17,17 @@ namespace sandfish::scene {
 using Vec3 = std::array<double, 3>;
 
 struct TimeCfg {
-  double duration = 0.1;          // s
-  std::optional<double> dt;       // s; empty = auto
-  double steps_per_contact = 50;  // used by dt: auto
-  double min_steps_per_contact = 10;
-  double impact_speed = 1.0;  // m/s
-  SourceMark dt_mark;         // where dt was set (for refusals)
+  double duration{};           // s
+  std::optional<double> dt;    // s; empty = auto
+  double steps_per_contact{};  // used by dt: auto
+  double min_steps_per_contact{};
+  double impact_speed{};  // m/s
+  SourceMark dt_mark;     // where dt was set (for refusals)
 };
 
 struct MaterialCfg {
-  double density = 2470, k = 2e6, G_n = 15, mu_pp = 0.10, mu_pw = 0.10, mu_bp = 0.27;
-  double slip_kappa = 0.1;
+  double density{}, k{}, G_n{}, mu_pp{}, mu_pw{}, mu_bp{};
+  double slip_kappa{};
 };
 
 struct GrainsCfg {
@@ -34,46 +37,46 @@ struct GrainsCfg {
 
 struct PourCfg {
   std::vector<double> diameters, fractions;
-  std::int64_t count = 0;
-  double volume_fraction = 0.6, spacing = 1.15, jitter = 0.05, drop_speed = 0;
+  std::int64_t count{};
+  double volume_fraction{}, spacing{}, jitter{}, drop_speed{};
   std::optional<double> target_height;
-  double settle_speed = 0.01, settle_quantile = 1.0, settle_time_max = 3.0, relax_time = 0.05;
+  double settle_speed{}, settle_quantile{}, settle_time_max{}, relax_time{};
 };
 
 struct SwimmerCfg {
-  std::string body = "tapered";
+  std::string body{};
   std::string mesh;  // resolved path of the mesh file
-  double scale = 0.001;
-  int segments = 60;
-  double mass = 0.014, a_over_lambda = 0.22, frequency = 4, periods = 1;
-  double incline_deg = 0, heading_deg = 0, actuation_start = 0;
-  Vec3 position{0, 0, 0};
-  std::string solver = "mlcp";
-  int solver_iterations = 100;
-  int steps_per_cycle = 2500;
-  double max_tracking_error = 0.01;  // rad
-  std::optional<double> depth;       // swim: top of the body below the bed surface, m
-  int coupling_substeps = 1;         // swim: DEM steps per multibody step
-  double active_margin = 0;          // swim: active region around the body, m (0: every grain)
+  double scale{};
+  int segments{};
+  double mass{}, a_over_lambda{}, frequency{}, periods{};
+  double incline_deg{}, heading_deg{}, actuation_start{};
+  Vec3 position{};
+  std::string solver{};
+  int solver_iterations{};
+  int steps_per_cycle{};
+  double max_tracking_error{};  // rad
+  std::optional<double> depth;  // swim: top of the body below the bed surface, m
+  int coupling_substeps{};      // swim: DEM steps per multibody step
+  double active_margin{};       // swim: active region around the body, m (0: every grain)
 };
 
 struct RftCfg {
-  std::string model = "3dof";
-  double depth = 0.047;
-  int cycles = 3, steps_per_cycle = 200;
+  std::string model{};
+  double depth{};
+  int cycles{}, steps_per_cycle{};
   std::string kinematics;  // a swim run's run.h5: RFT along its kinematics
-  std::array<double, 4> body_law{5.57, 2.30, -1.74, 1.93}, head_law{19.52, 1.24, -0.99, 0.14};
+  std::array<double, 4> body_law{}, head_law{};
 };
 
 struct DragCfg {
-  std::string rod = "square_4cm";
+  std::string rod{};
   std::string mesh;  // resolved path of the mesh file
-  double scale = 0.001, depth = 0.076;
-  Vec3 position{0.1, 0.075, 0};
-  std::string motion = "constant";
-  double speed = 0.01, angle_deg = 90, heading_deg = 0;
-  double amplitude = 0.0159, frequency = 1;
-  double start_time = 0.02, average_from = 0.5, active_margin = 0.03;
+  double scale{}, depth{};
+  Vec3 position{};
+  std::string motion{};
+  double speed{}, angle_deg{}, heading_deg{};
+  double amplitude{}, frequency{};
+  double start_time{}, average_from{}, active_margin{};
 };
 
 struct BedCfg {
@@ -82,20 +85,20 @@ struct BedCfg {
 
 struct OutputCfg {
   std::string dir;
-  double thermo_interval = 0.01, observables_interval = 0.001, snapshot_interval = 0;
-  double checkpoint_interval = 600;
+  double thermo_interval{}, observables_interval{}, snapshot_interval{};
+  double checkpoint_interval{};
 };
 
 struct Scene {
   std::string source;  // scene file path ("" for inline text)
   std::string kind;
   std::string name;
-  std::uint64_t seed = 1;
-  int threads = 0;
+  std::uint64_t seed{};
+  int threads{};
   TimeCfg time;
   MaterialCfg material;
-  Vec3 gravity{0, 0, -9.81};
-  Vec3 container{0.35, 0.15, 0.10};
+  Vec3 gravity{};
+  Vec3 container{};
   std::optional<GrainsCfg> grains;
   std::optional<PourCfg> pour;
   std::optional<BedCfg> bed;

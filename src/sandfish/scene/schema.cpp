@@ -8,6 +8,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "sandfish/defaults.hpp"
+#include "sandfish/rft/rft.hpp"
+
 namespace sandfish::scene {
 namespace fs = std::filesystem;
 
@@ -39,6 +42,27 @@ Field choice(std::string key, std::vector<std::string> choices, std::string def,
   Field f = val(std::move(key), Type::Enum, std::move(def), "", std::move(doc));
   f.choices = std::move(choices);
   return f;
+}
+
+// A default number as YAML text, shortest form ("2e6", "0.1", "2470").
+std::string text(double x) {
+  const std::string s = fmt::format("{:g}", x);
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  const int ex = std::stoi(s.substr(e + 1));  // "2e+06" -> 6
+  return fmt::format("{}e{}", s.substr(0, e), ex);
+}
+std::string text(const std::array<double, 3>& v) {
+  return fmt::format("[{}, {}, {}]", text(v[0]), text(v[1]), text(v[2]));
+}
+std::string text(const std::array<double, 2>& v) {
+  return fmt::format("[{}, {}]", text(v[0]), text(v[1]));
+}
+
+// The four coefficients of an RFT force law (rft/rft.hpp holds Table 2's).
+std::vector<Field> law_fields(const rft::ForceLaw& l) {
+  return {num("C_S", text(l.C_S), "N", "C_S."), num("C_F", text(l.C_F), "N", "C_F."),
+          num("C_L", text(l.C_L), "N", "C_L."), num("gamma", text(l.gamma), "", "gamma.")};
 }
 
 Field build_schema() {
@@ -87,27 +111,30 @@ Field build_schema() {
           false),
       sec("material", "Contact law (paper eq. 2, Table 1 'Simulation').",
           {
-              num("density", "2470", "kg/m^3", "Grain density.").positive(),
-              num("k", "2e6", "kg s^-2 m^-1/2",
+              num("density", text(defaults::density), "kg/m^3", "Grain density.").positive(),
+              num("k", text(defaults::k), "kg s^-2 m^-1/2",
                   "Hertz stiffness k in F_n = k d^1.5 - G_n v_n d^0.5.")
                   .positive(),
-              num("G_n", "15", "kg m^-1/2 s^-1", "Viscoelastic damping G_n.").nonnegative(),
-              num("mu_pp", "0.10", "", "Grain-grain sliding friction coefficient.").range(0, 10),
-              num("mu_pw", "0.10", "",
+              num("G_n", text(defaults::G_n), "kg m^-1/2 s^-1", "Viscoelastic damping G_n.")
+                  .nonnegative(),
+              num("mu_pp", text(defaults::mu_pp), "", "Grain-grain sliding friction coefficient.")
+                  .range(0, 10),
+              num("mu_pw", text(defaults::mu_pw), "",
                   "Grain-wall friction coefficient (the paper gives none; we use mu_pp).")
                   .range(0, 10),
-              num("mu_bp", "0.27", "", "Grain-body friction coefficient.").range(0, 10),
-              num("slip_kappa", "0.1", "",
+              num("mu_bp", text(defaults::mu_bp), "", "Grain-body friction coefficient.")
+                  .range(0, 10),
+              num("slip_kappa", text(defaults::slip_kappa), "",
                   "Friction regularisation: below the slip speed at which Coulomb friction "
                   "would reverse the slip within one step, friction acts as a viscous damper "
                   "of rate slip_kappa*m_t/dt (docs/physics.md).")
                   .range(0, 1, true),
           },
           false),
-      val("gravity", Type::Vec3, "[0, 0, -9.81]", "m/s^2", "Gravitational acceleration."),
+      val("gravity", Type::Vec3, text(defaults::gravity), "m/s^2", "Gravitational acceleration."),
       sec("container", "The box holding the grains: floor and four side walls, open top.",
           {
-              val("size", Type::Vec3, "[0.35, 0.15, 0.10]", "m",
+              val("size", Type::Vec3, text(defaults::container), "m",
                   "Inner size (x, y, z); the floor is z = 0, walls at x = 0, Lx and y = 0, "
                   "Ly. z is the height of the side walls, which extend upward without limit."),
           },
@@ -124,8 +151,9 @@ Field build_schema() {
           }),
       sec("pour", "Pour a bidisperse mix into the container from a loose lattice.",
           {
-              val("diameters", Type::FloatList, "[3.0e-3, 3.4e-3]", "m", "Grain diameters."),
-              val("fractions", Type::FloatList, "[0.5, 0.5]", "",
+              val("diameters", Type::FloatList, text(defaults::pour_diameters), "m",
+                  "Grain diameters."),
+              val("fractions", Type::FloatList, text(defaults::pour_fractions), "",
                   "Number fraction of each diameter; must sum to 1."),
               [] {
                 Field f = val("count", Type::Int, "0", "",
@@ -137,9 +165,11 @@ Field build_schema() {
               num("volume_fraction", "0.60", "",
                   "Volume fraction used to derive `count` (paper: 0.60).")
                   .range(0.05, 0.74, true),
-              num("spacing", "1.15", "", "Lattice spacing of the pour, in largest diameters.")
+              num("spacing", text(defaults::pour_spacing), "",
+                  "Lattice spacing of the pour, in largest diameters.")
                   .range(1.0, 3.0, true),
-              num("jitter", "0.05", "", "Random offset of lattice sites, in largest diameters.")
+              num("jitter", text(defaults::pour_jitter), "",
+                  "Random offset of lattice sites, in largest diameters.")
                   .range(0, 0.5),
               num("drop_speed", "0.0", "m/s", "Initial downward speed of poured grains.")
                   .nonnegative(),
@@ -179,10 +209,12 @@ Field build_schema() {
               }(),
               num("mass", "0.014", "kg", "Total mass; segment masses scale as width cubed.")
                   .positive(),
-              num("a_over_lambda", "0.22", "", "Wave amplitude over wavelength, A / lambda.")
+              num("a_over_lambda", text(defaults::a_over_lambda), "",
+                  "Wave amplitude over wavelength, A / lambda.")
                   .range(0, 1, true),
-              num("frequency", "4.0", "Hz", "Undulation frequency f.").positive(),
-              num("periods", "1.0", "", "Wavelengths along the body.").positive(),
+              num("frequency", text(defaults::frequency), "Hz", "Undulation frequency f.")
+                  .positive(),
+              num("periods", text(defaults::periods), "", "Wavelengths along the body.").positive(),
               num("incline_deg", "0", "deg",
                   "Tilt of the plane of motion about the world y axis; the forward direction "
                   "points down-slope (the paper's entry angle is 22).")
@@ -193,12 +225,13 @@ Field build_schema() {
               num("actuation_start", "0", "s",
                   "The body holds its t = 0 shape until this time, then undulates.")
                   .nonnegative(),
-              choice("solver", {"mlcp", "sequential_impulse"}, "mlcp",
+              choice("solver", {"mlcp", "sequential_impulse"}, defaults::solver,
                      "Bullet constraint solver for the 59 joint motors: `mlcp` (Dantzig, exact; "
                      "tracking error ~1e-15 rad) or `sequential_impulse` (iterative)."),
               [] {
-                Field f = val("solver_iterations", Type::Int, "100", "",
-                              "Iterations of the sequential-impulse solver.");
+                Field f =
+                    val("solver_iterations", Type::Int, std::to_string(defaults::solver_iterations),
+                        "", "Iterations of the sequential-impulse solver.");
                 f.range(1, 100000);
                 return f;
               }(),
@@ -233,21 +266,24 @@ Field build_schema() {
           }),
       sec("rft", "Resistive force theory (paper eq. 3, Table 2); see docs/rft.md.",
           {
-              choice("model", {"3dof", "forward"}, "3dof",
+              choice("model", {"3dof", "forward"}, defaults::rft_model,
                      "`forward`: the paper's thrust-drag balance along the wave axis; `3dof`: "
                      "forward force, lateral force and torque balanced at every instant "
                      "(recoil and yaw)."),
-              num("depth", "0.047", "m",
+              num("depth", text(defaults::rft_depth), "m",
                   "Depth of the body axis below the surface at the body's centre (paper: top "
                   "3.9 cm deep, 1.6 cm tall: 4.7 cm).")
                   .positive(),
               [] {
-                Field f = val("cycles", Type::Int, "3", "", "Undulation cycles (3dof).");
+                Field f = val("cycles", Type::Int, std::to_string(defaults::rft_cycles), "",
+                              "Undulation cycles (3dof).");
                 f.range(1, 1000);
                 return f;
               }(),
               [] {
-                Field f = val("steps_per_cycle", Type::Int, "200", "", "Time steps per cycle.");
+                Field f =
+                    val("steps_per_cycle", Type::Int, std::to_string(defaults::rft_steps_per_cycle),
+                        "", "Time steps per cycle.");
                 f.range(8, 1000000);
                 return f;
               }(),
@@ -256,13 +292,9 @@ Field build_schema() {
                   "segment along that run's recorded kinematics and compare them with its DEM "
                   "forces (paper Figs. 6-7; docs/rft.md)."),
               sec("body_law", "Body (long-face) coefficients; default Table 2 'body'.",
-                  {num("C_S", "5.57", "N", "C_S."), num("C_F", "2.30", "N", "C_F."),
-                   num("C_L", "-1.74", "N", "C_L."), num("gamma", "1.93", "", "gamma.")},
-                  false),
+                  law_fields(rft::kBodyLaw), false),
               sec("head_law", "Head (end-cap) coefficients; default Table 2 'head'.",
-                  {num("C_S", "19.52", "N", "C_S."), num("C_F", "1.24", "N", "C_F."),
-                   num("C_L", "-0.99", "N", "C_L."), num("gamma", "0.14", "", "gamma.")},
-                  false),
+                  law_fields(rft::kHeadLaw), false),
           }),
       sec("drag",
           "Kind `drag`: a rigid body (a rod mesh) moved along a prescribed path through "

@@ -26,12 +26,14 @@
 #include <array>
 #include <vector>
 
+#include "sandfish/defaults.hpp"
+
 namespace sandfish::swimmer {
 
 struct GaitParams {
-  double a_over_lambda = 0.22;  // A / lambda
-  double frequency = 4.0;       // Hz
-  double periods = 1.0;         // wavelengths along the body
+  double a_over_lambda = defaults::a_over_lambda;  // A / lambda
+  double frequency = defaults::frequency;          // Hz
+  double periods = defaults::periods;              // wavelengths along the body
 };
 
 class Gait {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sandfish/body/segments.hpp"
+#include "sandfish/defaults.hpp"
 #include "sandfish/state.hpp"
 #include "sandfish/swimmer/gait.hpp"
 
@@ -30,14 +31,14 @@ using V3 = std::array<double, 3>;
 struct SwimmerConfig {
   body::SegmentedBody body;
   GaitParams gait;
-  double dt = 1e-4;             // s
-  V3 gravity{0, 0, -9.81};      // world, m/s^2
-  double incline_deg = 0;       // plane tilted about world y; forward points down-slope
-  V3 origin{0, 0, 0};           // world position of the tail tip at t = 0
-  double heading_deg = 0;       // in-plane direction of the wave axis
-  double actuation_start = 0;   // s; before it the body holds its t = 0 shape
-  std::string solver = "mlcp";  // "mlcp" (Dantzig) or "sequential_impulse"
-  int solver_iterations = 100;  // sequential impulse only
+  double dt = 1e-4;                       // s
+  V3 gravity = defaults::gravity;         // world, m/s^2
+  double incline_deg = 0;                 // plane tilted about world y; forward points down-slope
+  V3 origin{0, 0, 0};                     // world position of the tail tip at t = 0
+  double heading_deg = 0;                 // in-plane direction of the wave axis
+  double actuation_start = 0;             // s; before it the body holds its t = 0 shape
+  std::string solver = defaults::solver;  // "mlcp" (Dantzig) or "sequential_impulse"
+  int solver_iterations = defaults::solver_iterations;  // sequential impulse only
 };
 
 struct LinkState {
