@@ -33,7 +33,8 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const Stat
     this->restore(*restore);  // the restored engine has its region
     return;
   }
-  const dem::BedStats st = dem::measure_bed(e, 2 * 1.5e-3);
+  // The surface as the bed kind measures it (bins of the smallest diameter).
+  const dem::BedStats st = dem::measure_bed(e, smallest_diameter(e));
   p0_ = {c_.position[0], c_.position[1], st.surface_height - c_.depth};
   if (p0_[2] - 0.5 * seg.height < 0)
     throw SceneError(s.resolved.at_path("drag.depth")->mark, "drag.depth",

@@ -20,6 +20,11 @@ dem::Region region_around(const std::vector<contact::SegmentPose>& poses, double
   return r;
 }
 
+double smallest_diameter(const dem::Engine& e) {
+  const auto& r = e.grains().r;
+  return r.empty() ? 0.0 : 2 * *std::min_element(r.begin(), r.end());
+}
+
 std::size_t remove_overlapping(contact::BodyContactLayer& layer, dem::Engine& e,
                                const std::vector<contact::SegmentPose>& poses) {
   const auto inside = layer.overlapping(e, poses);

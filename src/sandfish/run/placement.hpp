@@ -15,6 +15,10 @@ namespace sandfish::run {
 dem::Region region_around(const std::vector<contact::SegmentPose>& poses, double reach,
                           double margin);
 
+// The smallest grain diameter in the engine (the bin of the bed's surface
+// measurement, as the bed kind uses it), m.
+double smallest_diameter(const dem::Engine& e);
+
 // Remove the grains that overlap the bodies at `poses`; returns how many.
 std::size_t remove_overlapping(contact::BodyContactLayer& layer, dem::Engine& e,
                                const std::vector<contact::SegmentPose>& poses);

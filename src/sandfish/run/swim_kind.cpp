@@ -28,7 +28,8 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con,
     cfg.origin = {o[0], o[1], o[2]};
   } else if (w.depth) {
     // Height of the body axis: the top surface `depth` below the bed surface.
-    const dem::BedStats st = dem::measure_bed(e, 2 * 1.5e-3);  // TODO grain size
+    // The surface as the bed kind measures it (bins of the smallest diameter).
+    const dem::BedStats st = dem::measure_bed(e, smallest_diameter(e));
     double h = 0;
     for (const auto& seg : cfg.body.segments) h = std::max(h, seg.height);
     cfg.origin[2] = st.surface_height - *w.depth - 0.5 * h;
