@@ -5,12 +5,17 @@
 // (a pour), bed (pour, trim, relax; interrupted in the pour and in the
 // relax), vacuum, swim (tapered, coupling substeps and an active region:
 // the most state) and drag (oscillating).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
+#include "sandfish/errors.hpp"
 #include "sandfish/io/h5.hpp"
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/runner.hpp"
@@ -161,4 +166,77 @@ TEST(Resume, DragOscillating) {
        "drag.depth=0.015", "drag.amplitude=0.004", "drag.frequency=25", "time.duration=0.05",
        "time.impact_speed=0.5", "time.steps_per_contact=25", "drag.active_margin=0.02"});
   check_resume("drag", s, {4400});  // while the rod moves (from t = 0.02 s)
+}
+
+namespace {
+scene::Scene small_grains(double duration) {
+  return scene::scene_from_text(fmt::format(R"(
+kind: grains
+time: {{duration: {}, impact_speed: 0.5, steps_per_contact: 25}}
+container: {{size: [0.02, 0.02, 0.03]}}
+pour: {{count: 40, diameters: [3.0e-3], fractions: [1.0]}}
+output: {{observables_interval: 0.001, thermo_interval: 0.01}}
+)",
+                                            duration),
+                                "grains");
+}
+std::string hostname() {
+  char h[256] = {};
+  ::gethostname(h, sizeof h - 1);
+  return h;
+}
+}  // namespace
+
+TEST(ResumeRefusals, NoCheckpointFinishedRunOrAStopBeforeTheCheckpoint) {
+  const std::string dir = kOut + "/refusals";
+  fs::remove_all(dir);
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = dir;
+  opt.resume = true;
+  // Nothing to resume: refused, not silently started from t = 0.
+  EXPECT_THROW(run::run_scene(small_grains(0.01), opt), UsageError);
+  // A finished run: refused, naming it.
+  opt.resume = false;
+  run::run_scene(small_grains(0.01), opt);
+  opt.resume = true;
+  try {
+    run::run_scene(small_grains(0.01), opt);
+    ADD_FAILURE() << "resumed a finished run";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("finished run"), std::string::npos) << e.what();
+  }
+  // A checkpoint past the new end: refused, naming time.duration.
+  opt.resume = false;
+  opt.interrupt_after_step = 1000;
+  EXPECT_THROW(run::run_scene(small_grains(0.02), opt), Interrupted);
+  opt.interrupt_after_step = 0;
+  opt.resume = true;
+  try {
+    run::run_scene(small_grains(0.001), opt);
+    ADD_FAILURE() << "resumed past the end";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("time.duration"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(run::run_scene(small_grains(0.02), opt));  // a longer run goes on
+}
+
+TEST(ResumeRefusals, LockOfADeadProcessIsTakenOverALiveOneIsNot) {
+  const std::string dir = kOut + "/lock";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // A pid that is certainly gone: a child that has exited and been reaped.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  std::ofstream(dir + "/run.lock") << hostname() << " " << child << "\n";
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = dir;
+  EXPECT_NO_THROW(run::run_scene(small_grains(0.002), opt));
+  EXPECT_FALSE(fs::exists(dir + "/run.lock"));
+  // This process is alive: its lock holds.
+  std::ofstream(dir + "/run.lock") << hostname() << " " << ::getpid() << "\n";
+  EXPECT_THROW(run::run_scene(small_grains(0.002), opt), IoError);
+  fs::remove(dir + "/run.lock");
 }

@@ -13,7 +13,13 @@ namespace sandfish::run {
 
 std::optional<io::GrainFile> checkpoint_to_resume(RunContext& ctx) {
   const std::string ckpt = ctx.dir + "/checkpoint.h5";
-  if (!ctx.opt.resume || !std::filesystem::exists(ckpt)) return std::nullopt;
+  if (!ctx.opt.resume) return std::nullopt;
+  if (!std::filesystem::exists(ckpt))
+    throw UsageError(std::filesystem::exists(ctx.dir + "/summary.json")
+                         ? ctx.dir +
+                               " holds a finished run (summary.json, no checkpoint.h5): "
+                               "nothing to resume; run without --resume to run it again"
+                         : ckpt + " does not exist: nothing to resume; run without --resume");
   io::GrainFile f = io::read_grain_file(ckpt);
   const std::string conflict = scene::resume_conflict(f.scene_yaml, ctx.s);
   if (!conflict.empty())
@@ -22,6 +28,13 @@ std::optional<io::GrainFile> checkpoint_to_resume(RunContext& ctx) {
         "time.duration, the pour.settle_* criteria, output.*, threads and name. Restore '{}', "
         "or remove the checkpoint (or run without --resume) to start again",
         ckpt, conflict, conflict));
+  const double end = ctx.s.kind == "bed" ? ctx.s.pour->settle_time_max : ctx.s.time.duration;
+  if (f.time > end)
+    throw UsageError(fmt::format(
+        "{} is at t = {:.6g} s, past the scene's end ({} = {:g} s): a resumed run can only go "
+        "on; raise {}, or run without --resume",
+        ckpt, f.time, ctx.s.kind == "bed" ? "pour.settle_time_max" : "time.duration", end,
+        ctx.s.kind == "bed" ? "pour.settle_time_max" : "time.duration"));
   return f;
 }
 

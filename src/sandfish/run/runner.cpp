@@ -4,7 +4,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "sandfish/errors.hpp"
 #include "sandfish/parallel.hpp"
@@ -22,19 +26,28 @@ namespace fs = std::filesystem;
 namespace {
 
 // One run per folder: a second run would overwrite the first one's files.
-// The lock file is created exclusively and removed when the run ends.
+// The lock file is created exclusively, holds "host pid", and is removed
+// when the run ends; a lock whose process is gone (same host, no such pid:
+// a killed run) is taken over.
 class FolderLock {
  public:
   explicit FolderLock(const std::string& dir) : path_(dir + "/run.lock") {
-    const int fd = ::open(path_.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
-    if (fd < 0)
-      throw IoError(path_ +
-                    ": another run is using this folder (if none is, a crashed run left this "
-                    "file: remove it), or choose another folder with -o DIR");
-    const std::string pid = std::to_string(::getpid()) + "\n";
-    if (::write(fd, pid.data(), pid.size()) < 0) { /* the lock holds without the pid */
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      const int fd = ::open(path_.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+      if (fd >= 0) {
+        const std::string who = host() + " " + std::to_string(::getpid()) + "\n";
+        if (::write(fd, who.data(), who.size()) < 0) { /* the lock holds without its owner */
+        }
+        ::close(fd);
+        return;
+      }
+      if (errno != EEXIST)
+        throw IoError(
+            fmt::format("{}: cannot create the lock file: {}", path_, std::strerror(errno)));
+      if (attempt == 0 && owner_gone()) fs::remove(path_);
     }
-    ::close(fd);
+    throw IoError(path_ + ": another run (" + owner() +
+                  ") is using this folder; wait for it, or choose another folder with -o DIR");
   }
   ~FolderLock() {
     std::error_code ec;
@@ -44,6 +57,25 @@ class FolderLock {
   FolderLock& operator=(const FolderLock&) = delete;
 
  private:
+  static std::string host() {
+    char h[256] = {};
+    ::gethostname(h, sizeof h - 1);
+    return h;
+  }
+  std::string owner() const {
+    std::ifstream f(path_);
+    std::string h, pid;
+    f >> h >> pid;
+    return pid.empty() ? "owner unknown" : "pid " + pid + " on " + h;
+  }
+  // The lock's process is gone: on this host, and no process has its pid.
+  bool owner_gone() const {
+    std::ifstream f(path_);
+    std::string h;
+    long pid = 0;
+    if (!(f >> h >> pid) || h != host() || pid <= 0) return false;
+    return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+  }
   std::string path_;
 };
 
