@@ -83,6 +83,8 @@ void Loop::after_step() {
 }
 
 void Loop::finish() {
+  // The thermo table ends with the last step.
+  if (steps() != last_thermo_step_) thermo_line();
   if (!engine_) return;
   observe();
   if (snap_times_.empty() || snap_times_.back() < engine_->time()) {
@@ -135,6 +137,7 @@ void Loop::observe() {
 }
 
 void Loop::thermo_line() {
+  last_thermo_step_ = steps();
   if (!engine_) {
     con_.line(body_->thermo_row());
     return;

@@ -80,7 +80,8 @@ class Loop {
   void start(bool fresh, bool snapshot);
   // Step until the clock reaches t_end (to half a step).
   void run_until(double t_end);
-  // The last observation and, if the last step has none, a snapshot.
+  // A thermo line for the last step if it has none, the last observation and,
+  // if the last step has none, a snapshot.
   void finish();
 
   double time() const { return engine_ ? engine_->time() : body_->time(); }
@@ -140,6 +141,7 @@ class Loop {
   std::uint64_t loop_steps_ = 0;
   double target_ = 0;  // the current run_until()'s end
   std::uint64_t interrupt_after_ = 0;
+  std::uint64_t last_thermo_step_ = ~std::uint64_t{0};  // the step of the last thermo line
   std::optional<double> resumed_target_;
   Account account_;
   StateMap kind_state_;

@@ -193,6 +193,7 @@ RunResult run_vacuum(RunContext& ctx) {
   }
   loop.start(!ckpt, false);
   loop.run_until(s.time.duration);
+  loop.finish();
   json summary = summary_header(s);
   summary["performance"] = {{"loop_s", loop.loop_seconds()}};
   body.summarize(summary, ctx.con);
