@@ -115,8 +115,15 @@ def main():
     a = ap.parse_args()
     work = os.path.abspath(a.work)
     result = {}
+    only = set(a.only or [])
+    # The cases that run in the regression bed need it, and RFT-along the swim.
+    if only & {"golden_swim", "swim_substeps_region", "swim_tapered", "rft_along", "drag_constant",
+               "drag_oscillate"}:
+        only.add("golden_bed")
+    if "rft_along" in only:
+        only.add("golden_swim")
     for name, scene, sets in cases(work):
-        if a.only and name not in a.only:
+        if only and name not in only:
             continue
         out = f"{work}/{name}"
         shutil.rmtree(out, ignore_errors=True)
