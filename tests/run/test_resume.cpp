@@ -32,16 +32,8 @@ const std::string kOut = std::string(SANDFISH_TEST_OUT) + "/resume";
 // Every dataset of an HDF5 file outside /h5md and /parameters, as doubles.
 std::map<std::string, std::vector<double>> datasets(const std::string& path) {
   io::Handle f = io::open_file(path);
-  std::vector<std::string> names;
-  H5Lvisit(
-      f, H5_INDEX_NAME, H5_ITER_INC,
-      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
-        static_cast<std::vector<std::string>*>(out)->push_back(name);
-        return 0;
-      },
-      &names);
   std::map<std::string, std::vector<double>> out;
-  for (const auto& n : names) {
+  for (const auto& n : io::link_names(f)) {
     if (n.rfind("h5md", 0) == 0 || n.rfind("parameters", 0) == 0) continue;
     const io::Handle obj(H5Oopen(f, n.c_str(), H5P_DEFAULT), H5Oclose);
     if (!obj.valid() || H5Iget_type(obj) != H5I_DATASET) continue;

@@ -187,3 +187,18 @@ TEST(Resume, OnlyStopCriteriaAndOutputMayChange) {
       scene::resume_conflict(old_yaml, scene::load_scene(scene, {"container.size=[0.3,0.15,0.1]"})),
       "container.size");
 }
+
+TEST(BadScenes, TimeStepsThatCannotRunAreRefused) {
+  // A zero, vanishing or enormous step, or one no run could take in a
+  // lifetime, is refused before the run with the keys that set it.
+  const std::string p = kSrc + "/scenes/falling_grains.yaml";
+  auto has = [](const std::string& e, const char* what) {
+    return e.find(what) != std::string::npos;
+  };
+  EXPECT_TRUE(has(error_of(p, {"time.dt=0"}), "time.dt: the time step is 0 s"));
+  EXPECT_TRUE(has(error_of(p, {"time.dt=1e-300"}), "steps of 1e-300 s"));
+  EXPECT_TRUE(has(error_of(p, {"time.duration=1e300"}), "shorten time.duration"));
+  EXPECT_TRUE(has(error_of(p, {"material.k=1e-300"}), "longer than the whole run"));
+  EXPECT_TRUE(has(error_of(p, {"material.k=1e-300"}), "material.k"));
+  EXPECT_EQ(error_of(p), "(no error)");
+}

@@ -83,6 +83,18 @@ bool exists(hid_t loc, const std::string& path) {
   return true;
 }
 
+std::vector<std::string> link_names(hid_t loc) {
+  std::vector<std::string> names;
+  H5Lvisit(
+      loc, H5_INDEX_NAME, H5_ITER_INC,
+      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+        static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &names);
+  return names;
+}
+
 Handle require_group(hid_t file, const std::string& path) {
   std::stringstream ss(path);
   std::string part, sofar;

@@ -44,6 +44,8 @@ Handle open_file(const std::string& path, bool write = false);
 Handle require_group(hid_t file, const std::string& path);
 Handle open_group(hid_t file, const std::string& path);
 bool exists(hid_t loc, const std::string& path);
+// Every link below `loc`, recursively, as paths relative to it.
+std::vector<std::string> link_names(hid_t loc);
 
 // Attributes.
 void attr_string(hid_t obj, const std::string& name, const std::string& value);

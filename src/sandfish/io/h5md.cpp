@@ -43,15 +43,7 @@ H5mdFile::H5mdFile(const std::string& final_path, const RunInfo& info, std::int6
     write_string(params, "command_line", info.command_line);
   }
   // Every group holding step, time and value is a time series.
-  std::vector<std::string> names;
-  H5Lvisit(
-      file_, H5_INDEX_NAME, H5_ITER_INC,
-      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
-        static_cast<std::vector<std::string>*>(out)->push_back(name);
-        return 0;
-      },
-      &names);
-  for (const auto& g : names) {
+  for (const auto& g : link_names(file_)) {
     const std::string p = "/" + g;
     if (!exists(file_, p + "/step") || !exists(file_, p + "/time") || !exists(file_, p + "/value"))
       continue;

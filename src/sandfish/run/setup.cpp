@@ -14,7 +14,51 @@
 
 namespace sandfish::run {
 
+namespace {
+
+// The step must be a finite positive number, and the run must take at
+// least one and at most kMaxSteps of it (a paper-scale swim takes 4e5, the
+// paper bed 1e6).
+constexpr double kMaxSteps = 1e9;
+
+TimeStep checked(const scene::Scene& s, TimeStep ts) {
+  const SourceMark mark = s.resolved.at_path("kind")->mark;
+  const std::string drives =
+      ts.automatic ? (s.kind == "rft"      ? "swimmer.frequency and rft.steps_per_cycle"
+                      : s.kind == "vacuum" ? "swimmer.frequency and swimmer.steps_per_cycle"
+                                           : "material.k, material.density and time.impact_speed")
+                   : "time.dt";
+  if (!(ts.dt > 0) || !std::isfinite(ts.dt))
+    throw SceneError(ts.automatic ? mark : s.time.dt_mark, ts.automatic ? "" : "time.dt",
+                     fmt::format("the time step is {:g} s, not a finite positive number; it "
+                                 "follows from {}: give physically meaningful values",
+                                 ts.dt, drives));
+  double end = s.time.duration;
+  std::string end_key = "time.duration";
+  if (s.kind == "bed") end = s.pour->settle_time_max, end_key = "pour.settle_time_max";
+  if (s.kind == "rft") end = s.rft->cycles / s.swimmer->frequency, end_key = "rft.cycles";
+  const double steps = end / ts.dt;
+  if (steps < 1)
+    throw SceneError(mark, "",
+                     fmt::format("the time step {:.3g} s is longer than the whole run ({} = {:g} "
+                                 "s): it follows from {}; give physically meaningful values",
+                                 ts.dt, end_key, end, drives));
+  if (!(steps <= kMaxSteps))
+    throw SceneError(mark, "",
+                     fmt::format("the run would take {:.3g} steps of {:.3g} s to reach {} = {:g} "
+                                 "s, more than the {:g} this build runs; shorten {} or raise the "
+                                 "time step ({})",
+                                 steps, ts.dt, end_key, end, kMaxSteps, end_key, drives));
+  return ts;
+}
+
+}  // namespace
+
 TimeStep choose_time_step(const scene::Scene& s, double r) {
+  return checked(s, choose_unchecked(s, r));
+}
+
+TimeStep choose_unchecked(const scene::Scene& s, double r) {
   TimeStep ts;
   if (s.kind == "rft") {  // quasi-static: steps per cycle
     ts.dt = 1.0 / (s.swimmer->frequency * s.rft->steps_per_cycle);

@@ -19,7 +19,11 @@ struct TimeStep {
 // dt: auto gives contact_time / steps_per_contact; an explicit dt with fewer
 // than min_steps_per_contact steps is refused with a SceneError naming the
 // safe value.
+// The step is also refused (SceneError, naming the keys that set it) unless
+// it is finite and positive and the run takes between 1 and 1e9 steps.
 TimeStep choose_time_step(const scene::Scene& s, double smallest_radius);
+// The same without those checks.
+TimeStep choose_unchecked(const scene::Scene& s, double smallest_radius);
 
 // The segmented body of a scene's `swimmer` section (mesh loaded and checked).
 body::SegmentedBody swimmer_body(const scene::Scene& s);
