@@ -232,3 +232,20 @@ TEST(ResumeRefusals, LockOfADeadProcessIsTakenOverALiveOneIsNot) {
   EXPECT_THROW(run::run_scene(small_grains(0.002), opt), IoError);
   fs::remove(dir + "/run.lock");
 }
+
+TEST(Results, NameThatIsNotUtf8StillWritesTheSummary) {
+  // A Latin-1 name (0xE9): the summary is written, the byte replaced, and
+  // the run's results are not lost at its end.
+  const std::string dir = kOut + "/latin1";
+  fs::remove_all(dir);
+  auto s = small_grains(0.002);
+  s.name = "caf\xe9";
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = dir;
+  ASSERT_NO_THROW(run::run_scene(s, opt));
+  std::ifstream f(dir + "/summary.json");
+  const json j = json::parse(f);
+  EXPECT_EQ(j["scene"].get<std::string>(), "caf\xef\xbf\xbd");  // U+FFFD
+  EXPECT_TRUE(fs::exists(dir + "/run.h5"));
+}

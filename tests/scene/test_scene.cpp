@@ -202,3 +202,17 @@ TEST(BadScenes, TimeStepsThatCannotRunAreRefused) {
   EXPECT_TRUE(has(error_of(p, {"material.k=1e-300"}), "material.k"));
   EXPECT_EQ(error_of(p), "(no error)");
 }
+
+TEST(GoodScenes, RunNamesMakeOneSafeFolder) {
+  // The default folder is runs/<name> with the name as one path component.
+  auto dir = [](const std::string& name) {
+    return scene::scene_from_text(
+               "kind: grains\nname: \"" + name + "\"\ngrains: {positions: [[0.01, 0.01, 0.01]]}\n",
+               "inline")
+        .output.dir;
+  };
+  EXPECT_EQ(dir("plain-name_1.5"), "runs/plain-name_1.5");
+  EXPECT_EQ(dir("../../x"), "runs/.._.._x");
+  EXPECT_EQ(dir("a/b c"), "runs/a_b_c");
+  EXPECT_EQ(dir(".."), "runs/scene");
+}

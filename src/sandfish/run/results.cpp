@@ -49,14 +49,17 @@ nlohmann::json summary_header(const scene::Scene& s) {
 RunResult write_results(RunContext& ctx, io::H5mdFile& h5, const nlohmann::json& summary,
                         const std::vector<double>& snapshots, std::size_t grains) {
   const std::string& dir = ctx.dir;
-  h5.write_summary(summary.dump(2));
+  // Bytes that are not UTF-8 (a name from a file name in another encoding)
+  // become U+FFFD instead of failing the run at its end.
+  const std::string text = summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  h5.write_summary(text);
   h5.finish();
   std::string files = "run.h5";
   if (!snapshots.empty()) {
     io::write_text_atomic(dir + "/run.xmf", io::xdmf_text("run.h5", grains, snapshots));
     files += ", run.xmf";
   }
-  io::write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+  io::write_text_atomic(dir + "/summary.json", text + "\n");
   std::error_code ec;
   std::filesystem::remove(dir + "/checkpoint.h5", ec);
   if (ctx.s.kind == "bed") files += ", bed.h5";

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 
@@ -35,6 +36,18 @@ std::string mesh_or_asset(const Value& section, const std::string& asset_file) {
   return section.find("mesh") ? need(section, "mesh").scalar
                               : std::string(SANDFISH_ASSET_DIR) + "/" + asset_file;
 }
+// A run name as one safe folder name: letters, digits, '.', '-' and '_'
+// kept, anything else (a '/', a space, bytes that are not ASCII) as '_';
+// never "", "." or "..". (`name: ../../x` wrote outside runs/.)
+std::string folder_name(const std::string& name) {
+  std::string out;
+  for (const unsigned char c : name)
+    out += (std::isalnum(c) && c < 128) || c == '.' || c == '-' || c == '_' ? static_cast<char>(c)
+                                                                            : '_';
+  if (out.empty() || out == "." || out == "..") out = "scene";
+  return out;
+}
+
 std::optional<double> auto_or(const Value& v) {
   if (v.scalar == "auto") return std::nullopt;
   return std::stod(v.scalar);
@@ -151,7 +164,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
   }
 
   s.output.dir = r.at_path("output.dir") ? need(r, "output.dir").scalar : "";
-  if (s.output.dir.empty()) s.output.dir = "runs/" + s.name;
+  if (s.output.dir.empty()) s.output.dir = "runs/" + folder_name(s.name);
   s.output.thermo_interval = num(r, "output.thermo_interval");
   s.output.observables_interval = num(r, "output.observables_interval");
   s.output.snapshot_interval = num(r, "output.snapshot_interval");
