@@ -182,6 +182,9 @@ TEST(Resume, OnlyStopCriteriaAndOutputMayChange) {
             "");
   EXPECT_EQ(scene::resume_conflict(old_yaml, scene::load_scene(scene, {"material.k=3e6"})),
             "material.k");
+  // The same number written another way (an older version printed 0.10) is no change.
+  EXPECT_EQ(scene::resume_conflict(old_yaml, scene::load_scene(scene, {"material.mu_pp=0.100"})),
+            "");
   EXPECT_EQ(scene::resume_conflict(old_yaml, scene::load_scene(scene, {"seed=2"})), "seed");
   EXPECT_EQ(
       scene::resume_conflict(old_yaml, scene::load_scene(scene, {"container.size=[0.3,0.15,0.1]"})),

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 
@@ -256,6 +257,14 @@ bool may_change_on_resume(const std::string& dotted) {
 
 namespace {
 
+bool same_number(const std::string& a, const std::string& b) {
+  double x = 0, y = 0;
+  const auto ra = std::from_chars(a.data(), a.data() + a.size(), x);
+  const auto rb = std::from_chars(b.data(), b.data() + b.size(), y);
+  return ra.ec == std::errc{} && ra.ptr == a.data() + a.size() && rb.ec == std::errc{} &&
+         rb.ptr == b.data() + b.size() && x == y;
+}
+
 std::string first_difference(const Value& a, const Value& b, const std::string& path) {
   if (!path.empty() && may_change_on_resume(path)) return {};
   const std::string here = path.empty() ? "(the whole scene)" : path;
@@ -264,7 +273,9 @@ std::string first_difference(const Value& a, const Value& b, const std::string& 
     case Value::Kind::Null:
       return {};
     case Value::Kind::Scalar:
-      return a.scalar == b.scalar ? std::string{} : here;
+      // The same number written differently (0.10 and 0.1: versions print
+      // defaults differently) is the same value.
+      return a.scalar == b.scalar || same_number(a.scalar, b.scalar) ? std::string{} : here;
     case Value::Kind::Seq:
       if (a.seq.size() != b.seq.size()) return here;
       for (std::size_t i = 0; i < a.seq.size(); ++i)
