@@ -15,6 +15,12 @@
 
 namespace sandfish::io {
 
+// The formats: a bed file; a checkpoint of the grains only (the guards'
+// last good state, or an older version's); a whole-state checkpoint.
+inline constexpr const char* kBedFormat = "sandfish-bed-1";
+inline constexpr const char* kGrainsCheckpointFormat = "sandfish-checkpoint-1";
+inline constexpr const char* kWholeCheckpointFormat = "sandfish-checkpoint-2";
+
 struct GrainFile {
   dem::Grains grains;
   double time = 0;
@@ -25,6 +31,7 @@ struct GrainFile {
   double density = 0;
   std::string scene_yaml;
   StateMap state;  // empty for bed files and grains-only checkpoints
+  bool whole_state() const { return format == kWholeCheckpointFormat; }
 };
 
 void write_grain_file(const std::string& path, const GrainFile& f);

@@ -134,7 +134,7 @@ void write_bed_file(RunContext& ctx, const dem::Engine& e) {
   f.time = e.time();
   f.step = e.steps();
   f.phase = "bed";
-  f.format = "sandfish-bed-1";
+  f.format = io::kBedFormat;
   f.container = e.params().box;
   f.density = e.params().density;
   f.scene_yaml = ctx.s.resolved_yaml;

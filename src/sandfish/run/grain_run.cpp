@@ -38,7 +38,7 @@ void resume_from_checkpoint(RunContext& ctx, Start& st) {
   std::optional<io::GrainFile> file = checkpoint_to_resume(ctx);
   if (!file) return;
   io::GrainFile& f = *file;
-  const bool whole = f.format == "sandfish-checkpoint-2";
+  const bool whole = f.whole_state();
   if (!whole && (ctx.s.kind == "swim" || ctx.s.kind == "drag"))
     throw UsageError(ckpt +
                      " holds the grains only (the last state that passed the guards, or "
@@ -59,15 +59,6 @@ void resume_from_checkpoint(RunContext& ctx, Start& st) {
   std::error_code ec;
   if (fs::exists(old))
     fs::rename(old, fmt::format("{}/run.before-step-{}.h5.partial", ctx.dir, f.step), ec);
-}
-
-// run.h5: new, or the interrupted run's partial file continued after the
-// checkpoint's step.
-std::unique_ptr<io::H5mdFile> results_file(RunContext& ctx, const Start& st) {
-  const std::string path = ctx.dir + "/run.h5";
-  if (st.state && fs::exists(path + ".partial"))
-    return std::make_unique<io::H5mdFile>(path, ctx.info(), static_cast<std::int64_t>(st.step));
-  return std::make_unique<io::H5mdFile>(path, ctx.info());
 }
 
 Start set_up(RunContext& ctx) {
@@ -172,7 +163,8 @@ RunResult run_with_grains(RunContext& ctx) {
   const StateMap* restore = st.state ? &*st.state : nullptr;
   const std::unique_ptr<Body> body = make_body(ctx, engine, restore);
   if (restore) engine.restore_state(*restore);  // after the body: it sets the region anew
-  const std::unique_ptr<io::H5mdFile> h5 = results_file(ctx, st);
+  const std::unique_ptr<io::H5mdFile> h5 =
+      results_file(ctx, st.state ? std::optional<std::uint64_t>(st.step) : std::nullopt);
   const bool bed = s.kind == "bed";
   Loop loop(s, ctx.con, *h5, ctx.dir, &engine, body.get(), st.ts.dt,
             bed ? s.pour->settle_time_max : s.time.duration);

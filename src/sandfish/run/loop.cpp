@@ -182,34 +182,34 @@ void Loop::snapshot() {
   snap_times_.push_back(engine_->time());
 }
 
-// The last state that passed the guards, grains only (format 1): a run that
-// failed a guard is not continued as it was, so this is for looking at.
-void Loop::write_checkpoint(const dem::Grains& g, double t, std::uint64_t step) {
+io::GrainFile Loop::checkpoint_file(const char* format, double t, std::uint64_t step) const {
   io::GrainFile f;
-  f.grains = g;
+  f.format = format;
   f.time = t;
   f.step = step;
   f.phase = phase_;
-  f.format = "sandfish-checkpoint-1";
-  f.container = engine_->params().box;
-  f.density = engine_->params().density;
   f.scene_yaml = s_.resolved_yaml;
+  if (engine_) {
+    f.container = engine_->params().box;
+    f.density = engine_->params().density;
+  }
+  return f;
+}
+
+// The last state that passed the guards, grains only: a run that failed a
+// guard is not continued as it was, so this is for looking at.
+void Loop::write_checkpoint(const dem::Grains& g, double t, std::uint64_t step) {
+  io::GrainFile f = checkpoint_file(io::kGrainsCheckpointFormat, t, step);
+  f.grains = g;
   io::write_grain_file(dir_ + "/checkpoint.h5", f);
 }
 
 void Loop::checkpoint() {
-  io::GrainFile f;
+  io::GrainFile f = checkpoint_file(io::kWholeCheckpointFormat, time(), steps());
   if (engine_) {
     f.grains = engine_->grains();
-    f.container = engine_->params().box;
-    f.density = engine_->params().density;
     engine_->save_state(f.state);
   }
-  f.time = time();
-  f.step = steps();
-  f.phase = phase_;
-  f.format = "sandfish-checkpoint-2";
-  f.scene_yaml = s_.resolved_yaml;
   if (body_) body_->save(f.state);
   save(f.state);
   io::write_grain_file(dir_ + "/checkpoint.h5", f);

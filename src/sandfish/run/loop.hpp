@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sandfish/dem/engine.hpp"
+#include "sandfish/io/grainfile.hpp"
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/guards.hpp"
@@ -122,6 +123,7 @@ class Loop {
   void guard(const dem::Thermo& th);
   [[noreturn]] void stop_interrupted();
   void write_checkpoint(const dem::Grains& g, double t, std::uint64_t step);
+  io::GrainFile checkpoint_file(const char* format, double t, std::uint64_t step) const;
 
   const scene::Scene& s_;
   Console& con_;

@@ -38,6 +38,15 @@ std::optional<io::GrainFile> checkpoint_to_resume(RunContext& ctx) {
   return f;
 }
 
+std::unique_ptr<io::H5mdFile> results_file(RunContext& ctx,
+                                           std::optional<std::uint64_t> resume_step) {
+  const std::string path = ctx.dir + "/run.h5";
+  if (resume_step && std::filesystem::exists(path + ".partial"))
+    return std::make_unique<io::H5mdFile>(path, ctx.info(),
+                                          static_cast<std::int64_t>(*resume_step));
+  return std::make_unique<io::H5mdFile>(path, ctx.info());
+}
+
 nlohmann::json summary_header(const scene::Scene& s) {
   nlohmann::json j;
   j["scene"] = s.name;

@@ -4,6 +4,7 @@
 // results, in the one order that never leaves a complete-looking file
 // beside a missing one: the summary into run.h5, run.h5 renamed complete,
 // the XDMF sidecar, summary.json, then the checkpoint removed.
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -30,6 +31,11 @@ struct RunContext {
 // that the scene changed only what a resumed run may change (UsageError
 // otherwise, naming the key).
 std::optional<io::GrainFile> checkpoint_to_resume(RunContext& ctx);
+
+// run.h5: new, or, resuming a whole-state checkpoint of step `resume_step`,
+// the interrupted run's partial file continued after that step.
+std::unique_ptr<io::H5mdFile> results_file(RunContext& ctx,
+                                           std::optional<std::uint64_t> resume_step);
 
 // "scene", "kind" and "sandfish_version".
 nlohmann::json summary_header(const scene::Scene& s);

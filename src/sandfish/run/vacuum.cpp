@@ -175,15 +175,12 @@ RunResult run_vacuum(RunContext& ctx) {
   // A checkpoint: the swimmer, its sums and the loop where they were; the
   // partial run.h5 continued after the checkpoint's step.
   const std::optional<io::GrainFile> ckpt = checkpoint_to_resume(ctx);
-  if (ckpt && ckpt->format != "sandfish-checkpoint-2")
+  if (ckpt && !ckpt->whole_state())
     throw UsageError(ctx.dir +
                      "/checkpoint.h5 is not a whole-state checkpoint; run without --resume");
   if (ckpt) body.restore(ckpt->state);
-  const std::string path = ctx.dir + "/run.h5";
   const std::unique_ptr<io::H5mdFile> h5 =
-      ckpt && std::filesystem::exists(path + ".partial")
-          ? std::make_unique<io::H5mdFile>(path, ctx.info(), static_cast<std::int64_t>(ckpt->step))
-          : std::make_unique<io::H5mdFile>(path, ctx.info());
+      results_file(ctx, ckpt ? std::optional<std::uint64_t>(ckpt->step) : std::nullopt);
   Loop loop(s, ctx.con, *h5, ctx.dir, nullptr, &body, ts.dt, s.time.duration);
   loop.interrupt_after(ctx.opt.interrupt_after_step);
   if (ckpt) {
