@@ -6,8 +6,9 @@ Runs a fixed list of cases (the small shipped scenes, the regression bed and
 swim, a swim with coupling substeps and an active region, rod drag at a
 constant speed and oscillating, RFT along a swim's kinematics) with one
 thread, then hashes for each case:
-  - every dataset of run.h5 and bed.h5 outside /h5md and /parameters (those
-    hold the version, the command line and the scene text), byte for byte;
+  - every dataset of run.h5 and bed.h5 outside /h5md, /parameters and a bed
+    file's /scene (those hold the version, the command line and the scene
+    text, which lists every key, new ones included), byte for byte;
   - every number and string of summary.json outside `performance`,
     `sandfish_version` and `scene` (wall times, the build's version).
 Prints one line per case and a combined hash; --check FILE compares with a
@@ -27,6 +28,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sandfish_tools as sf  # noqa: E402
 
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SKIP_SUMMARY = {"performance", "sandfish_version", "scene"}
 
 
@@ -67,12 +69,12 @@ def hash_h5(path, h):
     with h5py.File(path, "r") as f:
         f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
         for n in sorted(names):
-            if n.startswith(("h5md", "parameters")):
+            if n.startswith(("h5md", "parameters")) or n == "scene":
                 continue
             d = f[n][()]
             h.update(n.encode())
             h.update(np.ascontiguousarray(d).tobytes() if isinstance(d, np.ndarray) else repr(d).encode())
-    return sorted(n for n in names if not n.startswith(("h5md", "parameters")))
+    return sorted(n for n in names if not n.startswith(("h5md", "parameters")) and n != "scene")
 
 
 def flatten(x, prefix=""):
@@ -90,7 +92,8 @@ def flatten(x, prefix=""):
 
 def case_hashes(out, work):
     """{part: hash} for one run folder: each HDF5 file's datasets and the summary
-    (the work folder's path, which the summary may name, written as <work>)."""
+    (the work folder's path and the repository's, which the summary may name,
+    written as <work> and <repo>)."""
     parts = {}
     for f in ("run.h5", "bed.h5"):
         p = os.path.join(out, f)
@@ -100,7 +103,8 @@ def case_hashes(out, work):
             parts[f] = h.hexdigest()[:16]
     h = hashlib.sha256()
     for k, v in flatten(sf.read_summary(out)):
-        h.update(f"{k}={v.replace(work, '<work>')}\n".encode())
+        v = v.replace(work, "<work>").replace(REPO, "<repo>")
+        h.update(f"{k}={v}\n".encode())
     parts["summary"] = h.hexdigest()[:16]
     return parts
 

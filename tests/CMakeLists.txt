@@ -5,6 +5,7 @@ set(SANDFISH_TEST_SOURCES
   scene/test_scene.cpp
   io/test_h5md.cpp
   contact/test_hertz.cpp
+  contact/test_laws.cpp
   dem/test_engine.cpp
   dem/test_bed.cpp
   body/test_mesh.cpp

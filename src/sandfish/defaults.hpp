@@ -14,6 +14,9 @@ inline constexpr double mu_pp = 0.10;      // grain-grain friction
 inline constexpr double mu_pw = 0.10;      // grain-wall friction (the paper gives none: mu_pp)
 inline constexpr double mu_bp = 0.27;      // grain-body friction
 inline constexpr double slip_kappa = 0.1;  // friction regularisation (contact/hertz.hpp)
+inline constexpr const char* contact_law = "paper";  // or hertz_mindlin (contact/laws.hpp)
+inline constexpr double poisson_ratio = 0.22;        // glass; hertz_mindlin's tangential stiffness
+inline constexpr double rolling_friction = 0.0;      // hertz_mindlin's mu_r (0: none)
 inline constexpr std::array<double, 3> gravity{0, 0, -9.81};         // m/s^2
 inline constexpr std::array<double, 3> container{0.35, 0.15, 0.10};  // m, the paper's box
 inline constexpr const char* solver = "mlcp";                        // multibody motor solver

@@ -64,7 +64,6 @@ TEST(BodyLayer, BroadPhaseMatchesBruteForce) {
 
 TEST(BodyLayer, HertzForceEqualAndOppositeWithTorqueBalance) {
   const auto b = uniform();
-  contact::BodyContactLayer layer(b, 2e6, 15, 0.27, 0.1);
   // Segment 30 at (0.05, 0.05, 0.05), turned by 30 degrees about z.
   const double yaw = std::numbers::pi / 6;
   contact::SegmentPose sp;
@@ -78,6 +77,7 @@ TEST(BodyLayer, HertzForceEqualAndOppositeWithTorqueBalance) {
   g.add(sp.pos[0] + local[0] * sp.R[0][0] + local[1] * sp.R[1][0],
         sp.pos[1] + local[0] * sp.R[0][1] + local[1] * sp.R[1][1], sp.pos[2] + local[2], r);
   dem::Engine e(test::free_space(2e-6), g);
+  contact::BodyContactLayer layer(b, e.params().material(0.27));
   e.compute_forces();
   std::vector<contact::SegmentLoad> loads;
   const auto st = layer.apply(e, poses, loads);
@@ -104,7 +104,6 @@ TEST(BodyLayer, HertzForceEqualAndOppositeWithTorqueBalance) {
 
 TEST(BodyLayer, SlidingGrainFeelsBodyFriction) {
   const auto b = uniform();
-  contact::BodyContactLayer layer(b, 2e6, 15, 0.27, 0.1);
   contact::SegmentPose sp;
   sp.pos = {0.05, 0.05, 0.05};
   const auto poses = poses_with(sp);
@@ -113,6 +112,7 @@ TEST(BodyLayer, SlidingGrainFeelsBodyFriction) {
   g.add(0.05, 0.05, 0.05 + 0.008 + r - delta, r);  // on the top face
   g.vy = {0.1};                                    // sliding across it
   dem::Engine e(test::free_space(2e-6), g);
+  contact::BodyContactLayer layer(b, e.params().material(0.27));
   e.compute_forces();
   std::vector<contact::SegmentLoad> loads;
   layer.apply(e, poses, loads);
@@ -125,7 +125,6 @@ TEST(BodyLayer, SlidingGrainFeelsBodyFriction) {
 
 TEST(BodyLayer, GrainDroppedOnRestingSegmentReboundsLikeTheReference) {
   const auto b = uniform();
-  contact::BodyContactLayer layer(b, 2e6, 15, 0.27, 0.1);
   contact::SegmentPose sp;
   sp.pos = {0.05, 0.05, 0.05};
   const auto poses = poses_with(sp);
@@ -135,6 +134,7 @@ TEST(BodyLayer, GrainDroppedOnRestingSegmentReboundsLikeTheReference) {
   g.add(0.05, 0.05, 0.05 + 0.008 + r + 2 * v * dt, r);
   g.vz = {-v};
   dem::Engine e(test::free_space(dt), g);
+  contact::BodyContactLayer layer(b, e.params().material(0.27));
   std::vector<contact::SegmentLoad> loads;
   e.compute_forces();
   layer.apply(e, poses, loads);

@@ -6,6 +6,7 @@
 
 #include "../support.hpp"
 #include "sandfish/contact/hertz.hpp"
+#include "sandfish/contact/laws.hpp"
 
 using namespace sandfish;
 
@@ -24,7 +25,7 @@ struct CrossingClock {
 };
 
 // Head-on grain-grain impact in the engine: two 3.0 mm grains, relative speed v.
-Impact engine_pair_impact(double v, double steps_per_contact) {
+Impact engine_pair_impact(double v, double steps_per_contact, contact::LawKind law) {
   const double r = 1.5e-3, m = test::grain_mass(r);
   const double dt = contact::hertz_contact_time(0.5 * m, 2e6, v) / steps_per_contact;
   dem::Grains g;
@@ -32,7 +33,9 @@ Impact engine_pair_impact(double v, double steps_per_contact) {
   g.add(-r - 0.5 * gap0, 0, 0, r);
   g.add(r + 0.5 * gap0, 0, 0, r);
   g.vx = {0.5 * v, -0.5 * v};
-  dem::Engine e(test::free_space(dt), g);
+  dem::EngineParams p = test::free_space(dt);
+  p.law = law;
+  dem::Engine e(p, g);
   CrossingClock clock;
   for (int s = 0; s < 100 * steps_per_contact && clock.t_out < 0; ++s) {
     e.step();
@@ -46,11 +49,12 @@ Impact engine_pair_impact(double v, double steps_per_contact) {
 }
 
 // Head-on grain-floor impact: one 3.0 mm grain, speed v, no gravity.
-Impact engine_wall_impact(double v, double steps_per_contact) {
+Impact engine_wall_impact(double v, double steps_per_contact, contact::LawKind law) {
   const double r = 1.5e-3, m = test::grain_mass(r);
   const double dt = contact::hertz_contact_time(m, 2e6, v) / steps_per_contact;
   dem::EngineParams p = test::free_space(dt);
   p.walls = true;
+  p.law = law;
   p.box = {0.01, 0.01, 0.01};
   dem::Grains g;
   g.add(0.005, 0.005, r + 2 * v * dt, r);
@@ -106,17 +110,19 @@ TEST(HertzLaw, PaperRestitutionAtTenthMetrePerSecond) {
   EXPECT_NEAR(ref.restitution, 0.87, 0.01);
 }
 
-class HeadOnImpact : public ::testing::TestWithParam<std::tuple<bool, double>> {};
+// Both laws share the normal force, so head-on impacts (no tangential
+// motion) must match the reference under either.
+class HeadOnImpact : public ::testing::TestWithParam<std::tuple<bool, double, contact::LawKind>> {};
 
 TEST_P(HeadOnImpact, MatchesReferenceWithinOnePercent) {
-  const auto [wall, v] = GetParam();
+  const auto [wall, v, law] = GetParam();
   const double m = wall ? test::grain_mass(1.5e-3) : 0.5 * test::grain_mass(1.5e-3);
   const auto ref = reference_impact(m, 2e6, 15, v);
   // The default dt rule: 50 steps per contact at the fastest impact (1 m/s);
   // slower impacts last longer and so get more steps.
   const double steps =
       50 * contact::hertz_contact_time(m, 2e6, v) / contact::hertz_contact_time(m, 2e6, 1.0);
-  const auto sim = wall ? engine_wall_impact(v, steps) : engine_pair_impact(v, steps);
+  const auto sim = wall ? engine_wall_impact(v, steps, law) : engine_pair_impact(v, steps, law);
   std::cout << (wall ? "wall" : "pair") << " v=" << v << " e_ref=" << ref.restitution
             << " e_sim=" << sim.restitution << " t_ref=" << ref.duration
             << " t_sim=" << sim.duration << "\n";
@@ -126,10 +132,12 @@ TEST_P(HeadOnImpact, MatchesReferenceWithinOnePercent) {
       << "t_sim " << sim.duration << " t_ref " << ref.duration;
 }
 
-INSTANTIATE_TEST_SUITE_P(Speeds, HeadOnImpact,
-                         ::testing::Combine(::testing::Bool(), ::testing::Values(0.01, 0.1, 1.0)),
-                         [](const auto& info) {
-                           return std::string(std::get<0>(info.param) ? "wall_" : "pair_") +
-                                  std::to_string(static_cast<int>(std::get<1>(info.param) * 100)) +
-                                  "cm_s";
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Speeds, HeadOnImpact,
+    ::testing::Combine(::testing::Bool(), ::testing::Values(0.01, 0.1, 1.0),
+                       ::testing::Values(contact::LawKind::Paper, contact::LawKind::HertzMindlin)),
+    [](const auto& info) {
+      return std::string(std::get<0>(info.param) ? "wall_" : "pair_") +
+             std::to_string(static_cast<int>(std::get<1>(info.param) * 100)) + "cm_s" +
+             (std::get<2>(info.param) == contact::LawKind::Paper ? "" : "_mindlin");
+    });

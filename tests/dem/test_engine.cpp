@@ -31,9 +31,11 @@ dem::Engine grain_on_floor(double vx, double mu, double dt) {
 }
 
 // An oblique impact on the floor, no gravity: returns the grain after rebound.
-dem::Grains oblique_impact(double vn, double vt, double mu) {
+dem::Grains oblique_impact(double vn, double vt, double mu,
+                           contact::LawKind law = contact::LawKind::Paper) {
   const double r = 1.5e-3, m = test::grain_mass(r);
   dem::EngineParams p;
+  p.law = law;
   p.gravity = {0, 0, 0};
   p.box = {0.1, 0.02, 0.02};
   p.mu_pw = mu;
@@ -162,13 +164,16 @@ TEST(Friction, RegularisationLimitIsExactCoulomb) {
 
 TEST(ObliqueImpact, GrossSlidingFollowsCoulombImpulse) {
   // Chung & Ooi (2011) test 6 regime of sliding throughout the impact:
-  // v_t' = v_t - mu (1 + e) v_n and w' r = (5/2) mu (1 + e) v_n.
+  // v_t' = v_t - mu (1 + e) v_n and w' r = (5/2) mu (1 + e) v_n. Either law:
+  // Hertz-Mindlin's spring is at its Coulomb cap throughout.
   const double vn = 0.2, vt = 1.0, mu = 0.1, r = 1.5e-3;
-  const auto g = oblique_impact(vn, vt, mu);
-  const double e = g.vz[0] / vn;
-  EXPECT_GT(e, 0.8);
-  EXPECT_NEAR(g.vx[0], vt - mu * (1 + e) * vn, 1e-3 * vt);
-  EXPECT_NEAR(g.wy[0] * r, 2.5 * mu * (1 + e) * vn, 1e-2 * 2.5 * mu * (1 + e) * vn);
+  for (const auto law : {contact::LawKind::Paper, contact::LawKind::HertzMindlin}) {
+    const auto g = oblique_impact(vn, vt, mu, law);
+    const double e = g.vz[0] / vn;
+    EXPECT_GT(e, 0.8);
+    EXPECT_NEAR(g.vx[0], vt - mu * (1 + e) * vn, 1e-3 * vt);
+    EXPECT_NEAR(g.wy[0] * r, 2.5 * mu * (1 + e) * vn, 1e-2 * 2.5 * mu * (1 + e) * vn);
+  }
 }
 
 TEST(ObliqueImpact, SmallAnglesEndRolling) {

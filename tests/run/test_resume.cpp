@@ -160,6 +160,29 @@ TEST(Resume, DragOscillating) {
   check_resume("drag", s, {4400});  // while the rod moves (from t = 0.02 s)
 }
 
+// The Hertz-Mindlin law's contact history (contact/laws.hpp) is state too:
+// grain-grain and grain-wall springs in a pouring bed (carried across
+// rebuilds by grain id, and through the checkpoint), and grain-body springs
+// with rolling resistance in a swim.
+TEST(Resume, HertzMindlinHistoryInAGrainsPourAndASwim) {
+  const auto g = scene::scene_from_text(R"(
+kind: grains
+time: {duration: 0.03, impact_speed: 0.5, steps_per_contact: 25}
+material: {contact_law: hertz_mindlin, rolling_friction: 0.1}
+container: {size: [0.03, 0.03, 0.04]}
+pour: {count: 300, diameters: [3.0e-3], fractions: [1.0]}
+output: {observables_interval: 0.001, thermo_interval: 0.01, snapshot_interval: 0.005}
+)",
+                                        "grains");
+  check_resume("grains_mindlin", g, {1111, 2500});
+  const auto s = scene::load_scene(
+      kSrc + "/tests/golden/swim.yaml",
+      {"bed.file=" + golden_bed(), "material.contact_law=hertz_mindlin",
+       "material.rolling_friction=0.1", "swimmer.coupling_substeps=10",
+       "swimmer.active_margin=0.02", "swimmer.frequency=25", "time.duration=0.061"});
+  check_resume("swim_mindlin", s, {5007});
+}
+
 namespace {
 scene::Scene small_grains(double duration) {
   return scene::scene_from_text(fmt::format(R"(

@@ -82,7 +82,8 @@ TEST(GoodScenes, SetOverridesPassValidation) {
   EXPECT_DOUBLE_EQ(*s.time.dt, 1e-6);
   EXPECT_EQ(error_of(p, {"material.kk=1"}),
             "--set material.kk=1: material.kk: unknown key; did you mean 'k'? (valid keys in "
-            "'material': density, k, G_n, mu_pp, mu_pw, mu_bp, slip_kappa)");
+            "'material': density, k, G_n, mu_pp, mu_pw, mu_bp, slip_kappa, contact_law, "
+            "poisson_ratio, rolling_friction)");
   EXPECT_EQ(error_of(p, {"material.k=-1"}), "--set material.k=-1: material.k: must be > 0, got -1");
   EXPECT_EQ(error_of(p, {"material.k"}), "--set material.k: expected --set key.path=value");
   // A null override removes a section: the grains go, so the scene has no source.

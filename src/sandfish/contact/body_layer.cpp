@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sandfish/contact/hertz.hpp"
 #include "sandfish/linalg.hpp"
 
 namespace sandfish::contact {
@@ -44,19 +43,32 @@ void bounds(const Prism& pr, const SegmentPose& p, double pad, std::array<double
 }
 }  // namespace
 
-BodyContactLayer::BodyContactLayer(const body::SegmentedBody& body, double k, double G_n, double mu,
-                                   double kappa)
-    : k_(k), G_n_(G_n), mu_(mu), kappa_(kappa) {
+BodyContactLayer::BodyContactLayer(const body::SegmentedBody& body, const Material& material)
+    : material_(material) {
   for (int s = 0; s < static_cast<int>(body.segments.size()); ++s)
     prisms_.push_back(segment_prism(body, s));
 }
 
 BodyContactStats BodyContactLayer::apply(dem::Engine& e, const std::vector<SegmentPose>& poses,
                                          std::vector<SegmentLoad>& loads) {
+  return with_law(material_, [&](const auto& law) { return apply_with(law, e, poses, loads); });
+}
+
+template <typename Law>
+BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
+                                              const std::vector<SegmentPose>& poses,
+                                              std::vector<SegmentLoad>& loads) {
+  constexpr bool kHistory = Law::kHistory;
   BodyContactStats st;
   loads.assign(prisms_.size(), SegmentLoad{});
   auto& g = e.grains_mutable();
-  const double kc = kappa_ / e.params().dt * (2.0 / 7.0);
+  if constexpr (kHistory) {
+    const double step = static_cast<double>(e.steps());
+    if (step != next_step_) committed_.swap(next_);
+    next_.clear();
+    next_step_ = step;
+  }
+  const History none;
   // Segments in order, candidates in index order: deterministic sums.
   for (size_t s = 0; s < prisms_.size(); ++s) {
     const SegmentPose& p = poses[s];
@@ -78,13 +90,27 @@ BodyContactStats BodyContactLayer::apply(dem::Engine& e, const std::vector<Segme
       const double v[3] = {g.vx[i] + wg_r[0] - p.vel[0] - ws_r[0],
                            g.vy[i] + wg_r[1] - p.vel[1] - ws_r[1],
                            g.vz[i] + wg_r[2] - p.vel[2] - ws_r[2]};
-      const double nn[3] = {n[0], n[1], n[2]};
-      LawParams law{k_, G_n_, mu_, kc * e.grain_mass(i)};
-      double f[3];
-      contact_force(law, delta, nn, v, f);
+      double f[3], cpl[3], energy, power;
+      const History* old = &none;
+      History* nu = nullptr;
+      if constexpr (kHistory) {
+        const std::uint64_t key = static_cast<std::uint64_t>(s) << 32 | g.id[i];
+        const auto it = committed_.find(key);
+        if (it != committed_.end()) old = &it->second;
+        nu = &next_[key];
+      }
+      law.force(delta, n[0], n[1], n[2], v[0], v[1], v[2], w_g[0] - p.omega[0], w_g[1] - p.omega[1],
+                w_g[2] - p.omega[2], e.grain_mass(i), 0.0, r, old, nu, f[0], f[1], f[2], cpl[0],
+                cpl[1], cpl[2], energy, power);
       const V3 F{f[0], f[1], f[2]};
       // On the grain: F at lever rg; on the segment: -F at lever rs.
-      const V3 tg = cross(rg, F), ts = cross(rs, F);
+      V3 tg = cross(rg, F), ts = cross(rs, F);
+      if constexpr (kHistory)  // the law's rolling couple: on the grain, and minus it on the
+                               // segment
+        for (int d = 0; d < 3; ++d) {
+          tg[d] += cpl[d];
+          ts[d] += cpl[d];
+        }
       e.add_wrench(i, F.data(), tg.data());
       for (int d = 0; d < 3; ++d) {
         loads[s].force[d] -= F[d];
@@ -98,13 +124,50 @@ BodyContactStats BodyContactLayer::apply(dem::Engine& e, const std::vector<Segme
       // the force on the grain.
       st.power_in +=
           F[0] * (p.vel[0] + ws_r[0]) + F[1] * (p.vel[1] + ws_r[1]) + F[2] * (p.vel[2] + ws_r[2]);
-      st.dissipation += dissipated_power(k_, delta, v[0] * nn[0] + v[1] * nn[1] + v[2] * nn[2],
-                                         F[0] * v[0] + F[1] * v[1] + F[2] * v[2]);
-      st.elastic += elastic_energy(k_, delta);
+      if constexpr (kHistory)  // the couple's power through the segment's spin
+        st.power_in += cpl[0] * p.omega[0] + cpl[1] * p.omega[1] + cpl[2] * p.omega[2];
+      st.dissipation += power;
+      st.elastic += energy;
     }
+  }
+  if constexpr (kHistory) {
+    // Contacts that opened release what their springs stored.
+    for (const auto& [key, h] : committed_)
+      if (!next_.count(key)) st.dissipation += h.energy / material_.dt;
   }
   e.add_external_contacts(st.power_in, st.dissipation, st.elastic);
   return st;
+}
+
+void BodyContactLayer::save_state(StateMap& s, const std::string& prefix) const {
+  if (material_.kind == LawKind::Paper) return;
+  std::vector<double> v;
+  for (const auto& [key, h] : next_) {
+    v.push_back(static_cast<double>(key >> 32));
+    v.push_back(static_cast<double>(key & 0xffffffffu));
+    for (const double x : {h.xi[0], h.xi[1], h.xi[2], h.roll[0], h.roll[1], h.roll[2], h.energy})
+      v.push_back(x);
+  }
+  s.put(prefix + "history", std::move(v));
+  s.put(prefix + "history_step", next_step_);
+}
+
+void BodyContactLayer::restore_state(const StateMap& s, const std::string& prefix) {
+  if (material_.kind == LawKind::Paper) return;
+  const auto& v = s.vec(prefix + "history");
+  if (v.size() % 9 != 0) throw IoError("checkpoint: state '" + prefix + "history' is malformed");
+  committed_.clear();
+  next_.clear();
+  for (std::size_t e = 0; e < v.size(); e += 9) {
+    History h;
+    for (int d = 0; d < 3; ++d) {
+      h.xi[d] = v[e + 2 + d];
+      h.roll[d] = v[e + 5 + d];
+    }
+    h.energy = v[e + 8];
+    next_[static_cast<std::uint64_t>(v[e]) << 32 | static_cast<std::uint64_t>(v[e + 1])] = h;
+  }
+  next_step_ = s.get(prefix + "history_step");
 }
 
 std::vector<std::uint32_t> BodyContactLayer::overlapping(dem::Engine& e,

@@ -1,15 +1,19 @@
 #pragma once
 // The body-grain contact layer: grain-segment contacts with the same
-// contact law as grain-grain contacts (contact/hertz.hpp), mu = mu_bp.
+// contact law as grain-grain contacts (contact/laws.hpp), mu = mu_bp; the
+// segment counts as immovable in the law (reduced mass and radius the grain's).
 // Exact sphere-against-prism geometry (contact/prism.hpp), broad phase
 // through the DEM grid (Engine::grains_in_box). Forces are equal and
 // opposite on grain and segment; each contact is tagged by segment and face.
 // The layer adds the grains' forces into the engine's wrenches and returns
 // each segment's force and torque (world frame, about the segment's COM).
 #include <array>
+#include <cstdint>
+#include <map>
 #include <vector>
 
 #include "sandfish/body/segments.hpp"
+#include "sandfish/contact/laws.hpp"
 #include "sandfish/contact/prism.hpp"
 #include "sandfish/dem/engine.hpp"
 
@@ -42,7 +46,8 @@ struct BodyContactStats {
 
 class BodyContactLayer {
  public:
-  BodyContactLayer(const body::SegmentedBody& body, double k, double G_n, double mu, double kappa);
+  // material: the law and its parameters with mu = mu_bp and the engine's dt.
+  BodyContactLayer(const body::SegmentedBody& body, const Material& material);
 
   // Add the grain-segment forces to the engine's wrenches (call between
   // Engine::compute_forces() and Engine::finish_step()), report the contacts'
@@ -57,10 +62,24 @@ class BodyContactLayer {
   std::vector<std::uint32_t> overlapping(dem::Engine& engine,
                                          const std::vector<SegmentPose>& poses);
 
+  // The contact history (laws with memory) for checkpoints: the last
+  // apply()'s step and its contacts' history, by segment and grain id.
+  void save_state(StateMap& s, const std::string& prefix) const;
+  void restore_state(const StateMap& s, const std::string& prefix);
+
  private:
+  template <typename Law>
+  BodyContactStats apply_with(const Law& law, dem::Engine& engine,
+                              const std::vector<SegmentPose>& poses,
+                              std::vector<SegmentLoad>& loads);
   std::vector<Prism> prisms_;
-  double k_, G_n_, mu_, kappa_;
+  Material material_;
   std::vector<std::uint32_t> candidates_;
+  // History by (segment << 32 | grain id): committed at the start of the
+  // first apply() of a new engine step (so apply() may be repeated within a
+  // step), and as the last apply() left it.
+  std::map<std::uint64_t, History> committed_, next_;
+  double next_step_ = -1;  // the engine step next_ belongs to
 };
 
 }  // namespace sandfish::contact

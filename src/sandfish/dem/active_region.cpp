@@ -17,6 +17,7 @@ double Engine::tracked_energy() const {
         const std::uint32_t j = nbr_[q];
         const double dx = g_.x[i] - g_.x[j], dy = g_.y[i] - g_.y[j], dz = g_.z[i] - g_.z[j];
         E += hertz(g_.r[i] + g_.r[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
+        if (hist_.size() == nbr_.size()) E += hist_[q].energy;  // its springs (laws.hpp)
       }
   if (p_.walls && active_.size() == n)
     for (std::size_t i = 0; i < n; ++i)
@@ -25,6 +26,10 @@ double Engine::tracked_energy() const {
         E += hertz(r - g_.z[i]) + hertz(r - g_.x[i]) + hertz(r - (p_.box[0] - g_.x[i])) +
              hertz(r - g_.y[i]) + hertz(r - (p_.box[1] - g_.y[i]));
       }
+  if (wall_hist_.size() == 5 * near_wall_.size())
+    for (std::size_t q = 0; q < near_wall_.size(); ++q)
+      if (active_.size() == n && active_[near_wall_[q]])
+        for (int w = 0; w < 5; ++w) E += wall_hist_[5 * q + w].energy;
   return E;
 }
 

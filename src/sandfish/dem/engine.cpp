@@ -131,11 +131,19 @@ void Engine::save_state(StateMap& s) const {
         {wall_elastic_, wall_overlap_, wall_dissipation_, static_cast<double>(wall_contacts_)});
   s.put("engine.external", {ext_power_, ext_dissipation_, ext_elastic_});
   s.put("engine.account", {dissipated_, input_work_, exchanged_});
+  if (has_history()) {
+    // What the next rebuild carries: nothing when grains were changed from outside.
+    const Carried c = regrained_ ? Carried{} : carry_from_list();
+    s.put("engine.history_pairs", c.pairs);
+    s.put("engine.history_walls", c.walls);
+  }
 }
 
 void Engine::restore_state(const StateMap& s) {
   const std::size_t n = g_.size();
   const std::optional<Region> now = region_from(s.vec("engine.region"));
+  if (has_history())
+    carry_pending_ = Carried{s.vec("engine.history_pairs"), s.vec("engine.history_walls")};
   if (s.get("engine.dirty") == 0) {
     // Rebuild at the last build's positions and region: the same grid, the
     // same (identity) sort, the same list, flags, halo and near-wall set.

@@ -30,7 +30,7 @@
 #include <optional>
 #include <vector>
 
-#include "sandfish/contact/hertz.hpp"
+#include "sandfish/contact/laws.hpp"
 #include "sandfish/defaults.hpp"
 #include "sandfish/dem/grains.hpp"
 #include "sandfish/state.hpp"
@@ -44,11 +44,28 @@ struct EngineParams {
   double mu_pp = defaults::mu_pp;       // grain-grain friction
   double mu_pw = defaults::mu_pw;       // grain-wall friction
   double kappa = defaults::slip_kappa;  // friction regularisation (see contact/hertz.hpp)
-  double dt = 2e-6;                     // s
-  std::array<double, 3> gravity = defaults::gravity;  // m/s^2
-  std::array<double, 3> box = defaults::container;    // container inner size, m
+  contact::LawKind law = contact::LawKind::Paper;        // contact/laws.hpp
+  double poisson = defaults::poisson_ratio;              // hertz_mindlin: tangential stiffness
+  double rolling_friction = defaults::rolling_friction;  // hertz_mindlin: mu_r
+  double dt = 2e-6;                                      // s
+  std::array<double, 3> gravity = defaults::gravity;     // m/s^2
+  std::array<double, 3> box = defaults::container;       // container inner size, m
   bool walls = true;   // floor and side walls; false: free space (tests)
   double skin = 3e-4;  // Verlet skin, m
+
+  // The contact law's material for contacts of friction mu (mu_pp, mu_pw, mu_bp).
+  contact::Material material(double mu) const {
+    contact::Material m;
+    m.kind = law;
+    m.k = k;
+    m.G_n = G_n;
+    m.mu = mu;
+    m.kappa = kappa;
+    m.dt = dt;
+    m.poisson = poisson;
+    m.rolling_friction = rolling_friction;
+    return m;
+  }
 };
 
 // Wall-clock seconds spent in each phase of the step loop.
@@ -229,6 +246,26 @@ class Engine {
   double tracked_energy() const;
   void pair_forces();
   void wall_forces();
+  template <typename Law>
+  void pair_forces_with(const Law& law);
+  template <typename Law>
+  void wall_forces_with(const Law& law);
+  // Contact history (laws with memory, contact/laws.hpp): per list entry and
+  // per near-wall grain and wall (5 q + w), as committed by the last step
+  // (hist_) and as this force pass leaves it (hist_next_); finish_step()
+  // commits. A rebuild carries the committed history to the new list by grain
+  // ids (carry_from_list() / carry_to_list()).
+  bool has_history() const { return p_.law == contact::LawKind::HertzMindlin; }
+  // The committed history of touching contacts by grain id: per pair
+  // (lo id, hi id, 7 values seen from the lo-id grain) and per wall contact
+  // (id, wall, 7 values).
+  struct Carried {
+    std::vector<double> pairs, walls;
+  };
+  Carried carry_from_list() const;
+  void carry_to_list(const Carried& c);
+  std::vector<contact::History> hist_, hist_next_, wall_hist_, wall_hist_next_;
+  std::optional<Carried> carry_pending_;  // from a checkpoint, for the next rebuild
 
   EngineParams p_;
   Grains g_;

@@ -152,6 +152,10 @@ void Engine::finish_step() {
   for (const double d : slab_dissipation_) diss += d;
   dissipated_ += p_.dt * diss;
   input_work_ += p_.dt * ext_power_;
+  if (has_history()) {  // this pass's contact history becomes the committed one
+    hist_.swap(hist_next_);
+    wall_hist_.swap(wall_hist_next_);
+  }
   time_ += p_.dt;
   ++steps_;
 }

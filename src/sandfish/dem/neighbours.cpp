@@ -56,6 +56,15 @@ void Engine::rebuild() {
     grid_nc_[d] = nc[d];
   }
   cell_start_ = cell_start;
+  // The contact history by grain id, before the order changes: from the old
+  // list, or from a checkpoint; grains changed from outside start afresh.
+  Carried carried;
+  if (carry_pending_) {
+    carried = std::move(*carry_pending_);
+    carry_pending_.reset();
+  } else if (has_history() && !regrained_) {
+    carried = carry_from_list();
+  }
   // Forces need no permuting: the force pass that follows every rebuild overwrites them.
   g_.permute(perm);
   refresh_mass();
@@ -139,6 +148,7 @@ void Engine::rebuild() {
   for (std::int64_t i = 0; i < sn; ++i)
     for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
       owner_[k] = static_cast<std::uint32_t>(i);
+  if (has_history()) carry_to_list(carried);
   halo_.clear();
   if (region_) {
     std::vector<std::uint8_t> in_halo(n, 0);
@@ -163,6 +173,99 @@ void Engine::rebuild() {
   region_at_build_ = region_.has_value();
   build_region_ = region_;
   if (account) exchanged_ += tracked_energy() - e_before;
+}
+
+namespace {
+constexpr int kCarried = 7;  // xi (3), roll (3), energy
+bool touching(const contact::History& h) {
+  return h.energy != 0 || h.xi[0] != 0 || h.xi[1] != 0 || h.xi[2] != 0 || h.roll[0] != 0 ||
+         h.roll[1] != 0 || h.roll[2] != 0;
+}
+// h as seen from the other grain of the pair: the tangential displacement
+// changes sign, the rolling one does not (both n and the relative spin do).
+void put(std::vector<double>& v, const contact::History& h, double sign) {
+  for (int d = 0; d < 3; ++d) v.push_back(sign * h.xi[d]);
+  for (int d = 0; d < 3; ++d) v.push_back(h.roll[d]);
+  v.push_back(h.energy);
+}
+contact::History get(const double* v, double sign) {
+  contact::History h;
+  for (int d = 0; d < 3; ++d) {
+    h.xi[d] = sign * v[d];
+    h.roll[d] = v[3 + d];
+  }
+  h.energy = v[6];
+  return h;
+}
+}  // namespace
+
+Engine::Carried Engine::carry_from_list() const {
+  Carried c;
+  if (hist_.size() == nbr_.size() && owner_.size() == nbr_.size())
+    for (std::size_t k = 0; k < nbr_.size(); ++k) {
+      if (!touching(hist_[k])) continue;
+      const std::uint32_t I = g_.id[owner_[k]], J = g_.id[nbr_[k]];
+      c.pairs.push_back(std::min(I, J));
+      c.pairs.push_back(std::max(I, J));
+      put(c.pairs, hist_[k], I < J ? 1.0 : -1.0);
+    }
+  if (wall_hist_.size() == 5 * near_wall_.size())
+    for (std::size_t q = 0; q < near_wall_.size(); ++q)
+      for (int w = 0; w < 5; ++w) {
+        if (!touching(wall_hist_[5 * q + w])) continue;
+        c.walls.push_back(g_.id[near_wall_[q]]);
+        c.walls.push_back(w);
+        put(c.walls, wall_hist_[5 * q + w], 1.0);
+      }
+  return c;
+}
+
+void Engine::carry_to_list(const Carried& c) {
+  hist_.assign(nbr_.size(), contact::History{});
+  hist_next_.assign(nbr_.size(), contact::History{});
+  wall_hist_.assign(5 * near_wall_.size(), contact::History{});
+  wall_hist_next_.assign(5 * near_wall_.size(), contact::History{});
+  const std::size_t n = g_.size();
+  if (n == 0 || (c.pairs.empty() && c.walls.empty())) return;
+  std::uint32_t top = 0;
+  for (const std::uint32_t id : g_.id) top = std::max(top, id);
+  // The carried pairs as a CSR table over the lower id.
+  constexpr std::size_t kRec = 2 + kCarried;
+  const std::size_t np = c.pairs.size() / kRec;
+  std::vector<std::uint32_t> start(top + 2, 0), entry(np);
+  for (std::size_t e = 0; e < np; ++e) {
+    const double lo = c.pairs[e * kRec];
+    if (lo >= 0 && lo <= top) ++start[static_cast<std::uint32_t>(lo) + 1];
+  }
+  for (std::uint32_t i = 0; i <= top; ++i) start[i + 1] += start[i];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t e = 0; e < np; ++e) {
+      const double lo = c.pairs[e * kRec];
+      if (lo >= 0 && lo <= top)
+        entry[fill[static_cast<std::uint32_t>(lo)]++] = static_cast<std::uint32_t>(e);
+    }
+  }
+  for (std::size_t k = 0; k < nbr_.size() && np > 0; ++k) {
+    const std::uint32_t I = g_.id[owner_[k]], J = g_.id[nbr_[k]];
+    const std::uint32_t lo = std::min(I, J), hi = std::max(I, J);
+    for (std::uint32_t e = start[lo]; e < start[lo + 1]; ++e) {
+      const double* rec = &c.pairs[entry[e] * kRec];
+      if (rec[1] != hi) continue;
+      hist_[k] = get(rec + 2, I < J ? 1.0 : -1.0);
+      break;
+    }
+  }
+  const std::size_t nw = c.walls.size() / kRec;
+  if (nw == 0) return;
+  std::vector<std::int64_t> slot(top + 1, -1);
+  for (std::size_t q = 0; q < near_wall_.size(); ++q) slot[g_.id[near_wall_[q]]] = q;
+  for (std::size_t e = 0; e < nw; ++e) {
+    const double* rec = &c.walls[e * kRec];
+    if (!(rec[0] >= 0 && rec[0] <= top && rec[1] >= 0 && rec[1] < 5)) continue;
+    const std::int64_t q = slot[static_cast<std::uint32_t>(rec[0])];
+    if (q >= 0) wall_hist_[5 * q + static_cast<int>(rec[1])] = get(rec + 2, 1.0);
+  }
 }
 
 void Engine::grains_in_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi,

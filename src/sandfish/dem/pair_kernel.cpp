@@ -2,6 +2,7 @@
 // slab in two colours (engine.hpp), vectorised in chunks.
 #include <functional>
 
+#include "sandfish/contact/laws.hpp"
 #include "sandfish/dem/engine_detail.hpp"
 
 namespace sandfish::dem {
@@ -73,13 +74,15 @@ inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
 #endif
 
 // Contact between grains i and j, if they overlap: the force on i (f), the
-// unit normal n from j to i, the lever arms a_i, a_j and the overlap. The
-// lever arms a = r - delta/2 put both grains' contact point at one place, so
-// angular momentum is conserved exactly.
-template <typename S, typename M>
-inline bool pair_contact(const S* sph, const M* mot, contact::LawParams& law, double kc,
-                         std::uint32_t i, std::uint32_t j, double f[3], double n[3], double& ai,
-                         double& aj, double& delta) {
+// rolling couple on i (c), the unit normal n from j to i, the lever arms a_i,
+// a_j and the overlap; the law's history of the pair's list entry (old -> nu).
+// The lever arms a = r - delta/2 put both grains' contact point at one place,
+// so angular momentum is conserved exactly.
+template <typename Law, typename S, typename M>
+inline bool pair_contact(const S* sph, const M* mot, const Law& law, std::uint32_t i,
+                         std::uint32_t j, const contact::History* old, contact::History* nu,
+                         double f[3], double c[3], double n[3], double& ai, double& aj,
+                         double& delta) {
   const S& a = sph[i];
   const S& b = sph[j];
   const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
@@ -100,8 +103,9 @@ inline bool pair_contact(const S* sph, const M* mot, contact::LawParams& law, do
   const double sx = ai * u.wx + aj * w.wx, sy = ai * u.wy + aj * w.wy, sz = ai * u.wz + aj * w.wz;
   const double v[3] = {u.vx - w.vx - (sy * n[2] - sz * n[1]), u.vy - w.vy - (sz * n[0] - sx * n[2]),
                        u.vz - w.vz - (sx * n[1] - sy * n[0])};
-  law.c_max = kc * u.m * w.m / (u.m + w.m);
-  contact::contact_force(law, delta, n, v, f);
+  double e, p;
+  law.force(delta, n[0], n[1], n[2], v[0], v[1], v[2], u.wx - w.wx, u.wy - w.wy, u.wz - w.wz, u.m,
+            w.m, a.r * b.r / rs, old, nu, f[0], f[1], f[2], c[0], c[1], c[2], e, p);
   return true;
 }
 }  // namespace
@@ -110,20 +114,31 @@ void Engine::for_each_contact_impl(
     const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn) {
   if (dirty_) rebuild();
   pack();
-  contact::LawParams law{p_.k, p_.G_n, p_.mu_pp, 0};
-  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
-  for (std::uint32_t i = 0; i + 1 < nbr_start_.size(); ++i)
-    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
-      const std::uint32_t j = nbr_[k];
-      double f[3], n[3], ai, aj, delta;
-      if (!pair_contact(sph_.data(), mot_.data(), law, kc, i, j, f, n, ai, aj, delta)) continue;
-      const double l[3] = {g_.x[i] - g_.x[j], g_.y[i] - g_.y[j], g_.z[i] - g_.z[j]};
-      fn(i, j, f, l);
-    }
+  contact::with_law(p_.material(p_.mu_pp), [&](const auto& law) {
+    contact::History scratch;
+    const contact::History none;
+    const bool hist = hist_.size() == nbr_.size();
+    for (std::uint32_t i = 0; i + 1 < nbr_start_.size(); ++i)
+      for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+        const std::uint32_t j = nbr_[k];
+        double f[3], c[3], n[3], ai, aj, delta;
+        if (!pair_contact(sph_.data(), mot_.data(), law, i, j, hist ? &hist_[k] : &none, &scratch,
+                          f, c, n, ai, aj, delta))
+          continue;
+        const double l[3] = {g_.x[i] - g_.x[j], g_.y[i] - g_.y[j], g_.z[i] - g_.z[j]};
+        fn(i, j, f, l);
+      }
+  });
   compute_forces();  // restore the force pass of the current state
 }
 
 void Engine::pair_forces() {
+  contact::with_law(p_.material(p_.mu_pp), [&](const auto& law) { pair_forces_with(law); });
+}
+
+template <typename Law>
+void Engine::pair_forces_with(const Law& law) {
+  constexpr bool kHistory = Law::kHistory;
   const Sphere* sph = sph_.data();
   const Motion* mot = mot_.data();
   static_assert(sizeof(Sphere) == 4 * sizeof(double) && sizeof(Motion) == 8 * sizeof(double));
@@ -133,8 +148,8 @@ void Engine::pair_forces() {
   const std::uint32_t* start = nbr_start_.data();
   const std::uint32_t* nbr = nbr_.data();
   const std::uint32_t* own = owner_.data();
-  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
-  const double k = p_.k, G_n = p_.G_n, mu = p_.mu_pp;
+  const contact::History* hold = hist_.data();
+  contact::History* hnew = hist_next_.data();
   const int nslab = static_cast<int>(slab_start_.size()) - 1;
   // A slab's pairs are processed in chunks: first the contact law for every
   // pair of the chunk (reads only, so it vectorises), then the forces are
@@ -142,8 +157,10 @@ void Engine::pair_forces() {
   auto slab = [&](int s) {
     double elastic = 0, overlap = 0, dissipation = 0;
     std::size_t contacts = 0;
-    // Per pair: the force on i (col 0-2), n x f (3-5), the lever arms a_i, a_j (6, 7).
+    // Per pair: the force on i (col 0-2), n x f (3-5), the lever arms a_i, a_j
+    // (6, 7); the law's rolling couple on i (rc, laws with history).
     alignas(64) double col[8][kChunk];
+    alignas(64) double rc[kHistory ? 3 : 1][kChunk];
     alignas(64) double bd[kChunk], bp[kChunk], be[kChunk], bo[kChunk];
     std::uint16_t touch[kChunk];
     const std::uint32_t p0 = start[slab_start_[s]], p1 = start[slab_start_[s + 1]];
@@ -180,10 +197,16 @@ void Engine::pair_forces() {
         const double vx = mi[0][q] - mj[0][q] - (sy * nz - sz * ny);
         const double vy = mi[1][q] - mj[1][q] - (sz * nx - sx * nz);
         const double vz = mi[2][q] - mj[2][q] - (sx * ny - sy * nx);
-        const double mass_i = mi[3][q], mass_j = mj[3][q];
-        double fx, fy, fz;
-        contact::contact_force(k, G_n, mu, kc * mass_i * mass_j / (mass_i + mass_j), delta, nx, ny,
-                               nz, vx, vy, vz, fx, fy, fz);
+        double fx, fy, fz, cx, cy, cz, e, p;
+        law.force(delta, nx, ny, nz, vx, vy, vz, mi[4][q] - mj[4][q], mi[5][q] - mj[5][q],
+                  mi[6][q] - mj[6][q], mi[3][q], mj[3][q], ar * br / rs,
+                  kHistory ? hold + c0 + q : nullptr, kHistory ? hnew + c0 + q : nullptr, fx, fy,
+                  fz, cx, cy, cz, e, p);
+        if constexpr (kHistory) {
+          rc[0][q] = cx;
+          rc[1][q] = cy;
+          rc[2][q] = cz;
+        }
         col[0][q] = fx;
         col[1][q] = fy;
         col[2][q] = fz;
@@ -194,9 +217,8 @@ void Engine::pair_forces() {
         bd[q] = delta;
         col[6][q] = ai;
         col[7][q] = aj;
-        bp[q] = contact::dissipated_power(k, delta, vx * nx + vy * ny + vz * nz,
-                                          fx * vx + fy * vy + fz * vz);
-        be[q] = contact::elastic_energy(k, delta);
+        bp[q] = p;
+        be[q] = e;
         bo[q] = delta * inv;  // delta / (r_i + r_j) = x / (1 + x), x = delta / dist
       }
       // The touching pairs of the chunk, without a branch per pair (which
@@ -206,54 +228,67 @@ void Engine::pair_forces() {
         touch[nt] = static_cast<std::uint16_t>(q);
         nt += bd[q] > 0;
       }
+      if constexpr (kHistory) {
+        // A pair that opened this pass releases its springs' energy (bp).
+        for (int q = 0; q < m; ++q)
+          if (!(bd[q] > 0)) dissipation += bp[q];
+      }
 #if defined(__AVX512F__)
-      // Each pair's eight numbers as one record, then one vector
-      // read-modify-write per grain: W_i -= A_i * rec and W_j -= A_j * rec with
-      // A_i = (-1, -1, -1, a_i, a_i, a_i, 0, 0), A_j = (1, 1, 1, a_j, a_j, a_j, 0, 0):
-      // the same roundings as the scalar sums (f exact times 1, the torque one FMA).
-      alignas(64) double rec[kChunk][8];
-      int q8 = 0;
-      for (; q8 + 8 <= m; q8 += 8) {
-        __m512d r[8], w[8];
-        for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&col[l][q8]);
-        transpose8(r, w);
-        for (int l = 0; l < 8; ++l) _mm512_store_pd(rec[q8 + l], w[l]);
-      }
-      for (; q8 < m; ++q8)
-        for (int l = 0; l < 8; ++l) rec[q8][l] = col[l][q8];
-      const __m512d minus = _mm512_set1_pd(-1.0), plus = _mm512_set1_pd(1.0);
-      constexpr __mmask8 kTorque = 0x38, kUsed = 0x3f;
-      for (int t = 0; t < nt; ++t) {
-        const int q = touch[t];
-        const __m512d R = _mm512_load_pd(rec[q]);
-        const __m512d Ai = _mm512_maskz_mov_pd(
-            kUsed, _mm512_mask_blend_pd(kTorque, minus, _mm512_set1_pd(rec[q][6])));
-        const __m512d Aj = _mm512_maskz_mov_pd(
-            kUsed, _mm512_mask_blend_pd(kTorque, plus, _mm512_set1_pd(rec[q][7])));
-        double* wi = W[oc[q]].f;
-        _mm512_store_pd(wi, _mm512_fnmadd_pd(Ai, R, _mm512_load_pd(wi)));
-        double* wj = W[nc[q]].f;
-        _mm512_store_pd(wj, _mm512_fnmadd_pd(Aj, R, _mm512_load_pd(wj)));
-        elastic += be[q];
-        dissipation += bp[q];
-        overlap = std::max(overlap, bo[q]);
-      }
-#else
-      for (int t = 0; t < nt; ++t) {
-        const int q = touch[t];
-        Wrench& wi = W[oc[q]];
-        Wrench& wj = W[nc[q]];
-        for (int d = 0; d < 3; ++d) {
-          wi.f[d] += col[d][q];
-          wi.t[d] -= col[6][q] * col[3 + d][q];
-          wj.f[d] -= col[d][q];
-          wj.t[d] -= col[7][q] * col[3 + d][q];
+      if constexpr (!kHistory) {
+        // Each pair's eight numbers as one record, then one vector
+        // read-modify-write per grain: W_i -= A_i * rec and W_j -= A_j * rec with
+        // A_i = (-1, -1, -1, a_i, a_i, a_i, 0, 0), A_j = (1, 1, 1, a_j, a_j, a_j, 0, 0):
+        // the same roundings as the scalar sums (f exact times 1, the torque one FMA).
+        alignas(64) double rec[kChunk][8];
+        int q8 = 0;
+        for (; q8 + 8 <= m; q8 += 8) {
+          __m512d r[8], w[8];
+          for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&col[l][q8]);
+          transpose8(r, w);
+          for (int l = 0; l < 8; ++l) _mm512_store_pd(rec[q8 + l], w[l]);
         }
-        elastic += be[q];
-        dissipation += bp[q];
-        overlap = std::max(overlap, bo[q]);
-      }
+        for (; q8 < m; ++q8)
+          for (int l = 0; l < 8; ++l) rec[q8][l] = col[l][q8];
+        const __m512d minus = _mm512_set1_pd(-1.0), plus = _mm512_set1_pd(1.0);
+        constexpr __mmask8 kTorque = 0x38, kUsed = 0x3f;
+        for (int t = 0; t < nt; ++t) {
+          const int q = touch[t];
+          const __m512d R = _mm512_load_pd(rec[q]);
+          const __m512d Ai = _mm512_maskz_mov_pd(
+              kUsed, _mm512_mask_blend_pd(kTorque, minus, _mm512_set1_pd(rec[q][6])));
+          const __m512d Aj = _mm512_maskz_mov_pd(
+              kUsed, _mm512_mask_blend_pd(kTorque, plus, _mm512_set1_pd(rec[q][7])));
+          double* wi = W[oc[q]].f;
+          _mm512_store_pd(wi, _mm512_fnmadd_pd(Ai, R, _mm512_load_pd(wi)));
+          double* wj = W[nc[q]].f;
+          _mm512_store_pd(wj, _mm512_fnmadd_pd(Aj, R, _mm512_load_pd(wj)));
+          elastic += be[q];
+          dissipation += bp[q];
+          overlap = std::max(overlap, bo[q]);
+        }
+      } else
 #endif
+      {
+        for (int t = 0; t < nt; ++t) {
+          const int q = touch[t];
+          Wrench& wi = W[oc[q]];
+          Wrench& wj = W[nc[q]];
+          for (int d = 0; d < 3; ++d) {
+            wi.f[d] += col[d][q];
+            wi.t[d] -= col[6][q] * col[3 + d][q];
+            wj.f[d] -= col[d][q];
+            wj.t[d] -= col[7][q] * col[3 + d][q];
+          }
+          if constexpr (kHistory)
+            for (int d = 0; d < 3; ++d) {
+              wi.t[d] += rc[d][q];
+              wj.t[d] -= rc[d][q];
+            }
+          elastic += be[q];
+          dissipation += bp[q];
+          overlap = std::max(overlap, bo[q]);
+        }
+      }
       contacts += nt;
     }
     slab_elastic_[s] = elastic;

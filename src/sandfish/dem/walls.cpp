@@ -1,5 +1,6 @@
 // Grain-wall contacts: the floor and four side walls, the same law with the
 // wall as an infinite mass.
+#include "sandfish/contact/laws.hpp"
 #include "sandfish/dem/engine_detail.hpp"
 
 namespace sandfish::dem {
@@ -7,11 +8,18 @@ using detail::kParallelMin;
 using detail::store_fence;
 
 void Engine::wall_forces() {
+  contact::with_law(p_.material(p_.mu_pw), [&](const auto& law) { wall_forces_with(law); });
+}
+
+// Wall w of near_wall_[q] keeps its history in wall_hist_[5 q + w].
+template <typename Law>
+void Engine::wall_forces_with(const Law& law) {
+  constexpr bool kHistory = Law::kHistory;
+  const contact::History* hold = wall_hist_.data();
+  contact::History* hnew = wall_hist_next_.data();
   // Only grains that were within a skin of a wall at the last rebuild can touch one.
   const std::int64_t n = static_cast<std::int64_t>(near_wall_.size());
   const double L[3] = {p_.box[0], p_.box[1], p_.box[2]};
-  const double kc = p_.kappa / p_.dt * (2.0 / 7.0);
-  const contact::LawParams base{p_.k, p_.G_n, p_.mu_pw, 0};
   double elastic = 0, overlap = 0, dissipation = 0;
   std::size_t contacts = 0;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) \
@@ -29,13 +37,26 @@ void Engine::wall_forces() {
     const double r = s.r;
     // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).
     const double gap[5] = {s.z, s.x, L[0] - s.x, s.y, L[1] - s.y};
-    if (std::min({gap[0], gap[1], gap[2], gap[3], gap[4]}) >= r) continue;
+    if (std::min({gap[0], gap[1], gap[2], gap[3], gap[4]}) >= r) {
+      if constexpr (kHistory)
+        for (int w = 0; w < 5; ++w) {
+          dissipation += hold[5 * q + w].energy / p_.dt;  // opened: its springs' energy released
+          hnew[5 * q + w] = contact::History{};
+        }
+      continue;
+    }
     static constexpr int axis[5] = {2, 0, 0, 1, 1};
     static constexpr double sign[5] = {1, 1, -1, 1, -1};
     const Motion& m = mot_[i];
     for (int w = 0; w < 5; ++w) {
       const double delta = r - gap[w];
-      if (delta <= 0) continue;
+      if (delta <= 0) {
+        if constexpr (kHistory) {
+          dissipation += hold[5 * q + w].energy / p_.dt;
+          hnew[5 * q + w] = contact::History{};
+        }
+        continue;
+      }
       double nrm[3] = {0, 0, 0};
       nrm[axis[w]] = sign[w];
       const double a = r - delta;  // centre to contact point on the wall plane
@@ -43,20 +64,20 @@ void Engine::wall_forces() {
       const double v[3] = {m.vx - a * (m.wy * nrm[2] - m.wz * nrm[1]),
                            m.vy - a * (m.wz * nrm[0] - m.wx * nrm[2]),
                            m.vz - a * (m.wx * nrm[1] - m.wy * nrm[0])};
-      contact::LawParams law = base;
-      law.c_max = kc * m.m;
-      double f[3];
-      contact::contact_force(law, delta, nrm, v, f);
+      double f[3], c[3], e, p;
+      law.force(delta, nrm[0], nrm[1], nrm[2], v[0], v[1], v[2], m.wx, m.wy, m.wz, m.m, 0.0, r,
+                kHistory ? hold + 5 * q + w : nullptr, kHistory ? hnew + 5 * q + w : nullptr, f[0],
+                f[1], f[2], c[0], c[1], c[2], e, p);
       Wrench& W = wrench[i];
       for (int d = 0; d < 3; ++d) W.f[d] += f[d];
-      // Torque (-a n) x f.
+      // Torque (-a n) x f, plus the law's rolling couple.
       W.t[0] -= a * (nrm[1] * f[2] - nrm[2] * f[1]);
       W.t[1] -= a * (nrm[2] * f[0] - nrm[0] * f[2]);
       W.t[2] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
-      elastic += contact::elastic_energy(p_.k, delta);
-      dissipation +=
-          contact::dissipated_power(p_.k, delta, v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2],
-                                    f[0] * v[0] + f[1] * v[1] + f[2] * v[2]);
+      if constexpr (kHistory)
+        for (int d = 0; d < 3; ++d) W.t[d] += c[d];
+      elastic += e;
+      dissipation += p;
       overlap = std::max(overlap, delta / (2 * r));
       ++contacts;
     }

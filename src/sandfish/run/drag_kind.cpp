@@ -25,8 +25,7 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const Stat
   // constant: the axis is at psi from the velocity; oscillate: normal to it.
   const double a = c_.motion == "constant" ? h - c_.angle_deg * deg : h - M_PI / 2;
   axis_ = {std::cos(a), std::sin(a), 0};
-  layer_ = std::make_unique<contact::BodyContactLayer>(rod, s.material.k, s.material.G_n,
-                                                       s.material.mu_bp, s.material.slip_kappa);
+  layer_ = std::make_unique<contact::BodyContactLayer>(rod, e.params().material(s.material.mu_bp));
   poses_[0].R = {axis_, contact::V3{-axis_[1], axis_[0], 0}, contact::V3{0, 0, 1}};
   if (restore) {
     check_active_margin(s, "drag.active_margin", c_.active_margin, e);
@@ -54,6 +53,7 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const Stat
 }
 
 void DragRod::save(StateMap& s) const {
+  layer_->save_state(s, "rod.contacts.");
   const auto& p = poses_[0];
   const auto& L = loads_[0];
   std::vector<double> pose, load, samples;
@@ -73,6 +73,7 @@ void DragRod::save(StateMap& s) const {
 }
 
 void DragRod::restore(const StateMap& s) {
+  layer_->restore_state(s, "rod.contacts.");
   const auto& o = s.vec("rod.origin", 3);
   p0_ = {o[0], o[1], o[2]};
   auto& p = poses_[0];

@@ -135,6 +135,10 @@ dem::EngineParams engine_params(const scene::Scene& s, double dt) {
   p.mu_pp = s.material.mu_pp;
   p.mu_pw = s.material.mu_pw;
   p.kappa = s.material.slip_kappa;
+  p.law = s.material.contact_law == "hertz_mindlin" ? contact::LawKind::HertzMindlin
+                                                    : contact::LawKind::Paper;
+  p.poisson = s.material.poisson_ratio;
+  p.rolling_friction = s.material.rolling_friction;
   p.dt = dt;
   p.gravity = s.gravity;
   p.box = s.container;

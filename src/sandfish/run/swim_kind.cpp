@@ -46,8 +46,8 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con,
     con.line(fmt::format("Bed surface at {:.4g} m; body axis at {:.4g} m (top {:.4g} m deep)",
                          st.surface_height, cfg.origin[2], *w.depth));
   }
-  layer_ = std::make_unique<contact::BodyContactLayer>(cfg.body, s.material.k, s.material.G_n,
-                                                       s.material.mu_bp, s.material.slip_kappa);
+  layer_ =
+      std::make_unique<contact::BodyContactLayer>(cfg.body, e.params().material(s.material.mu_bp));
   sw_ = std::make_unique<swimmer::Swimmer>(cfg);
   origin_ = cfg.origin;
   acc_.assign(sw_->links(), contact::SegmentLoad{});
@@ -130,6 +130,7 @@ constexpr std::size_t kPose = 18, kLoad = 22, kMark = 22, kSample = 7;
 
 void SwimCoupling::save(StateMap& s) const {
   sw_->save_state(s, "swim.mb.");
+  layer_->save_state(s, "swim.contacts.");
   s.put("swim.origin", {origin_[0], origin_[1], origin_[2]});
   s.put("swim.poses", flat(poses_));
   s.put("swim.loads", flat(loads_));
@@ -162,6 +163,7 @@ void SwimCoupling::save(StateMap& s) const {
 void SwimCoupling::restore(const StateMap& s) {
   const std::size_t n = sw_->links();
   sw_->restore_state(s, "swim.mb.");
+  layer_->restore_state(s, "swim.contacts.");
   poses_.resize(n);
   unflat(s.vec("swim.poses", kPose * n), poses_);
   unflat(s.vec("swim.loads", kLoad * n), loads_);

@@ -84,6 +84,13 @@ Scene build_scene(const Value& merged, const std::string& source) {
   m.mu_pw = num(r, "material.mu_pw");
   m.mu_bp = num(r, "material.mu_bp");
   m.slip_kappa = num(r, "material.slip_kappa");
+  m.contact_law = need(r, "material.contact_law").scalar;
+  m.poisson_ratio = num(r, "material.poisson_ratio");
+  m.rolling_friction = num(r, "material.rolling_friction");
+  if (m.rolling_friction > 0 && m.contact_law == "paper")
+    throw SceneError(need(r, "material.rolling_friction").mark, "material.rolling_friction",
+                     "rolling resistance is part of the hertz_mindlin law; set "
+                     "material.contact_law: hertz_mindlin, or rolling_friction: 0");
   s.gravity = vec3(need(r, "gravity"));
   s.container = vec3(need(r, "container.size"));
   for (int d = 0; d < 3; ++d)

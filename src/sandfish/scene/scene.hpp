@@ -28,6 +28,8 @@ struct TimeCfg {
 struct MaterialCfg {
   double density{}, k{}, G_n{}, mu_pp{}, mu_pw{}, mu_bp{};
   double slip_kappa{};
+  std::string contact_law{};  // paper | hertz_mindlin
+  double poisson_ratio{}, rolling_friction{};
 };
 
 struct GrainsCfg {

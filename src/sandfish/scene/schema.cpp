@@ -127,8 +127,23 @@ Field build_schema() {
               num("slip_kappa", text(defaults::slip_kappa), "",
                   "Friction regularisation: below the slip speed at which Coulomb friction "
                   "would reverse the slip within one step, friction acts as a viscous damper "
-                  "of rate slip_kappa*m_t/dt (docs/physics.md).")
+                  "of rate slip_kappa*m_t/dt (docs/physics.md). The paper law only.")
                   .range(0, 1, true),
+              choice("contact_law", {"paper", "hertz_mindlin"}, defaults::contact_law,
+                     "`paper`: the paper's eq. 2, Coulomb friction regularised at vanishing "
+                     "slip (no memory). `hertz_mindlin`: the same normal force, with a "
+                     "tangential spring (Mindlin stiffness from `poisson_ratio`) and dashpot "
+                     "capped by Coulomb, so contacts stick below mu F_n, and optional rolling "
+                     "resistance (LAMMPS `tangential mindlin`, `rolling sds`); each contact "
+                     "keeps its springs' history. See docs/physics.md, 'Contact laws'."),
+              num("poisson_ratio", text(defaults::poisson_ratio), "",
+                  "hertz_mindlin: Poisson's ratio; sets the tangential stiffness k_t = "
+                  "2(1-nu)/(2-nu) dF_n/dd (glass: 0.22).")
+                  .range(0, 0.5),
+              num("rolling_friction", text(defaults::rolling_friction), "",
+                  "hertz_mindlin: rolling friction mu_r, the rolling couple's cap mu_r R* F_n "
+                  "(R* the reduced radius); 0 turns rolling resistance off.")
+                  .range(0, 1),
           },
           false),
       val("gravity", Type::Vec3, text(defaults::gravity), "m/s^2", "Gravitational acceleration."),
