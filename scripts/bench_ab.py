@@ -8,6 +8,9 @@ summary.
 
 usage: /usr/bin/python3 scripts/bench_ab.py BED.h5 EXE [EXE ...] [--threads 2] [--rounds 3]
 
+An EXE may carry scene overrides after an @, comma-separated, to time one
+build in two settings, e.g. build/sandfish@material.contact_law=hertz_mindlin.
+
 e.g.   /usr/bin/python3 scripts/bench_ab.py bench/work/n181469/bed.h5 /tmp/old/sandfish build/sandfish
 (scripts/bench_dem.py writes its trimmed beds under bench/work/).
 """
@@ -39,10 +42,12 @@ def main():
                     f"bed: {{file: {os.path.abspath(a.bed)}}}\n"
                     "output: {thermo_interval: 1000, observables_interval: 1000, checkpoint_interval: 0}\n")
         for _ in range(a.rounds):
-            for k, exe in enumerate(a.exe):
+            for k, entry in enumerate(a.exe):
                 out = os.path.join(work, f"run{k}")
+                exe, _, sets = entry.partition("@")
                 try:
-                    s = sf.run(scene, out, sandfish=exe).summary
+                    s = sf.run(scene, out, sets=[x for x in sets.split(",") if x],
+                               sandfish=exe).summary
                 except sf.RunFailed as e:
                     sys.exit(f"{exe} failed:\n{e.tail}")
                 perf, scale = s["performance"], 1e9 / (s["grains"] * s["time"]["steps"])

@@ -45,8 +45,11 @@ def main():
     rows = []
     for i, (name, sets) in enumerate(laws):
         out = os.path.join(a.work, f"law{i}")
-        r = sf.run(a.scene, out, sets=sets + [f"pour.relax_time={a.rest:g}"], threads=a.threads,
-                   sandfish=a.sandfish, echo=True)
+        # Settled when 99.9 % of the grains are below the settle speed: the
+        # laws without rolling resistance keep a few surface rollers.
+        r = sf.run(a.scene, out, sets=sets + [f"pour.relax_time={a.rest:g}",
+                                              "pour.settle_quantile=0.999"],
+                   threads=a.threads, sandfish=a.sandfish, echo=True)
         b = r.summary["bed"]
         with h5py.File(os.path.join(out, "bed.h5"), "r") as f:
             v = np.linalg.norm(f["grains/velocity"][()], axis=1)

@@ -9,10 +9,10 @@ cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)" --target sandfish
 if [ $# -gt 0 ]; then
-  exec ./build/sandfish run "$1"
+  exec ./build/sandfish run "$1" --overwrite
 fi
 if [ ! -f runs/bed_swim_small/bed.h5 ]; then
   ./build/sandfish run scenes/bed_swim_small.yaml
 fi
-./build/sandfish run scenes/default.yaml
+./build/sandfish run scenes/default.yaml --overwrite
 /usr/bin/python3 scripts/plot_swim.py runs/default

@@ -62,6 +62,8 @@ def command(scene, out, sets=(), threads=None, resume=False, extra=(), sandfish=
         cmd += ["--threads", str(threads)]
     if resume:
         cmd.append("--resume")
+    elif "--overwrite" not in extra:
+        cmd.append("--overwrite")  # a script's run replaces what its folder held
     return cmd + list(extra)
 
 

@@ -1,6 +1,8 @@
 // The sandfish command line: run, check, info, schema. Maps library errors
 // to exit codes (docs/cli.md): 0 ok, 1 run failure or instability, 64 usage,
 // 65 scene error, 74 I/O error, 130 interrupted.
+#include <hdf5.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -19,6 +21,12 @@ constexpr int kOk = 0, kFailure = 1, kUsage = 64, kSceneError = 65, kIoError = 7
 }
 
 int main(int argc, char** argv) {
+  // HDF5 closes what is still open at exit; a file whose writes failed (a
+  // full disk) cannot be closed and its handler crashes there. Every file is
+  // closed explicitly (a failed one is left marked partial), so skip it.
+  H5dont_atexit();
+  // sandfish reports every HDF5 failure itself, naming the file (io/h5.cpp).
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   CLI::App app{"sandfish: the sandfish lizard swimming through a DEM granular bed"};
   app.require_subcommand(1);
   std::string scene_path, out_dir;
@@ -34,6 +42,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   run->add_flag("--resume", resume, "Continue from <run folder>/checkpoint.h5 if present");
   run->add_flag("-q,--quiet", quiet, "Print nothing (log.txt is still written)");
+  bool overwrite = false;
+  run->add_flag("--overwrite", overwrite,
+                "Replace the results of an earlier run in the folder (they are removed first)");
+  double max_memory_gb = 0;
+  run->add_option("--max-memory", max_memory_gb,
+                  "Refuse a run estimated to need more memory, in GB (default: three quarters "
+                  "of this machine's)")
+      ->check(CLI::PositiveNumber);
   std::uint64_t stop_after = 0;
   run->add_option("--stop-after-step", stop_after,
                   "Stop as Ctrl-C does right after step N: checkpoint, results left partial "
@@ -95,6 +111,8 @@ int main(int argc, char** argv) {
     opt.resume = resume;
     opt.quiet = quiet;
     opt.interrupt_after_step = stop_after;
+    opt.overwrite = overwrite;
+    opt.max_memory = max_memory_gb * 1e9;
     opt.command_line = cmdline;
     sandfish::run::run_scene(scene, opt);
     return kOk;
@@ -112,6 +130,12 @@ int main(int argc, char** argv) {
     return kInterrupted;
   } catch (const sandfish::InstabilityError& e) {
     std::fprintf(stderr, "instability: %s\n", e.what());
+    return kFailure;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "error: out of memory (scene %s): the run needs more memory than this machine "
+                 "has; use fewer grains, or lower --max-memory so the estimate refuses it first\n",
+                 scene_path.c_str());
     return kFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

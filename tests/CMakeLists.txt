@@ -32,3 +32,10 @@ gtest_discover_tests(sandfish_tests DISCOVERY_TIMEOUT 60
 add_test(NAME cli.exit_codes
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_cli.py $<TARGET_FILE:sandfish>
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/cli)
+
+# Hostile inputs (tests/hostile/): malformed scenes, meshes and bed files, a
+# full disk, inputs that are not files, and a bounded fuzz run of the readers.
+add_test(NAME cli.hostile_inputs
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/hostile/run_hostile.py $<TARGET_FILE:sandfish>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/hostile --fuzz-seconds 45)
+set_tests_properties(cli.hostile_inputs PROPERTIES TIMEOUT 900)

@@ -305,6 +305,31 @@ TEST(Determinism, BitIdenticalRunToRunAndAcrossThreadCounts) {
   EXPECT_EQ(a, poured_hash(2, 1500));
 }
 
+// The energy diagnostics too: the elastic energy and the dissipation of the
+// grain-wall contacts are summed in list order, not by a thread reduction
+// (they once differed between 1 and 2 threads at 4e-16 relative).
+TEST(Determinism, EnergyAccountIsBitIdenticalAcrossThreadCounts) {
+  auto account = [](int threads) {
+    sandfish::set_threads(threads);
+    // One layer of 5,000 grains on a 25 cm floor: every grain near a wall,
+    // above the count at which the wall loop goes parallel.
+    dem::PourSpec spec;
+    spec.count = 5000;
+    spec.seed = 4;
+    dem::EngineParams p;
+    p.box = {0.25, 0.25, 0.02};
+    p.dt = 5e-6;
+    dem::Engine e(p, dem::pour_lattice(spec, p.box));
+    for (int s = 0; s < 1500; ++s) e.step();
+    sandfish::set_threads(2);
+    const dem::Ledger l = e.ledger();
+    return std::array<double, 3>{l.elastic, l.dissipated, e.thermo().elastic};
+  };
+  const auto one = account(1), two = account(2);
+  EXPECT_GT(one[1], 0);  // the pour's grains have hit the floor and each other
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(std::memcmp(&one[k], &two[k], sizeof(double)), 0) << k;
+}
+
 // finish_step() defers its half-kick to the next begin_step()'s sweep; a
 // read of the grains applies it at once. Reading every step (the kick in its
 // own pass each time) and never reading must give the same bits, through the

@@ -34,19 +34,22 @@ std::string instability(const std::string& yaml, const std::string& name) {
 }
 }  // namespace
 
-TEST(Guards, NonFiniteStateNamesTheGrain) {
+TEST(Guards, GrainTooFastForTheStepNamesTheGrain) {
+  // 99 m/s (the largest speed a scene may give) at a step set for 1 m/s
+  // impacts: the grain moves 0.66 of its radius per step, which no contact
+  // can resolve; the rebuild it brings on stops the run at once.
   const std::string e = instability(R"(
 kind: grains
 gravity: [0, 0, 0]
-time: {duration: 0.001}
+time: {duration: 0.001, dt: 1e-5}
 container: {size: [0.02, 0.02, 0.02]}
 grains:
   positions: [[0.005, 0.01, 0.01], [0.015, 0.01, 0.01]]
-  velocities: [[0, 0, 0], [1e160, 0, 0]]
-output: {observables_interval: 1e-5}
+  velocities: [[0, 0, 0], [99, 0, 0]]
 )",
-                                    "nonfinite");
-  EXPECT_NE(e.find("grain 1 has a non-finite"), std::string::npos) << e;
+                                    "fast");
+  EXPECT_NE(e.find("grain 1 (radius 0.0015 m)"), std::string::npos) << e;
+  EXPECT_NE(e.find("0.66 of the smallest radius per step"), std::string::npos) << e;
   EXPECT_NE(e.find("step "), std::string::npos) << e;
 }
 
@@ -68,20 +71,19 @@ output: {observables_interval: 2.4e-6}
 }
 
 TEST(Guards, GrainCrossingAWallIsStopped) {
-  // A coarse explicit dt (allowed by a tiny impact_speed) lets a 10 m/s grain
-  // jump through the floor within one step.
+  // A grain below the floor (as a step too long for its speed would leave
+  // it) is named with the face it crossed.
   const std::string e = instability(R"(
 kind: grains
 gravity: [0, 0, 0]
-time: {duration: 0.01, dt: 5e-4, impact_speed: 1e-6, min_steps_per_contact: 2}
+time: {duration: 0.01}
 container: {size: [0.02, 0.02, 0.02]}
 grains:
-  positions: [[0.01, 0.01, 0.0016]]
-  velocities: [[0, 0, -10]]
-output: {observables_interval: 5e-4}
+  positions: [[0.01, 0.01, -0.004]]
 )",
                                     "wall");
-  EXPECT_NE(e.find("grain 0 left the container"), std::string::npos) << e;
+  EXPECT_NE(e.find("grain 0 (radius 0.0015 m) at [0.01, 0.01, -0.004] m"), std::string::npos) << e;
+  EXPECT_NE(e.find("left the container through the floor"), std::string::npos) << e;
 }
 
 TEST(Guards, EnergyGrowthWithoutWorkIsStopped) {
@@ -161,6 +163,7 @@ TEST(Guards, TrackingErrorBeyondTheBoundIsStopped) {
   run::RunOptions opt;
   opt.out_dir = std::string(SANDFISH_TEST_OUT) + "/guard_tracking";
   opt.quiet = true;
+  opt.overwrite = true;
   try {
     run::run_scene(s, opt);
     FAIL() << "no guard fired";

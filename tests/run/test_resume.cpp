@@ -37,6 +37,12 @@ std::map<std::string, std::vector<double>> datasets(const std::string& path) {
     if (n.rfind("h5md", 0) == 0 || n.rfind("parameters", 0) == 0) continue;
     const io::Handle obj(H5Oopen(f, n.c_str(), H5P_DEFAULT), H5Oclose);
     if (!obj.valid() || H5Iget_type(obj) != H5I_DATASET) continue;
+    const io::Handle type(H5Dget_type(obj), H5Tclose);
+    if (H5Tget_class(type) == H5T_STRING) {  // the bed file's scene text
+      const std::string text = io::read_string(f, n);
+      out[n] = std::vector<double>(text.begin(), text.end());
+      continue;
+    }
     out[n] = io::read_doubles(f, n);
   }
   return out;
@@ -213,6 +219,7 @@ TEST(ResumeRefusals, NoCheckpointFinishedRunOrAStopBeforeTheCheckpoint) {
   EXPECT_THROW(run::run_scene(small_grains(0.01), opt), UsageError);
   // A finished run: refused, naming it.
   opt.resume = false;
+  opt.overwrite = true;  // the refused resume left its log
   run::run_scene(small_grains(0.01), opt);
   opt.resume = true;
   try {

@@ -84,7 +84,10 @@ TEST(GoodScenes, SetOverridesPassValidation) {
             "--set material.kk=1: material.kk: unknown key; did you mean 'k'? (valid keys in "
             "'material': density, k, G_n, mu_pp, mu_pw, mu_bp, slip_kappa, contact_law, "
             "poisson_ratio, rolling_friction)");
-  EXPECT_EQ(error_of(p, {"material.k=-1"}), "--set material.k=-1: material.k: must be > 0, got -1");
+  EXPECT_EQ(
+      error_of(p, {"material.k=-1"}),
+      "--set material.k=-1: material.k: must be >= 1 and <= 1e+11, got -1 (from hydrogel beads "
+      "to diamond spheres of millimetres)");
   EXPECT_EQ(error_of(p, {"material.k"}), "--set material.k: expected --set key.path=value");
   // A null override removes a section: the grains go, so the scene has no source.
   EXPECT_NE(error_of(p, {"grains="}).find("needs exactly one grain source"), std::string::npos);
@@ -201,9 +204,10 @@ TEST(BadScenes, TimeStepsThatCannotRunAreRefused) {
   };
   EXPECT_TRUE(has(error_of(p, {"time.dt=0"}), "time.dt: the time step is 0 s"));
   EXPECT_TRUE(has(error_of(p, {"time.dt=1e-300"}), "steps of 1e-300 s"));
-  EXPECT_TRUE(has(error_of(p, {"time.duration=1e300"}), "shorten time.duration"));
-  EXPECT_TRUE(has(error_of(p, {"material.k=1e-300"}), "longer than the whole run"));
-  EXPECT_TRUE(has(error_of(p, {"material.k=1e-300"}), "material.k"));
+  // (Each key's own range refuses 1e300 and 1e-300 first: these stay inside.)
+  EXPECT_TRUE(has(error_of(p, {"time.duration=1e5", "time.dt=1e-6"}), "shorten time.duration"));
+  EXPECT_TRUE(has(error_of(p, {"time.impact_speed=1e-300"}), "longer than the whole run"));
+  EXPECT_TRUE(has(error_of(p, {"time.impact_speed=1e-300"}), "time.impact_speed"));
   EXPECT_EQ(error_of(p), "(no error)");
 }
 

@@ -16,6 +16,9 @@ namespace sandfish::body {
 
 Mesh load_mesh(const std::string& path, double scale, double min_size, double max_size) {
   if (!std::filesystem::is_regular_file(path)) throw IoError(path + ": mesh file not found");
+  // A body's mesh is a few thousand triangles; a huge file is not one.
+  if (std::filesystem::file_size(path) > (256u << 20))
+    throw IoError(path + ": the mesh file is larger than 256 MiB; a body mesh is far smaller");
   Assimp::Importer importer;
   const aiScene* sc =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
@@ -38,6 +41,13 @@ Mesh load_mesh(const std::string& path, double scale, double min_size, double ma
     }
   }
   if (m.triangles.empty()) throw IoError(path + ": the mesh has no triangles");
+  for (std::size_t i = 0; i < m.vertices.size(); ++i)
+    for (const double x : m.vertices[i])
+      if (!std::isfinite(x) || std::abs(x) > 1e6)
+        throw IoError(
+            fmt::format("{}: vertex {} is [{}, {}, {}] after scale {:g}: not a finite "
+                        "position of a body (|x| <= 1e6 m)",
+                        path, i + 1, m.vertices[i][0], m.vertices[i][1], m.vertices[i][2], scale));
   // Closed: every edge is shared by exactly two triangles (vertices merged by position).
   std::map<V3, unsigned> unique;
   std::vector<unsigned> canon(m.vertices.size());

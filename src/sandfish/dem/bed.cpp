@@ -12,11 +12,15 @@ double uniform(std::mt19937_64& rng) { return (rng() >> 11) * 0x1.0p-53; }
 double sphere_volume(double d) { return std::numbers::pi / 6 * d * d * d; }
 }  // namespace
 
-std::int64_t grains_for(const PourSpec& spec, double floor_area, double height, double phi) {
+double grains_to_fill(const PourSpec& spec, double floor_area, double height, double phi) {
   double mean_v = 0;
   for (size_t i = 0; i < spec.diameters.size(); ++i)
     mean_v += spec.fractions[i] * sphere_volume(spec.diameters[i]);
-  return static_cast<std::int64_t>(std::llround(phi * floor_area * height / mean_v));
+  return phi * floor_area * height / mean_v;
+}
+
+std::int64_t grains_for(const PourSpec& spec, double floor_area, double height, double phi) {
+  return static_cast<std::int64_t>(std::llround(grains_to_fill(spec, floor_area, height, phi)));
 }
 
 Grains pour_lattice(const PourSpec& spec, const std::array<double, 3>& box) {

@@ -22,7 +22,9 @@ struct PourSpec {
   std::uint64_t seed = 1;
 };
 
-// Number of grains that fill a box of floor area A and height h at volume fraction phi.
+// Number of grains that fill a box of floor area A and height h at volume
+// fraction phi (grains_to_fill: unrounded, for estimates of any size).
+double grains_to_fill(const PourSpec& spec, double floor_area, double height, double phi);
 std::int64_t grains_for(const PourSpec& spec, double floor_area, double height, double phi);
 // Lattice of grains above the floor of the container, sizes shuffled by seed.
 Grains pour_lattice(const PourSpec& spec, const std::array<double, 3>& box);

@@ -23,6 +23,10 @@ void Engine::invalidate() {
   const std::size_t n = g_.size();
   wrench.assign(n, Wrench{});
   refresh_mass();
+  double top = p_.box[2];
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isfinite(g_.z[i])) top = std::max(top, g_.z[i]);
+  height_limit_ = 10 * top;
 }
 
 void Engine::refresh_mass() {

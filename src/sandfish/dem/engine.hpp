@@ -165,6 +165,13 @@ class Engine {
   const PhaseTimes& times() const { return times_; }
   PhaseTimes& times_mutable() { return times_; }
   Thermo thermo() const;
+  // The largest overlap of the last force pass (over the pair's mean
+  // diameter), without a thermo pass: O(slabs), cheap enough for every step.
+  double last_max_overlap() const {
+    double o = wall_overlap_;
+    for (const double x : slab_overlap_) o = std::max(o, x);
+    return o;
+  }
   // Call fn(i, j, f, l) for every grain-grain contact of the current state:
   // f is the force on i, l = x_i - x_j (serial; for measurements).
   template <typename F>
@@ -232,6 +239,11 @@ class Engine {
   std::vector<double> mass, inv_mass, inv_inertia;
 
   void rebuild();
+  // Throws InstabilityError naming the first grain that is not finite, has
+  // left the container (walls, floor, or above height_limit_), or moves more
+  // than a fifth of the smallest radius per step (at every rebuild, which
+  // fast motion brings on within a few steps).
+  void check_grains() const;
   void for_each_contact_impl(
       const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn);
   void refresh_mass();
@@ -297,6 +309,10 @@ class Engine {
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> slab_start_;  // grain index range of each x-slab
   double r_max_ = 0;
+  // Above this height a grain has left through the open top: ten times the
+  // container's height or the highest grain when the grains were set
+  // (construction, invalidate()), whichever is higher.
+  double height_limit_ = 0;
   // Active region: per grain 1 = integrated (all 1 without a region), the
   // active grains, and the frozen grains that share a pair with one.
   std::optional<Region> region_;
@@ -311,6 +327,11 @@ class Engine {
   std::vector<double> slab_elastic_, slab_overlap_, slab_dissipation_;
   std::vector<std::size_t> slab_contacts_;
   double wall_elastic_ = 0, wall_overlap_ = 0, wall_dissipation_ = 0;
+  struct WallSums {
+    double elastic, overlap, dissipation;
+    std::size_t contacts;
+  };
+  std::vector<WallSums> wall_sums_;  // per near-wall grain, this force pass
   // External contacts of the last force pass, and the running sums.
   double ext_power_ = 0, ext_dissipation_ = 0, ext_elastic_ = 0;
   double dissipated_ = 0, input_work_ = 0, exchanged_ = 0;

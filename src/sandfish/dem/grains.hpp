@@ -29,4 +29,12 @@ struct Grains {
   void permute(const std::vector<std::uint32_t>& perm);
 };
 
+// The most overlapping pair of grains: overlap over their summed radii (0
+// when none touch) and their indices; O(N) through a cell grid.
+struct WorstPair {
+  double overlap = 0;
+  std::size_t a = 0, b = 0;
+};
+WorstPair worst_overlap(const Grains& g);
+
 }  // namespace sandfish::dem

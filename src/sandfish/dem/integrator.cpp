@@ -97,7 +97,9 @@ void Engine::begin_step() {
       g_.z[i] += dt * g_.vz[i];
       if (!dirty_) {
         const double dx = g_.x[i] - x0_[i], dy = g_.y[i] - y0_[i], dz = g_.z[i] - z0_[i];
-        maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        // A non-finite position forces a rebuild, whose checks stop the run.
+        maxd2 = std::max(maxd2, d2 == d2 ? d2 : HUGE_VAL);
       }
       if (fuse) pack_one(i);
     }

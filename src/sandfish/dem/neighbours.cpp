@@ -1,9 +1,12 @@
 // Neighbour lists: the cell grid, the counting sort by cell, the half list
 // (engine.hpp), and the broad phase for other contact layers.
+#include <fmt/format.h>
+
 #include <array>
 #include <vector>
 
 #include "sandfish/dem/engine_detail.hpp"
+#include "sandfish/errors.hpp"
 
 namespace sandfish::dem {
 using detail::kParallelMin;
@@ -19,8 +22,13 @@ void Engine::rebuild() {
   // holds every contact (no grain has moved more than half a skin).
   const bool account = !regrained_ && (region_ || region_at_build_);
   const double e_before = account ? tracked_energy() : 0.0;
-  // Grid over the grains' bounding box; cells at least one cutoff wide.
-  const double cell = 2.0 * r_max_ + p_.skin;
+  // Every grain finite, inside the container and slow enough for the step;
+  // otherwise the run stops here, naming the grain and the likely cause.
+  check_grains();
+  // Grid over the grains' bounding box; cells at least one cutoff wide, and
+  // wider where the box is so large that the cells would outnumber the
+  // grains by far (grains spread through a large container).
+  double cell = 2.0 * r_max_ + p_.skin;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (std::size_t i = 0; i < n; ++i) {
     const double c[3] = {g_.x[i], g_.y[i], g_.z[i]};
@@ -29,11 +37,15 @@ void Engine::rebuild() {
       hi[d] = std::max(hi[d], c[d]);
     }
   }
+  if (n == 0)
+    for (int d = 0; d < 3; ++d) lo[d] = hi[d] = 0;
+  const double max_cells = 8.0 * static_cast<double>(n) + 4096;
+  while ((std::floor((hi[0] - lo[0]) / cell) + 1) * (std::floor((hi[1] - lo[1]) / cell) + 1) *
+             (std::floor((hi[2] - lo[2]) / cell) + 1) >
+         max_cells)
+    cell *= 1.25;
   int nc[3];
-  for (int d = 0; d < 3; ++d) {
-    if (n == 0) lo[d] = hi[d] = 0;
-    nc[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
-  }
+  for (int d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
   std::vector<std::uint32_t> cell_of(n), count(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -173,6 +185,60 @@ void Engine::rebuild() {
   region_at_build_ = region_.has_value();
   build_region_ = region_;
   if (account) exchanged_ += tracked_energy() - e_before;
+}
+
+void Engine::check_grains() const {
+  const std::size_t n = g_.size();
+  const double* X = g_.x.data();
+  const double* Y = g_.y.data();
+  const double* Z = g_.z.data();
+  auto where = [&](std::size_t i) {
+    const double v = std::sqrt(g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i]);
+    return fmt::format("grain {} (radius {:.3g} m) at [{:.4g}, {:.4g}, {:.4g}] m, speed {:.3g} m/s",
+                       g_.id[i], g_.r[i], X[i], Y[i], Z[i], v);
+  };
+  const double L[3] = {p_.box[0], p_.box[1], p_.box[2]};
+  // A grain may move at most this far per step (a fifth of the smallest
+  // radius): faster, its contacts are not resolved and it can pass through
+  // a grain or a wall.
+  double r_min = 1e300;
+  for (std::size_t i = 0; i < n; ++i) r_min = std::min(r_min, g_.r[i]);
+  const double v_max = 0.2 * r_min / p_.dt;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v2 = g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i];
+    const double w2 = g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i] + g_.wz[i] * g_.wz[i];
+    if (!std::isfinite(X[i] + Y[i] + Z[i] + v2 + w2 + g_.r[i]))
+      throw InstabilityError(fmt::format(
+          "{} has a non-finite position, velocity or spin: the integration blew up (a time "
+          "step too long for the contact stiffness, a huge initial overlap or speed) or the "
+          "input held a NaN; lower time.dt or use dt: auto, and check the grains' input",
+          where(i)));
+    if (p_.walls) {
+      const double r = g_.r[i];
+      if (Z[i] > height_limit_)
+        throw InstabilityError(fmt::format(
+            "{} left the container through the open top: it rose above {:.3g} m, ten times "
+            "the container's height and the initial pile's; something gave it far more energy "
+            "than the bed can (two grains at one position or a large initial overlap, an "
+            "initial speed, or an unstable time step)",
+            where(i), height_limit_));
+      const bool floor = Z[i] < -r;
+      if (floor || X[i] < -r || X[i] > L[0] + r || Y[i] < -r || Y[i] > L[1] + r)
+        throw InstabilityError(fmt::format(
+            "{} left the container through {}: it crossed the wall within a few steps, so it "
+            "moves too fast for the time step (or started outside the container); raise "
+            "time.impact_speed above its speed or lower time.dt, and check the container size "
+            "against the grains",
+            where(i), floor ? "the floor" : "a side wall"));
+    }
+    if (v2 > v_max * v_max)
+      throw InstabilityError(fmt::format(
+          "{} moves {:.2g} of the smallest radius per step (at most 0.2 resolves its "
+          "contacts): a speed far beyond the time step's (an initial speed, two grains at one "
+          "position or a large initial overlap, or an unstable step); raise time.impact_speed "
+          "to at least that speed or lower time.dt",
+          where(i), std::sqrt(v2) * p_.dt / r_min));
+  }
 }
 
 namespace {

@@ -20,11 +20,13 @@ void Engine::wall_forces_with(const Law& law) {
   // Only grains that were within a skin of a wall at the last rebuild can touch one.
   const std::int64_t n = static_cast<std::int64_t>(near_wall_.size());
   const double L[3] = {p_.box[0], p_.box[1], p_.box[2]};
-  double elastic = 0, overlap = 0, dissipation = 0;
-  std::size_t contacts = 0;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin) \
-    reduction(+ : elastic, contacts, dissipation) reduction(max : overlap)
+  // Each near-wall grain's sums, added in list order after the parallel loop
+  // (so the energies do not depend on the thread count).
+  wall_sums_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::int64_t q = 0; q < n; ++q) {
+    double elastic = 0, overlap = 0, dissipation = 0;
+    std::size_t contacts = 0;
     const std::uint32_t i = near_wall_[q];
     // Grains near walls lie scattered through memory: fetch ahead.
     if (q + 16 < n) {
@@ -43,6 +45,7 @@ void Engine::wall_forces_with(const Law& law) {
           dissipation += hold[5 * q + w].energy / p_.dt;  // opened: its springs' energy released
           hnew[5 * q + w] = contact::History{};
         }
+      wall_sums_[q] = {elastic, overlap, dissipation, contacts};
       continue;
     }
     static constexpr int axis[5] = {2, 0, 0, 1, 1};
@@ -81,6 +84,15 @@ void Engine::wall_forces_with(const Law& law) {
       overlap = std::max(overlap, delta / (2 * r));
       ++contacts;
     }
+    wall_sums_[q] = {elastic, overlap, dissipation, contacts};
+  }
+  double elastic = 0, overlap = 0, dissipation = 0;
+  std::size_t contacts = 0;
+  for (const WallSums& w : wall_sums_) {
+    elastic += w.elastic;
+    overlap = std::max(overlap, w.overlap);
+    dissipation += w.dissipation;
+    contacts += w.contacts;
   }
   wall_elastic_ = elastic;
   wall_dissipation_ = dissipation;

@@ -1,5 +1,7 @@
 #include "sandfish/io/atomic.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -12,8 +14,13 @@ void write_text_atomic(const std::string& path, const std::string& text) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw IoError(tmp + ": cannot open for writing");
     out << text;
-    out.flush();
-    if (!out) throw IoError(tmp + ": write failed (disk full?)");
+    out.close();  // the last bytes reach the file here: a full disk fails now
+    if (!out) {
+      const int e = errno;
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw IoError(tmp + ": write failed: " + std::strerror(e ? e : EIO));
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

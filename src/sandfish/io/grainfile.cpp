@@ -1,5 +1,9 @@
 #include "sandfish/io/grainfile.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "sandfish/errors.hpp"
@@ -8,6 +12,11 @@
 namespace sandfish::io {
 
 namespace {
+std::string shape_text(const std::vector<hsize_t>& d) {
+  std::string t;
+  for (const auto x : d) t += (t.empty() ? "" : " x ") + std::to_string(x);
+  return t.empty() ? "a scalar" : t;
+}
 std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b,
                                const std::vector<double>& c) {
   std::vector<double> out(3 * a.size());
@@ -55,7 +64,7 @@ void write_grain_file(const std::string& path, const GrainFile& f) {
       Handle st = require_group(file, "/state");
       for (const auto& [name, v] : f.state.all()) write_doubles(st, name, v, {v.size()});
     }
-    H5Fflush(file, H5F_SCOPE_GLOBAL);
+    flush_and_close(file, tmp);  // a full disk fails here: no rename, no whole-looking file
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
@@ -78,11 +87,27 @@ GrainFile read_grain_file(const std::string& path) {
   f.scene_yaml = read_string(file, "scene");
   Handle g = open_group(file, "/grains");
   auto& s = f.grains;
+  // Shapes first: N x 3 vectors and N radii and ids, the same N.
+  const auto rd = dataset_dims(g, "radius");
+  if (rd.size() != 1) throw IoError(path + ": /grains/radius must be one value per grain");
+  const hsize_t n = rd[0];
+  for (const char* name : {"position", "velocity", "angular_velocity"}) {
+    const auto d = dataset_dims(g, name);
+    if (d.size() != 2 || d[0] != n || d[1] != 3)
+      throw IoError(fmt::format("{}: /grains/{} must be {} x 3 (one vector per grain), not {}",
+                                path, name, n, shape_text(d)));
+  }
+  if (const auto d = dataset_dims(g, "id"); d.size() != 1 || d[0] != n)
+    throw IoError(
+        fmt::format("{}: /grains/id must hold {} values, not {}", path, n, shape_text(d)));
   split(read_doubles(g, "position"), s.x, s.y, s.z);
   split(read_doubles(g, "velocity"), s.vx, s.vy, s.vz);
   split(read_doubles(g, "angular_velocity"), s.wx, s.wy, s.wz);
   s.r = read_doubles(g, "radius");
   auto ids = read_ints(g, "id");
+  for (const auto id : ids)
+    if (id < 0 || id > 0xffffffffll)
+      throw IoError(fmt::format("{}: /grains/id holds {}, outside 0..2^32-1", path, id));
   s.id.assign(ids.begin(), ids.end());
   if (exists(file, "/state")) {
     Handle st = open_group(file, "/state");
@@ -96,10 +121,54 @@ GrainFile read_grain_file(const std::string& path) {
         &names);
     for (const auto& name : names) f.state.put(name, read_doubles(st, name));
   }
-  const size_t n = s.x.size();
-  if (s.vx.size() != n || s.wx.size() != n || s.r.size() != n || s.id.size() != n)
-    throw IoError(path + ": grain arrays have different lengths");
+  validate(f, path);
   return f;
+}
+
+void validate(const GrainFile& f, const std::string& path) {
+  const auto& s = f.grains;
+  const std::size_t n = s.size();
+  if (!std::isfinite(f.time) || f.time < 0)
+    throw IoError(fmt::format("{}: the 'time' attribute is {}, not a time >= 0", path, f.time));
+  if (n == 0) return;  // a checkpoint of a kind without grains (vacuum)
+  if (!(f.density > 0) || !std::isfinite(f.density))
+    throw IoError(
+        fmt::format("{}: the 'density' attribute is {}, not a density > 0", path, f.density));
+  for (int d = 0; d < 3; ++d)
+    if (!(f.container[d] > 0) || !std::isfinite(f.container[d]))
+      throw IoError(fmt::format("{}: /container is [{}, {}, {}]; every side must be > 0", path,
+                                f.container[0], f.container[1], f.container[2]));
+  const auto& L = f.container;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v[] = {s.x[i],  s.y[i],  s.z[i],  s.vx[i], s.vy[i],
+                        s.vz[i], s.wx[i], s.wy[i], s.wz[i]};
+    for (const double x : v)
+      if (!std::isfinite(x))
+        throw IoError(
+            fmt::format("{}: grain {} (row {}) has a non-finite position, velocity or "
+                        "spin",
+                        path, s.id[i], i));
+    if (!(s.r[i] > 0) || !std::isfinite(s.r[i]))
+      throw IoError(fmt::format("{}: grain {} (row {}) has radius {}; radii must be > 0", path,
+                                s.id[i], i, s.r[i]));
+    const double r = s.r[i];
+    if (s.x[i] < -r || s.x[i] > L[0] + r || s.y[i] < -r || s.y[i] > L[1] + r || s.z[i] < -r)
+      throw IoError(
+          fmt::format("{}: grain {} (row {}) at [{:.4g}, {:.4g}, {:.4g}] m lies outside "
+                      "the file's container [{:.4g}, {:.4g}, {:.4g}] m",
+                      path, s.id[i], i, s.x[i], s.y[i], s.z[i], L[0], L[1], L[2]));
+  }
+  std::vector<std::uint32_t> ids = s.id;
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+    throw IoError(path + ": /grains/id holds the same id twice");
+  const dem::WorstPair w = dem::worst_overlap(s);
+  if (w.overlap > kMaxFileOverlap)
+    throw IoError(
+        fmt::format("{}: grains {} and {} (rows {} and {}) overlap by {:.1f}% of their "
+                    "summed radii (a bed at rest overlaps by well under 1%; at most "
+                    "{:.0f}% is accepted): a damaged or hand-made file",
+                    path, s.id[w.a], s.id[w.b], w.a, w.b, 100 * w.overlap, 100 * kMaxFileOverlap));
 }
 
 }  // namespace sandfish::io

@@ -34,7 +34,18 @@ struct GrainFile {
   bool whole_state() const { return format == kWholeCheckpointFormat; }
 };
 
+// A file's grains may overlap by at most this fraction of a pair's summed
+// radii (the guards' bound: a bed at rest overlaps by well under 1 %).
+inline constexpr double kMaxFileOverlap = 0.10;
+
 void write_grain_file(const std::string& path, const GrainFile& f);
+// Reads and validates (validate()): throws IoError naming the file, dataset
+// or attribute and the grain.
 GrainFile read_grain_file(const std::string& path);
+// Shapes were checked on reading; this checks the values: time >= 0, density
+// and container sides > 0, every grain finite with radius > 0 and inside the
+// container (the side walls extend upward), ids unique, no two grains
+// overlapping by more than kMaxFileOverlap.
+void validate(const GrainFile& f, const std::string& path);
 
 }  // namespace sandfish::io

@@ -1,5 +1,9 @@
 #include "sandfish/io/h5.hpp"
 
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstring>
 #include <numeric>
 #include <sstream>
 
@@ -17,8 +21,20 @@ std::string file_of(hid_t obj) {
   return s;
 }
 
+}  // namespace
+
+std::string system_reason() {
+  const int e = errno;
+  if (e == ENOSPC || e == EFBIG || e == EIO || e == EDQUOT || e == EROFS || e == EACCES ||
+      e == EPERM)
+    return std::string(" (") + std::strerror(e) + ")";
+  return "";
+}
+
+namespace {
+
 [[noreturn]] void fail(hid_t obj, const std::string& what) {
-  throw IoError(file_of(obj) + ": HDF5: " + what);
+  throw IoError(file_of(obj) + ": HDF5: " + what + system_reason());
 }
 
 hid_t check(hid_t id, hid_t obj, const std::string& what) {
@@ -55,6 +71,12 @@ struct Silence {
 };
 
 }  // namespace
+
+void flush_and_close(Handle& file, const std::string& path) {
+  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
+    throw IoError(path + ": HDF5: cannot write the file out" + system_reason());
+  if (file.close() < 0) throw IoError(path + ": HDF5: cannot close the file" + system_reason());
+}
 
 Handle create_file(const std::string& path) {
   Silence quiet;
@@ -127,7 +149,8 @@ void attr_string(hid_t obj, const std::string& name, const std::string& value) {
   Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
                  "attribute " + name),
            H5Aclose);
-  H5Awrite(a, type, value.empty() ? "\0" : value.c_str());
+  if (H5Awrite(a, type, value.empty() ? "\0" : value.c_str()) < 0)
+    fail(obj, "cannot write attribute " + name);
 }
 
 void attr_strings(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
@@ -144,7 +167,7 @@ void attr_strings(hid_t obj, const std::string& name, const std::vector<std::str
   Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
                  "attribute " + name),
            H5Aclose);
-  H5Awrite(a, type, buf.data());
+  if (H5Awrite(a, type, buf.data()) < 0) fail(obj, "cannot write attribute " + name);
 }
 
 namespace {
@@ -155,7 +178,7 @@ void attr_num(hid_t obj, const std::string& name, hid_t type, const T* v, hsize_
   Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
                  "attribute " + name),
            H5Aclose);
-  H5Awrite(a, type, v);
+  if (H5Awrite(a, type, v) < 0) fail(obj, "cannot write attribute " + name);
 }
 }  // namespace
 
@@ -194,22 +217,31 @@ std::string read_attr_string(hid_t obj, const std::string& name) {
   return s;
 }
 
-double read_attr_double(hid_t obj, const std::string& name) {
+namespace {
+// A numeric attribute holding one value, read as `mem`.
+template <typename T>
+T read_scalar_attr(hid_t obj, const std::string& name, hid_t mem) {
   Silence quiet;
   Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
   if (!a.valid()) fail(obj, "missing attribute " + name);
-  double v = 0;
-  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+  Handle ftype(H5Aget_type(a), H5Tclose);
+  const H5T_class_t c = H5Tget_class(ftype);
+  if (c != H5T_FLOAT && c != H5T_INTEGER) fail(obj, "attribute " + name + " is not a number");
+  Handle space(H5Aget_space(a), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space) != 1)
+    fail(obj, "attribute " + name + " must hold one value");
+  T v{};
+  if (H5Aread(a, mem, &v) < 0) fail(obj, "cannot read attribute " + name);
   return v;
+}
+}  // namespace
+
+double read_attr_double(hid_t obj, const std::string& name) {
+  return read_scalar_attr<double>(obj, name, H5T_NATIVE_DOUBLE);
 }
 
 std::int64_t read_attr_int(hid_t obj, const std::string& name) {
-  Silence quiet;
-  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!a.valid()) fail(obj, "missing attribute " + name);
-  std::int64_t v = 0;
-  H5Aread(a, H5T_NATIVE_INT64, &v);
-  return v;
+  return read_scalar_attr<std::int64_t>(obj, name, H5T_NATIVE_INT64);
 }
 
 namespace {
@@ -251,33 +283,65 @@ void write_string(hid_t loc, const std::string& name, const std::string& text) {
   Handle ds(check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                   loc, "cannot create dataset " + name),
             H5Dclose);
-  H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.empty() ? "\0" : text.c_str());
+  if (H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.empty() ? "\0" : text.c_str()) < 0)
+    fail(loc, "cannot write " + name);
+}
+
+namespace {
+// A numeric dataset's shape, refusing what cannot be read as numbers and
+// what would not fit in memory (a small file can declare 200 million rows).
+Handle open_numeric(hid_t loc, const std::string& name, std::vector<hsize_t>& d) {
+  Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) fail(loc, "missing dataset " + name);
+  Handle ftype(H5Dget_type(ds), H5Tclose);
+  const H5T_class_t c = H5Tget_class(ftype);
+  if (c != H5T_FLOAT && c != H5T_INTEGER)
+    fail(loc, "dataset " + name + " does not hold numbers (" +
+                  (c == H5T_STRING ? "strings" : "another type") + ")");
+  Handle space(H5Dget_space(ds), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank < 0) fail(loc, "dataset " + name + " has no simple shape");
+  d.assign(static_cast<std::size_t>(rank), 0);
+  H5Sget_simple_extent_dims(space, d.data(), nullptr);
+  double total = 1;
+  for (const auto x : d) total *= static_cast<double>(x);
+  if (total * 8 > static_cast<double>(kMaxReadBytes))
+    fail(loc, fmt::format("dataset {} declares {:.3g} values ({:.3g} GB), more than the {} GB a "
+                          "read may take; the file is damaged or not a sandfish file",
+                          name, total, total * 8e-9, kMaxReadBytes >> 30));
+  return ds;
+}
+}  // namespace
+
+std::vector<hsize_t> dataset_dims(hid_t loc, const std::string& name) {
+  Silence quiet;
+  std::vector<hsize_t> d;
+  open_numeric(loc, name, d);
+  return d;
 }
 
 std::vector<double> read_doubles(hid_t loc, const std::string& name, std::vector<hsize_t>* dims) {
   Silence quiet;
-  Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!ds.valid()) fail(loc, "missing dataset " + name);
-  Handle space(H5Dget_space(ds), H5Sclose);
-  int rank = H5Sget_simple_extent_ndims(space);
-  std::vector<hsize_t> d(std::max(rank, 0));
-  H5Sget_simple_extent_dims(space, d.data(), nullptr);
+  std::vector<hsize_t> d;
+  Handle ds = open_numeric(loc, name, d);
   hsize_t total = 1;
   for (auto x : d) total *= x;
   std::vector<double> out(total);
-  if (total > 0) H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  if (total > 0 && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail(loc, "cannot read dataset " + name);
   if (dims) *dims = d;
   return out;
 }
 
 std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name) {
   Silence quiet;
-  Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!ds.valid()) fail(loc, "missing dataset " + name);
-  Handle space(H5Dget_space(ds), H5Sclose);
-  hssize_t total = H5Sget_simple_extent_npoints(space);
+  std::vector<hsize_t> d;
+  Handle ds = open_numeric(loc, name, d);
+  hsize_t total = 1;
+  for (auto x : d) total *= x;
   std::vector<std::int64_t> out(static_cast<size_t>(total));
-  if (total > 0) H5Dread(ds, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  if (total > 0 && H5Dread(ds, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail(loc, "cannot read dataset " + name);
   return out;
 }
 

@@ -25,9 +25,14 @@ class Handle {
     return *this;
   }
   ~Handle() { reset(); }
-  void reset() {
-    if (id_ >= 0 && close_) close_(id_);
+  void reset() { close(); }
+  // Closes now and returns the close's status (< 0: failed; for a file,
+  // its last data did not reach the disk).
+  herr_t close() {
+    herr_t r = 0;
+    if (id_ >= 0 && close_) r = close_(id_);
     id_ = -1;
+    return r;
   }
   hid_t get() const { return id_; }
   operator hid_t() const { return id_; }
@@ -38,7 +43,20 @@ class Handle {
   herr_t (*close_)(hid_t) = nullptr;
 };
 
+// The most one dataset read may allocate (a small file can declare more rows
+// than the machine holds): 8 GiB, about 100 million grains' positions.
+inline constexpr std::uint64_t kMaxReadBytes = 8ull << 30;
+
+// " (reason)" where the last system call failed for a reason a user can act
+// on (a full disk, a file-size limit, a read-only mount; HDF5's POSIX driver
+// leaves errno set), else "".
+std::string system_reason();
+
 Handle create_file(const std::string& path);  // truncates
+// Writes a file out and closes it; throws IoError (path and the system's
+// reason) if either fails, so a file cut short by a full disk is never
+// taken for whole.
+void flush_and_close(Handle& file, const std::string& path);
 Handle open_file(const std::string& path, bool write = false);
 // Group at a slash path, creating parents as needed.
 Handle require_group(hid_t file, const std::string& path);
@@ -63,6 +81,8 @@ void write_doubles(hid_t loc, const std::string& name, const std::vector<double>
 void write_ints(hid_t loc, const std::string& name, const std::vector<std::int64_t>& data,
                 const std::vector<hsize_t>& dims);
 void write_string(hid_t loc, const std::string& name, const std::string& text);
+// The shape of a numeric dataset, without reading it.
+std::vector<hsize_t> dataset_dims(hid_t loc, const std::string& name);
 std::vector<double> read_doubles(hid_t loc, const std::string& name,
                                  std::vector<hsize_t>* dims = nullptr);
 std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name);

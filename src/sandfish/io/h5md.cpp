@@ -89,20 +89,30 @@ hsize_t H5mdFile::samples(const std::string& path) const {
 }
 
 void H5mdFile::finish() {
-  attr_string(file_, "sandfish_status", "complete");
+  // Everything out first, then the mark: a file whose data did not reach
+  // the disk stays run.h5.partial, never marked complete.
   elements_.clear();
-  H5Fflush(file_, H5F_SCOPE_GLOBAL);
-  file_.reset();
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) {
+    const std::string why = system_reason();
+    abandon("the data could not be written out" + why);
+    throw IoError(partial_ + ": HDF5: cannot write the file out" + why + "; it is left partial");
+  }
+  attr_string(file_, "sandfish_status", "complete");
+  flush_and_close(file_, partial_);
   std::error_code ec;
   std::filesystem::rename(partial_, final_, ec);
   if (ec) throw IoError(partial_ + ": cannot rename to " + final_ + ": " + ec.message());
 }
 
-void H5mdFile::abandon(const std::string& reason) {
+void H5mdFile::abandon(const std::string& reason) noexcept {
   if (!file_.valid()) return;
-  attr_string(file_, "sandfish_status", "partial: " + reason);
+  // Best effort (called on the way out of failures, a full disk among them).
+  try {
+    attr_string(file_, "sandfish_status", "partial: " + reason);
+  } catch (const std::exception&) {
+  }
   elements_.clear();
-  file_.reset();
+  file_.close();
 }
 
 }  // namespace sandfish::io

@@ -56,7 +56,7 @@ class H5mdFile {
   // Mark complete, close and rename to the final name.
   void finish();
   // Mark partial with a reason and close; the file keeps its .partial name.
-  void abandon(const std::string& reason);
+  void abandon(const std::string& reason) noexcept;
   bool open() const { return file_.valid(); }
 
  private:

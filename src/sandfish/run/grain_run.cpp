@@ -141,6 +141,8 @@ void common_summary(RunContext& ctx, const dem::Engine& e, const Loop& loop, con
       {"grain_steps_per_s", loop_s > 0 ? n * steps / loop_s : 0},
       {"ns_per_grain_step", steps > 0 && n > 0 ? 1e9 * loop_s / (n * steps) : 0},
       {"neighbor_rebuilds", e.rebuilds()},
+      {"checkpoints", loop.checkpoints()},
+      {"checkpoint_s", loop.checkpoint_seconds()},
       {"phases_s", phase_json(e.times())}};
   summary["error"] = {{"max_overlap_over_diameter", loop.max_overlap()},
                       {"steps_per_contact", ts.steps_per_contact},
@@ -175,7 +177,7 @@ RunResult run_with_grains(RunContext& ctx) {
     // The force pass of the initial state: its elastic energy is part of the
     // first observation (a bed loaded from its file holds it from step 0),
     // and the first half-kick needs it anyway.
-    engine.compute_forces();
+    loop.first_force_pass();
     // The medium's energy account from here (after a bed's trim: from
     // there; a grains-only resume: since the resume).
     loop.account().reset(engine);

@@ -59,8 +59,12 @@ void Loop::run_until(double t_end) {
       after_step();
     }
   } catch (const InstabilityError& e) {
-    h5_.abandon(std::string("unstable: ") + e.what());
-    throw;
+    if (guarded_ || !engine_) {  // guard() has written the checkpoint and the step
+      h5_.abandon(std::string("unstable: ") + e.what());
+      throw;
+    }
+    // From the engine's own checks (at a rebuild): the same record as a guard's.
+    fail(e.what());
   }
   loop_s_ += wall_seconds() - t0;
   loop_steps_ += steps() - s0;
@@ -70,12 +74,18 @@ void Loop::after_step() {
   const auto step = static_cast<std::int64_t>(steps());
   const double t0 = wall_seconds();
   if (engine_ && step % n_obs_ == 0) observe();
+  // Every step, what costs nothing: an overlap beyond the guard's bound
+  // stops the run at once (the guards proper run on observation).
+  if (engine_ && engine_->last_max_overlap() > Guards::kMaxOverlap) guard(engine_->thermo());
   if (body_ && step % n_obs_ == 0) body_->record(h5_, step, time());
   if (step % n_thermo_ == 0) thermo_line();
   if (engine_ && snapshots_ && n_snap_ > 0 && step % n_snap_ == 0) snapshot();
   if (s_.output.checkpoint_interval > 0 && t0 - last_checkpoint_ > s_.output.checkpoint_interval) {
+    const double c0 = wall_seconds();
     checkpoint();
     last_checkpoint_ = wall_seconds();
+    ++checkpoints_;
+    checkpoint_s_ += last_checkpoint_ - c0;
   }
   if (engine_) engine_->times_mutable().output += wall_seconds() - t0;
   con_.progress(time(), end_, steps());
@@ -93,19 +103,30 @@ void Loop::finish() {
   }
 }
 
-void Loop::guard(const dem::Thermo& th) {
-  if (const auto f = guards_.check(*engine_, th)) {
-    // Before any state passed, the current (failing) one is all there is.
-    const bool any = guards_.last_good().size() > 0;
-    write_checkpoint(any ? guards_.last_good() : engine_->grains(),
-                     any ? guards_.last_good_time() : engine_->time(),
-                     any ? guards_.last_good_step() : engine_->steps());
-    h5_.abandon("unstable: " + f->what);
-    throw InstabilityError(
-        fmt::format("step {}, t = {:.6g} s: {} (the last state that passed the checks is in "
-                    "{}/checkpoint.h5)",
-                    engine_->steps(), engine_->time(), f->message, dir_));
+void Loop::first_force_pass() {
+  try {
+    engine_->compute_forces();
+  } catch (const InstabilityError& e) {  // the engine's checks of the grains
+    fail(e.what());
   }
+}
+
+void Loop::guard(const dem::Thermo& th) {
+  if (const auto f = guards_.check(*engine_, th)) fail(f->message, f->what);
+}
+
+void Loop::fail(const std::string& message, const std::string& what) {
+  // Before any state passed, the current (failing) one is all there is.
+  const bool any = guards_.last_good().size() > 0;
+  write_checkpoint(any ? guards_.last_good() : engine_->grains(),
+                   any ? guards_.last_good_time() : engine_->time(),
+                   any ? guards_.last_good_step() : engine_->steps());
+  h5_.abandon("unstable: " + (what.empty() ? message : what));
+  guarded_ = true;
+  throw InstabilityError(
+      fmt::format("step {}, t = {:.6g} s: {} (the last state that passed the checks is in "
+                  "{}/checkpoint.h5)",
+                  engine_->steps(), engine_->time(), message, dir_));
 }
 
 void Loop::observe() {

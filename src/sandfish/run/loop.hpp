@@ -68,6 +68,9 @@ class Loop {
        dem::Engine* engine, Body* body, double dt, double end_time);
 
   void set_end(double t) { end_ = t; }
+  // The force pass of the initial state; the engine's checks of the grains
+  // (engine.hpp, check_grains) fail the run as a guard does.
+  void first_force_pass();
   // Where the run is, stored in checkpoints ("run", or a bed's "pour" / "relax").
   void set_phase(const std::string& p) { phase_ = p; }
   void enable_snapshots(bool on) { snapshots_ = on; }
@@ -109,6 +112,9 @@ class Loop {
   void abandon(const std::string& why) { h5_.abandon(why); }
   // Wall seconds inside run_until() so far, and the steps taken there.
   double loop_seconds() const { return loop_s_; }
+  // Periodic checkpoints written, and their wall time (part of the output phase).
+  std::uint64_t checkpoints() const { return checkpoints_; }
+  double checkpoint_seconds() const { return checkpoint_s_; }
   std::uint64_t loop_steps() const { return loop_steps_; }
 
   double max_overlap() const { return guards_.max_overlap(); }
@@ -123,6 +129,12 @@ class Loop {
   void guard(const dem::Thermo& th);
   [[noreturn]] void stop_interrupted();
   void write_checkpoint(const dem::Grains& g, double t, std::uint64_t step);
+  // Stops the run as unstable: the last good state to checkpoint.h5,
+  // run.h5.partial marked with `what` (or the message), InstabilityError.
+  [[noreturn]] void fail(const std::string& message, const std::string& what = "");
+  bool guarded_ = false;
+  std::uint64_t checkpoints_ = 0;
+  double checkpoint_s_ = 0;  // fail() has run: the error carries its record
   io::GrainFile checkpoint_file(const char* format, double t, std::uint64_t step) const;
 
   const scene::Scene& s_;

@@ -16,6 +16,7 @@
 #include "sandfish/run/grain_run.hpp"
 #include "sandfish/run/results.hpp"
 #include "sandfish/run/rft_run.hpp"
+#include "sandfish/run/setup.hpp"
 #include "sandfish/run/vacuum.hpp"
 #include "sandfish/version.hpp"
 #include "sandfish/wall_clock.hpp"
@@ -79,6 +80,35 @@ class FolderLock {
   std::string path_;
 };
 
+// The files a run writes into its folder (log.txt is kept by --resume).
+constexpr const char* kOutputs[] = {
+    "summary.json",   "run.h5",        "run.h5.partial",        "run.xmf", "bed.h5",
+    "bed.h5.partial", "checkpoint.h5", "checkpoint.h5.partial", "log.txt"};
+
+// A fresh run into a folder holding results: refused without --overwrite
+// (nothing is lost by a slip of -o), and with it the old files go first (no
+// stale bed.h5 or summary.json beside the new run's).
+void clear_folder(const std::string& dir, const RunOptions& opt) {
+  if (opt.resume) return;
+  std::vector<std::string> found;
+  for (const char* f : kOutputs)
+    if (fs::exists(fs::path(dir) / f) && std::string(f) != "log.txt") found.emplace_back(f);
+  if (found.empty()) return;
+  if (!opt.overwrite) {
+    std::string list;
+    for (const auto& f : found) list += (list.empty() ? "" : ", ") + f;
+    throw UsageError(fmt::format(
+        "{} holds an earlier run's results ({}); add --overwrite to replace them (they are "
+        "removed first), --resume to continue that run, or choose another folder with -o DIR",
+        dir, list));
+  }
+  for (const char* f : kOutputs) {
+    std::error_code ec;
+    fs::remove(fs::path(dir) / f, ec);
+    if (ec) throw IoError(fmt::format("{}/{}: cannot remove: {}", dir, f, ec.message()));
+  }
+}
+
 }  // namespace
 
 RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
@@ -88,19 +118,28 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
   fs::create_directories(dir, ec);
   if (ec) throw IoError(dir + ": cannot create the run folder: " + ec.message());
   const FolderLock lock(dir);
+  clear_folder(dir, opt);
+  check_memory(s, opt.max_memory);
   const int threads = opt.threads > 0 ? opt.threads : s.threads;
   if (threads > 0) set_threads(threads);
 
   Console con(opt.quiet);
-  if (!opt.resume) fs::remove(dir + "/log.txt", ec);
   con.open_log(dir + "/log.txt");
   RunContext ctx{s, opt, con, dir, max_threads(), wall0};
   con.line(fmt::format("sandfish {} ({}), scene '{}' ({}), kind {}, {} threads", kVersion,
                        kGitVersion, s.name, s.source.empty() ? "inline" : s.source, s.kind,
                        ctx.threads));
-  if (s.kind == "vacuum") return run_vacuum(ctx);
-  if (s.kind == "rft") return run_rft(ctx);
-  return run_with_grains(ctx);
+  try {
+    if (s.kind == "vacuum") return run_vacuum(ctx);
+    if (s.kind == "rft") return run_rft(ctx);
+    return run_with_grains(ctx);
+  } catch (const IoError& e) {
+    // A write failed (a full disk): the results are left partial; say what
+    // can still be saved.
+    if (!fs::exists(dir + "/checkpoint.h5")) throw;
+    throw IoError(std::string(e.what()) + "; the last checkpoint is in " + dir +
+                  "/checkpoint.h5: free space and run again with --resume");
+  }
 }
 
 }  // namespace sandfish::run

@@ -19,6 +19,12 @@ struct RunOptions {
   // Stop as Ctrl-C would, right after this step (0: never): tests of
   // --resume, and a user's way to cut a run at a known point.
   std::uint64_t interrupt_after_step = 0;
+  // A folder that holds an earlier run's results is refused unless this is
+  // set; then those files are removed first.
+  bool overwrite = false;
+  // Refuse a run whose memory estimate exceeds this many bytes (0: three
+  // quarters of the machine's memory).
+  double max_memory = 0;
 };
 
 struct RunResult {

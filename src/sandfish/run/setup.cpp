@@ -1,6 +1,7 @@
 #include "sandfish/run/setup.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -145,7 +146,89 @@ dem::EngineParams engine_params(const scene::Scene& s, double dt) {
   return p;
 }
 
+GrainCount expected_grains(const scene::Scene& s) {
+  if (s.grains) return {static_cast<double>(s.grains->positions.size()), "grains.positions"};
+  if (s.bed) {
+    io::Handle f = io::open_file(s.bed->file);
+    io::Handle g = io::open_group(f, "/grains");
+    const auto d = io::dataset_dims(g, "radius");
+    return {d.empty() ? 0.0 : static_cast<double>(d[0]), "bed.file"};
+  }
+  if (s.pour) {
+    const auto& c = *s.pour;
+    if (c.count > 0) return {static_cast<double>(c.count), "pour.count"};
+    dem::PourSpec spec;
+    spec.diameters = c.diameters;
+    spec.fractions = c.fractions;
+    return {dem::grains_to_fill(spec, s.container[0] * s.container[1],
+                                c.target_height.value_or(s.container[2]), c.volume_fraction),
+            "container.size"};
+  }
+  return {0, ""};
+}
+
+double memory_estimate(const scene::Scene& s, double n) {
+  // Per grain: the state, packed copies, wrenches, masses, neighbour list
+  // (about 7 entries) and the copies the guards and checkpoints keep; the
+  // Hertz-Mindlin law adds two 64-byte histories per list entry.
+  const double per_grain = s.material.contact_law == "hertz_mindlin" ? 2100 : 1100;
+  return 64e6 + per_grain * n;
+}
+
+void check_memory(const scene::Scene& s, double max_bytes) {
+  if (s.kind == "vacuum" || s.kind == "rft") return;
+  if (max_bytes <= 0)
+    max_bytes = 0.75 * static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+                static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  const GrainCount c = expected_grains(s);
+  const double need = memory_estimate(s, c.n);
+  if (need <= max_bytes) return;
+  const scene::Value* v = s.resolved.at_path(c.key);
+  throw SceneError(v ? v->mark : SourceMark{s.source, 0, 0}, c.key,
+                   fmt::format("{:.3g} grains would take about {:.3g} GB, more than the {:.3g} GB "
+                               "allowed (--max-memory, default three quarters of this machine's "
+                               "memory); use fewer grains ({})",
+                               c.n, need * 1e-9, max_bytes * 1e-9,
+                               c.key == "container.size"
+                                   ? "a smaller container or pour.target_height, or set pour.count"
+                                   : "a smaller " + c.key));
+}
+
+namespace {
+// Grains the scene gives that cannot start a run: two (nearly) at one place,
+// or a grain wider than the container.
+void check_start(const scene::Scene& s, const dem::Grains& g, const std::array<double, 3>& box) {
+  double r_max = 0;
+  for (const double r : g.r) r_max = std::max(r_max, r);
+  for (int d = 0; d < 3; ++d)
+    if (box[d] < 2 * r_max) {
+      const scene::Value* v = s.resolved.at_path("container.size");
+      throw SceneError(v ? v->mark : SourceMark{s.source, 0, 0}, "container.size",
+                       fmt::format("side {} is {:.4g} m, narrower than the largest grain ({:.4g} "
+                                   "m across); make the container larger than the grains",
+                                   "xyz"[d], box[d], 2 * r_max));
+    }
+  if (!s.grains) return;
+  const dem::WorstPair w = dem::worst_overlap(g);
+  if (w.overlap > io::kMaxFileOverlap)
+    throw SceneError(
+        s.resolved.at_path("grains.positions")->mark, "grains.positions",
+        fmt::format("grains {} and {} overlap by {:.1f}% of their summed radii (at "
+                    "most {:.0f}%: the Hertz law's range); {}",
+                    w.a, w.b, 100 * w.overlap, 100 * io::kMaxFileOverlap,
+                    w.overlap > 0.999 ? "they sit at one position" : "move them apart"));
+}
+dem::Grains grains_of(const scene::Scene& s, std::array<double, 3>& container);
+}  // namespace
+
 dem::Grains initial_grains(const scene::Scene& s, std::array<double, 3>& container) {
+  dem::Grains g = grains_of(s, container);
+  check_start(s, g, container);
+  return g;
+}
+
+namespace {
+dem::Grains grains_of(const scene::Scene& s, std::array<double, 3>& container) {
   container = s.container;
   if (s.grains) {
     const auto& c = *s.grains;
@@ -183,6 +266,13 @@ dem::Grains initial_grains(const scene::Scene& s, std::array<double, 3>& contain
   }
   if (s.bed) {
     io::GrainFile f = io::read_grain_file(s.bed->file);
+    // The bed settled under its own density: another one would start it
+    // out of equilibrium (and its mass would not be the file's).
+    if (std::abs(f.density - s.material.density) > 1e-9 * f.density)
+      throw SceneError(s.resolved.at_path("material.density")->mark, "material.density",
+                       fmt::format("{} kg/m^3, but the bed file {} was made with {} kg/m^3; set "
+                                   "material.density: {} or make a bed with this density",
+                                   s.material.density, s.bed->file, f.density, f.density));
     container = f.container;
     dem::Grains g = std::move(f.grains);
     for (size_t i = 0; i < g.size(); ++i) g.id[i] = static_cast<std::uint32_t>(i);
@@ -190,5 +280,6 @@ dem::Grains initial_grains(const scene::Scene& s, std::array<double, 3>& contain
   }
   return {};
 }
+}  // namespace
 
 }  // namespace sandfish::run

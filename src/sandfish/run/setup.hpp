@@ -36,6 +36,19 @@ double smallest_radius(const scene::Scene& s);
 
 dem::EngineParams engine_params(const scene::Scene& s, double dt);
 
+// The number of grains a scene will hold, before building them (a bed
+// file's row count is read without its data), and the key that sets it.
+struct GrainCount {
+  double n = 0;
+  std::string key;  // pour.count, container.size, bed.file or grains.positions
+};
+GrainCount expected_grains(const scene::Scene& s);
+// Bytes a run of n grains takes at its peak (measured: docs/benchmark.md).
+double memory_estimate(const scene::Scene& s, double n);
+// Refuses (SceneError at the key that sets the count) a scene whose estimate
+// exceeds max_bytes (0: three quarters of the machine's memory).
+void check_memory(const scene::Scene& s, double max_bytes);
+
 // Initial grains from the scene's grains, pour or bed section. For a bed
 // file, `container` is set to the file's container.
 dem::Grains initial_grains(const scene::Scene& s, std::array<double, 3>& container);

@@ -61,8 +61,20 @@ std::string text(const std::array<double, 2>& v) {
 
 // The four coefficients of an RFT force law (rft/rft.hpp holds Table 2's).
 std::vector<Field> law_fields(const rft::ForceLaw& l) {
-  return {num("C_S", text(l.C_S), "N", "C_S."), num("C_F", text(l.C_F), "N", "C_F."),
-          num("C_L", text(l.C_L), "N", "C_L."), num("gamma", text(l.gamma), "", "gamma.")};
+  // Table 2's are 0.01-2 N and gamma 1.2-9.5; the bounds keep a typo from
+  // giving speeds of 1e7 m/s.
+  // C_L may be negative (Table 2's is -1.74 N for the body).
+  auto coefficient = [](const char* key, double v, double lo) {
+    return num(key, text(v), "N", std::string(key) + ".")
+        .range(lo, 1e3)
+        .because(lo < 0 ? "a force coefficient of a few newtons at most"
+                        : "a drag coefficient of a few newtons at most, not negative");
+  };
+  return {coefficient("C_S", l.C_S, 0), coefficient("C_F", l.C_F, 0),
+          coefficient("C_L", l.C_L, -1e3),
+          num("gamma", text(l.gamma), "", "gamma.")
+              .range(0, 1e3)
+              .because("Table 2's gamma is 1.2-9.5")};
 }
 
 Field build_schema() {
@@ -93,7 +105,9 @@ Field build_schema() {
       }(),
       sec("time", "Time integration.",
           {
-              num("duration", "0.1", "s", "Simulated time (kind `grains`).").positive(),
+              num("duration", "0.1", "s", "Simulated time (kind `grains`).")
+                  .range(0, 1e5, true)
+                  .because("a paper-scale bed would take years beyond that"),
               val("dt", Type::FloatOrAuto, "auto", "s",
                   "Time step. `auto` resolves the shortest expected contact (at "
                   "`impact_speed`) with `steps_per_contact` steps. An explicit dt that gives "
@@ -106,17 +120,22 @@ Field build_schema() {
               num("impact_speed", "1.0", "m/s",
                   "Fastest relative speed expected at a contact; sets the shortest contact "
                   "duration.")
-                  .positive(),
+                  .range(0, 100, true)
+                  .because("glass beads shatter far below 100 m/s; the Hertz law does not hold"),
           },
           false),
       sec("material", "Contact law (paper eq. 2, Table 1 'Simulation').",
           {
-              num("density", text(defaults::density), "kg/m^3", "Grain density.").positive(),
+              num("density", text(defaults::density), "kg/m^3", "Grain density.")
+                  .range(1, 3e4)
+                  .because("solids lie between foams and osmium, 22,600 kg/m^3"),
               num("k", text(defaults::k), "kg s^-2 m^-1/2",
                   "Hertz stiffness k in F_n = k d^1.5 - G_n v_n d^0.5.")
-                  .positive(),
+                  .range(1, 1e11)
+                  .because("from hydrogel beads to diamond spheres of millimetres"),
               num("G_n", text(defaults::G_n), "kg m^-1/2 s^-1", "Viscoelastic damping G_n.")
-                  .nonnegative(),
+                  .range(0, 1e6)
+                  .because("far beyond critical damping for any grain k allows"),
               num("mu_pp", text(defaults::mu_pp), "", "Grain-grain sliding friction coefficient.")
                   .range(0, 10),
               num("mu_pw", text(defaults::mu_pw), "",
@@ -146,30 +165,45 @@ Field build_schema() {
                   .range(0, 1),
           },
           false),
-      val("gravity", Type::Vec3, text(defaults::gravity), "m/s^2", "Gravitational acceleration."),
+      val("gravity", Type::Vec3, text(defaults::gravity), "m/s^2", "Gravitational acceleration.")
+          .range(-1000, 1000)
+          .because("up to a centrifuge's 100 g per component"),
       sec("container", "The box holding the grains: floor and four side walls, open top.",
           {
               val("size", Type::Vec3, text(defaults::container), "m",
                   "Inner size (x, y, z); the floor is z = 0, walls at x = 0, Lx and y = 0, "
-                  "Ly. z is the height of the side walls, which extend upward without limit."),
+                  "Ly. z is the height of the side walls, which extend upward without limit.")
+                  .range(0, 10, true)
+                  .because("a laboratory bed; a larger box holds more grains than any memory"),
           },
           false),
       sec("grains", "Explicit grains (small scenes and tests).",
           {
               val("diameter", Type::FloatList, "[3.0e-3]", "m",
-                  "One diameter for all grains, or one per grain."),
-              val("positions", Type::Vec3List, "", "m", "Centre of each grain."),
+                  "One diameter for all grains, or one per grain.")
+                  .range(0, 0.1, true)
+                  .because("grains of up to 10 cm"),
+              val("positions", Type::Vec3List, "", "m", "Centre of each grain.")
+                  .range(-10, 10)
+                  .because("within the container's 10 m limit"),
               val("velocities", Type::Vec3List, "[]", "m/s",
-                  "Initial velocity of each grain; empty means at rest."),
+                  "Initial velocity of each grain; empty means at rest.")
+                  .range(-100, 100)
+                  .because("impact speeds beyond 100 m/s break the Hertz law"),
               val("angular_velocities", Type::Vec3List, "[]", "rad/s",
-                  "Initial angular velocity of each grain; empty means zero."),
+                  "Initial angular velocity of each grain; empty means zero.")
+                  .range(-1e5, 1e5)
+                  .because("a 3 mm grain spinning faster has a surface speed beyond 100 m/s"),
           }),
       sec("pour", "Pour a bidisperse mix into the container from a loose lattice.",
           {
               val("diameters", Type::FloatList, text(defaults::pour_diameters), "m",
-                  "Grain diameters."),
+                  "Grain diameters.")
+                  .range(0, 0.1, true)
+                  .because("grains of up to 10 cm"),
               val("fractions", Type::FloatList, text(defaults::pour_fractions), "",
-                  "Number fraction of each diameter; must sum to 1."),
+                  "Number fraction of each diameter; must sum to 1.")
+                  .range(0, 1),
               [] {
                 Field f = val("count", Type::Int, "0", "",
                               "Number of grains; 0 derives it from `volume_fraction` and the "
@@ -187,13 +221,16 @@ Field build_schema() {
                   "Random offset of lattice sites, in largest diameters.")
                   .range(0, 0.5),
               num("drop_speed", "0.0", "m/s", "Initial downward speed of poured grains.")
-                  .nonnegative(),
+                  .range(0, 100)
+                  .because("impact speeds beyond 100 m/s break the Hertz law"),
               val("target_height", Type::FloatOrAuto, "auto", "m",
                   "After settling, grains whose centre is above this height are removed; "
-                  "`auto` keeps them all."),
+                  "`auto` keeps them all.")
+                  .range(0, 10, true)
+                  .because("a height within the container's 10 m limit"),
               num("settle_speed", "0.01", "m/s",
                   "The bed counts as settled when the fastest grain is slower than this.")
-                  .positive(),
+                  .range(0, 10, true),
               num("settle_quantile", "1.0", "",
                   "Settled when this fraction of the grains is slower than settle_speed: 1 "
                   "waits for the fastest grain; 0.999 ignores the few surface grains that "
@@ -201,10 +238,12 @@ Field build_schema() {
                   .range(0.5, 1.0),
               num("settle_time_max", "3.0", "s",
                   "Give up (with an error) if not settled after this much simulated time.")
-                  .positive(),
+                  .range(0, 1e3, true)
+                  .because("a bed settles in seconds"),
               num("relax_time", "0.05", "s",
                   "Simulated time to settle again after trimming to `target_height`.")
-                  .nonnegative(),
+                  .range(0, 1e3)
+                  .because("a bed settles in seconds"),
           }),
       sec("swimmer",
           "The 60-link sandfish (btMultiBody) driven by the travelling wave y = A sin(2 pi "
@@ -216,30 +255,37 @@ Field build_schema() {
                   "A body mesh file to use instead of `body` (x: tail to snout, y lateral, z "
                   "up; convex cross-sections, symmetric in y and z)."),
               num("scale", "0.001", "", "Mesh units to metres (the shipped meshes are in mm).")
-                  .positive(),
+                  .range(0, 100, true),
               [] {
                 Field f = val("segments", Type::Int, "60", "", "Number of segments.");
                 f.range(2, 1000);
                 return f;
               }(),
               num("mass", "0.014", "kg", "Total mass; segment masses scale as width cubed.")
-                  .positive(),
+                  .range(1e-6, 1e3)
+                  .because("from a milligram larva to a large robot"),
               num("a_over_lambda", text(defaults::a_over_lambda), "",
                   "Wave amplitude over wavelength, A / lambda.")
-                  .range(0, 1, true),
+                  .range(0, 0.5, true)
+                  .because("beyond 0.5 neighbouring segments fold onto each other"),
               num("frequency", text(defaults::frequency), "Hz", "Undulation frequency f.")
-                  .positive(),
-              num("periods", text(defaults::periods), "", "Wavelengths along the body.").positive(),
+                  .range(0, 100, true)
+                  .because("sandfish undulate at 2-4 Hz; at 100 Hz a cycle lasts 10 ms"),
+              num("periods", text(defaults::periods), "", "Wavelengths along the body.")
+                  .range(0, 10, true),
               num("incline_deg", "0", "deg",
                   "Tilt of the plane of motion about the world y axis; the forward direction "
                   "points down-slope (the paper's entry angle is 22).")
                   .range(-90, 90),
-              num("heading_deg", "0", "deg", "Direction of the wave axis within the plane."),
+              num("heading_deg", "0", "deg", "Direction of the wave axis within the plane.")
+                  .range(-360, 360),
               val("position", Type::Vec3, "[0, 0, 0]", "m",
-                  "World position of the tail tip at t = 0."),
+                  "World position of the tail tip at t = 0.")
+                  .range(-10, 10)
+                  .because("within the container's 10 m limit"),
               num("actuation_start", "0", "s",
                   "The body holds its t = 0 shape until this time, then undulates.")
-                  .nonnegative(),
+                  .range(0, 1e3),
               choice("solver", {"mlcp", "sequential_impulse"}, defaults::solver,
                      "Bullet constraint solver for the 59 joint motors: `mlcp` (Dantzig, exact; "
                      "tracking error ~1e-15 rad) or `sequential_impulse` (iterative)."),
@@ -252,7 +298,9 @@ Field build_schema() {
               }(),
               val("depth", Type::FloatOrAuto, "auto", "m",
                   "Kind `swim`: depth of the body's top surface below the bed surface (paper: "
-                  "0.039); `auto` uses position[2] as the height of the body axis."),
+                  "0.039); `auto` uses position[2] as the height of the body axis.")
+                  .range(0, 10, true)
+                  .because("within the container's 10 m limit"),
               [] {
                 Field f = val("coupling_substeps", Type::Int, "1", "",
                               "Kind `swim`: DEM steps per multibody step. 1 couples every step; "
@@ -266,11 +314,12 @@ Field build_schema() {
                   "Kind `swim`: integrate only the grains within this distance of the body's "
                   "bounding box (the column above it included); the others are frozen in place "
                   "(docs/physics.md, \"Active region\"). 0 integrates every grain.")
-                  .nonnegative(),
+                  .range(0, 10),
               num("max_tracking_error", "0.01", "rad",
                   "Guard: stop the run when a joint is further than this from its prescribed "
                   "angle.")
-                  .positive(),
+                  .range(0, 3.15, true)
+                  .because("an angle error beyond pi means nothing"),
               [] {
                 Field f = val("steps_per_cycle", Type::Int, "2500", "",
                               "Time steps per undulation cycle in a `vacuum` scene (dt = 1 / "
@@ -288,7 +337,8 @@ Field build_schema() {
               num("depth", text(defaults::rft_depth), "m",
                   "Depth of the body axis below the surface at the body's centre (paper: top "
                   "3.9 cm deep, 1.6 cm tall: 4.7 cm).")
-                  .positive(),
+                  .range(0, 10, true)
+                  .because("within the container's 10 m limit"),
               [] {
                 Field f = val("cycles", Type::Int, std::to_string(defaults::rft_cycles), "",
                               "Undulation cycles (3dof).");
@@ -323,28 +373,37 @@ Field build_schema() {
                   "A rod mesh file to use instead of `rod` (x along the axis, convex "
                   "cross-sections)."),
               num("scale", "0.001", "", "Mesh units to metres (the shipped meshes are in mm).")
-                  .positive(),
+                  .range(0, 100, true),
               num("depth", "0.076", "m",
                   "Depth of the rod's axis below the bed surface (paper: 7.6 cm).")
-                  .positive(),
+                  .range(0, 10, true)
+                  .because("within the container's 10 m limit"),
               val("position", Type::Vec3, "[0.1, 0.075, 0]", "m",
-                  "Start position of the rod's centre (x, y; z is set by `depth`)."),
+                  "Start position of the rod's centre (x, y; z is set by `depth`).")
+                  .range(-10, 10)
+                  .because("within the container's 10 m limit"),
               choice("motion", {"constant", "oscillate"}, "constant",
                      "`constant`: velocity `speed` at `angle_deg` to the rod's axis; "
                      "`oscillate`: lateral oscillation normal to the axis, y = A sin(2 pi f t)."),
-              num("speed", "0.01", "m/s", "Speed of the constant-velocity motion.").positive(),
+              num("speed", "0.01", "m/s", "Speed of the constant-velocity motion.")
+                  .range(0, 100, true)
+                  .because("impact speeds beyond 100 m/s break the Hertz law"),
               num("angle_deg", "90", "deg",
                   "Angle psi between the velocity and the rod's axis (90: broadside, 0: "
-                  "along the axis)."),
+                  "along the axis).")
+                  .range(-360, 360),
               num("heading_deg", "0", "deg",
                   "Direction of motion in the horizontal plane, from +x (constant); the "
-                  "rod's axis is at heading - angle."),
-              num("amplitude", "0.0159", "m", "Amplitude A of the oscillation.").positive(),
-              num("frequency", "1", "Hz", "Frequency f of the oscillation.").positive(),
+                  "rod's axis is at heading - angle.")
+                  .range(-360, 360),
+              num("amplitude", "0.0159", "m", "Amplitude A of the oscillation.")
+                  .range(0, 10, true)
+                  .because("within the container's 10 m limit"),
+              num("frequency", "1", "Hz", "Frequency f of the oscillation.").range(0, 100, true),
               num("start_time", "0.02", "s",
                   "Settling time with the rod held before it moves (grains overlapping the "
                   "rod are removed at t = 0).")
-                  .nonnegative(),
+                  .range(0, 1e3),
               num("average_from", "0.5", "",
                   "Constant motion: the steady force is averaged from this fraction of the "
                   "run's moving time to its end (skips the start-up transient).")
@@ -352,7 +411,7 @@ Field build_schema() {
               num("active_margin", "0.03", "m",
                   "Integrate only grains within this distance of the rod's box (the column "
                   "above included); 0 integrates every grain (docs/physics.md).")
-                  .nonnegative(),
+                  .range(0, 10),
           }),
       sec("bed", "Start from a prepared bed file (written by a `bed` scene).",
           {
@@ -363,16 +422,18 @@ Field build_schema() {
               val("dir", Type::OutPath, "", "",
                   "Run folder; empty means runs/<name>. `-o DIR` overrides."),
               num("thermo_interval", "0.01", "s", "Interval of the printed thermo table.")
-                  .positive(),
+                  .range(0, 1e5, true),
               num("observables_interval", "0.001", "s", "Interval of time series in /observables.")
-                  .positive(),
+                  .range(0, 1e5, true),
               num("snapshot_interval", "0", "s",
                   "Interval of grain snapshots (position, velocity, radius) for ParaView; 0 "
                   "writes the first and last state only.")
-                  .nonnegative(),
-              num("checkpoint_interval", "600", "s",
-                  "Wall-clock seconds between checkpoints of long runs; 0 disables.")
-                  .nonnegative(),
+                  .range(0, 1e5),
+              num("checkpoint_interval", "120", "s",
+                  "Wall-clock seconds between checkpoints of long runs (a kill loses at most "
+                  "this much work; a checkpoint of the 181,000-grain paper bed costs about "
+                  "0.2 s); 0 disables.")
+                  .range(0, 1e6),
           },
           false),
   };
@@ -447,7 +508,9 @@ std::string path_of(const std::string& parent, const std::string& key) {
 void check_range(const Field& f, const std::string& path, const Value& v, double x) {
   const bool below = f.min_exclusive ? !(x > f.min) : !(x >= f.min);
   if (below || x > f.max)
-    throw SceneError(v.mark, path, fmt::format("must be {}, got {}", range_text(f), v.scalar));
+    throw SceneError(v.mark, path,
+                     fmt::format("must be {}, got {}{}", range_text(f), v.scalar,
+                                 f.why.empty() ? "" : " (" + f.why + ")"));
 }
 
 Value scalar_like(const Value& v, std::string text) {
@@ -557,9 +620,14 @@ Value resolve_value(const Field& f, const std::string& path, const Value& v) {
         throw SceneError(v.mark, path, "expected the path of a file");
       fs::path p(v.scalar);
       if (p.is_relative() && v.mark.line > 0) p = fs::path(v.mark.file).parent_path() / p;
-      if (!fs::is_regular_file(p))
+      if (!fs::exists(p))
         throw SceneError(v.mark, path,
                          "file '" + v.scalar + "' not found (looked for " + p.string() + ")");
+      if (!fs::is_regular_file(p))
+        throw SceneError(v.mark, path,
+                         "'" + v.scalar + "' is not a regular file (" +
+                             (fs::is_directory(p) ? "a directory" : "a FIFO, socket or device") +
+                             "); name a file");
       return scalar_like(v, fs::absolute(p).lexically_normal().string());
     }
     case Type::OutPath:
@@ -615,7 +683,8 @@ void markdown_table(const Field& f, std::ostringstream& md) {
            : g.def.empty() ? "—"
                            : "`" + g.def + "`")
        << " | " << (g.unit.empty() ? "—" : g.unit) << " | "
-       << (range_text(g).empty() ? "—" : range_text(g)) << " | " << g.doc << " |\n";
+       << (range_text(g).empty() ? "—" : range_text(g)) << (g.why.empty() ? "" : " (" + g.why + ")")
+       << " | " << g.doc << " |\n";
   }
 }
 

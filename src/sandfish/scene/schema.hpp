@@ -36,6 +36,7 @@ struct Field {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
+  std::string why;                   // the reason for the range (docs and refusals)
   std::vector<std::string> choices;  // Enum
   std::vector<Field> fields;         // Map
 
@@ -48,6 +49,10 @@ struct Field {
   }
   Field& positive() { return range(0, std::numeric_limits<double>::infinity(), true); }
   Field& nonnegative() { return range(0, std::numeric_limits<double>::infinity(), false); }
+  Field& because(std::string reason) {
+    why = std::move(reason);
+    return *this;
+  }
 };
 
 // The root schema of a scene file.

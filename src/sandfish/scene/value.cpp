@@ -59,7 +59,19 @@ SourceMark mark_of(const YAML::Mark& m, const std::string& origin) {
   return SourceMark{origin, m.line + 1, m.column + 1};
 }
 
-Value convert(const YAML::Node& n, const std::string& origin) {
+// A scene is a few hundred values; a grain list of a test scene a few
+// thousand. More than this is a YAML alias bomb (aliases expand into copies)
+// or a file that is not a scene.
+constexpr std::size_t kMaxValues = 2'000'000;
+constexpr std::uintmax_t kMaxSceneBytes = 16u << 20;
+
+Value convert(const YAML::Node& n, const std::string& origin, std::size_t& budget) {
+  if (budget == 0)
+    throw SceneError(mark_of(n.Mark(), origin), "",
+                     "more than 2,000,000 values (YAML aliases that expand into copies?); a "
+                     "scene holds settings, and many grains belong in a bed file (bed: {file: "
+                     "...})");
+  --budget;
   Value v;
   v.mark = mark_of(n.Mark(), origin);
   switch (n.Type()) {
@@ -73,7 +85,7 @@ Value convert(const YAML::Node& n, const std::string& origin) {
       break;
     case YAML::NodeType::Sequence:
       v.kind = Value::Kind::Seq;
-      for (const auto& item : n) v.seq.push_back(convert(item, origin));
+      for (const auto& item : n) v.seq.push_back(convert(item, origin, budget));
       break;
     case YAML::NodeType::Map:
       v.kind = Value::Kind::Map;
@@ -86,7 +98,7 @@ Value convert(const YAML::Node& n, const std::string& origin) {
                            "YAML merge keys ('<<') are not supported; put the shared values in "
                            "another scene file and write 'base: that.yaml' instead");
         if (v.index_of(key) >= 0) throw SceneError(km, key, "duplicate key");
-        v.map.emplace_back(key, convert(kv.second, origin));
+        v.map.emplace_back(key, convert(kv.second, origin, budget));
         v.key_marks.push_back(km);
       }
       break;
@@ -99,7 +111,8 @@ Value convert(const YAML::Node& n, const std::string& origin) {
 Value parse_yaml(const std::string& text, const std::string& origin) {
   try {
     YAML::Node root = YAML::Load(text);
-    Value v = convert(root, origin);
+    std::size_t budget = kMaxValues;
+    Value v = convert(root, origin, budget);
     if (v.is_null()) {
       v.kind = Value::Kind::Map;
       v.mark = SourceMark{origin, 1, 1};
@@ -111,6 +124,23 @@ Value parse_yaml(const std::string& text, const std::string& origin) {
 }
 
 Value load_yaml_file(const std::string& path) {
+  // Only a regular file of sensible size: a directory, FIFO or device would
+  // block or never end (/dev/zero).
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st))
+    throw SceneError(SourceMark{path, 0, 0}, "", "cannot open scene file (no such file)");
+  if (!fs::is_regular_file(st))
+    throw SceneError(SourceMark{path, 0, 0}, "",
+                     std::string("not a regular file (") +
+                         (fs::is_directory(st) ? "a directory" : "a FIFO, socket or device") +
+                         "); a scene is a YAML file");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxSceneBytes)
+    throw SceneError(SourceMark{path, 0, 0}, "",
+                     "the file is " + std::to_string(size >> 20) +
+                         " MiB, more than a scene's 16 MiB limit; many grains belong in a bed "
+                         "file (bed: {file: ...})");
   std::ifstream in(path);
   if (!in) throw SceneError(SourceMark{path, 0, 0}, "", "cannot open scene file");
   std::stringstream ss;
@@ -155,6 +185,11 @@ Value load_chain(const std::string& path, std::set<std::string>& seen) {
     throw SceneError(
         bm, "base",
         "parent scene '" + base->scalar + "' not found (looked for " + parent.string() + ")");
+  if (!fs::is_regular_file(parent))
+    throw SceneError(bm, "base",
+                     "parent scene '" + base->scalar + "' is not a regular file (" +
+                         (fs::is_directory(parent) ? "a directory" : "a FIFO, socket or device") +
+                         "); name a YAML scene file");
   seen.insert(canon);
   if (seen.count(fs::weakly_canonical(parent).string()))
     throw SceneError(bm, "base", "'base:' chain loops back to " + parent.string());

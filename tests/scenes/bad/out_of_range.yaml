@@ -1,4 +1,4 @@
-# expect: {file}:4:12: material.density: must be > 0, got -2470
+# expect: {file}:4:12: material.density: must be >= 1 and <= 30000, got -2470 (solids lie between foams and osmium, 22,600 kg/m^3)
 kind: grains
 material:
   density: -2470

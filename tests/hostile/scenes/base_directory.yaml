@@ -1,0 +1,3 @@
+# expect: 65 | base: parent scene '.' is not a regular file
+base: .
+kind: grains

@@ -1,0 +1,6 @@
+# expect: 65 | material.density: must be
+kind: grains
+time: {duration: 0.01}
+container: {size: [0.02, 0.02, 0.02]}
+material: {density: 1e300}
+grains: {positions: [[0.01, 0.01, 0.0015]]}

@@ -1,0 +1,5 @@
+# expect: 65 | time.dt
+kind: grains
+time: {duration: 0.01, dt: 0}
+container: {size: [0.02, 0.02, 0.02]}
+grains: {positions: [[0.01, 0.01, 0.0015]]}
