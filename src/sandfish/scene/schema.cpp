@@ -431,8 +431,8 @@ Field build_schema() {
                   .range(0, 1e5),
               num("checkpoint_interval", "120", "s",
                   "Wall-clock seconds between checkpoints of long runs (a kill loses at most "
-                  "this much work; a checkpoint of the 181,000-grain paper bed costs about "
-                  "0.2 s); 0 disables.")
+                  "this much work; a checkpoint of the 181,000-grain paper bed costs 0.32 s "
+                  "on 2 cores, 0.3 % of the run); 0 disables.")
                   .range(0, 1e6),
           },
           false),
