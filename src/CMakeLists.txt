@@ -24,6 +24,7 @@ add_library(sandfish_lib
   sandfish/run/grain_run.cpp
   sandfish/run/bed_kind.cpp
   sandfish/run/vacuum.cpp
+  sandfish/run/visual.cpp
   sandfish/run/rft_run.cpp
   sandfish/run/swim_kind.cpp
   sandfish/run/drag_kind.cpp

@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
                   "Refuse a run estimated to need more memory, in GB (default: three quarters "
                   "of this machine's)")
       ->check(CLI::PositiveNumber);
+  std::string author;
+  run->add_option("--author", author,
+                  "The author recorded in run.h5 (/h5md/author; default $SANDFISH_AUTHOR or the "
+                  "login name)");
   std::uint64_t stop_after = 0;
   run->add_option("--stop-after-step", stop_after,
                   "Stop as Ctrl-C does right after step N: checkpoint, results left partial "
@@ -112,6 +116,7 @@ int main(int argc, char** argv) {
     opt.quiet = quiet;
     opt.interrupt_after_step = stop_after;
     opt.overwrite = overwrite;
+    opt.author = author;
     opt.max_memory = max_memory_gb * 1e9;
     opt.command_line = cmdline;
     sandfish::run::run_scene(scene, opt);

@@ -39,3 +39,22 @@ add_test(NAME cli.hostile_inputs
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/hostile/run_hostile.py $<TARGET_FILE:sandfish>
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/hostile --fuzz-seconds 45)
 set_tests_properties(cli.hostile_inputs PROPERTIES TIMEOUT 900)
+
+# ParaView (Debian's pvpython under an Xvfb the test starts) reads a swim and
+# a drag run through run.xmf with both XDMF readers and renders them.
+find_program(PVPYTHON pvpython)
+find_program(XVFB Xvfb)
+if(PVPYTHON AND XVFB)
+  add_test(NAME cli.paraview
+    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_paraview.py $<TARGET_FILE:sandfish>
+            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/paraview)
+  set_tests_properties(cli.paraview PROPERTIES TIMEOUT 900)
+else()
+  message(WARNING "pvpython or Xvfb not found: the ParaView test is not built "
+                  "(scripts/install-deps.sh installs paraview, python3-paraview and xvfb)")
+endif()
+
+# Every HDF5 file of a bed, swim and drag run against the H5MD 1.1 rules.
+add_test(NAME cli.h5md_conformance
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/io/test_h5md_conformance.py
+          $<TARGET_FILE:sandfish> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/h5md)

@@ -64,7 +64,11 @@ with open(f"{d}/summary.json") as fh:
     s = json.load(fh)
 expect(s["grains"] == 4, "summary grains")
 xmf = open(f"{d}/run.xmf").read()
-expect("run.h5:/particles/grains/position/value" in xmf and "Temporal" in xmf, "xdmf sidecar")
+expect("run.h5:/xdmf/grains/position_0" in xmf and "Temporal" in xmf, "xdmf sidecar")
+with h5py.File(f"{d}/run.h5", "r") as f:  # its views are the snapshots, not copies
+    v = f["particles/grains/position/value"]
+    expect(all(np.array_equal(f[f"xdmf/grains/position_{k}"][()], v[k]) for k in range(v.shape[0]))
+           and f["xdmf/grains/position_0"].is_virtual, "xdmf views map the snapshots")
 
 # --stop-after-step stops as Ctrl-C does (exit 130, a checkpoint, results
 # left partial); --resume finishes the run, the same as an uninterrupted one.

@@ -110,6 +110,12 @@ TEST(HertzLaw, PaperRestitutionAtTenthMetrePerSecond) {
   EXPECT_NEAR(ref.restitution, 0.87, 0.01);
 }
 
+namespace sandfish::contact {
+void PrintTo(LawKind k, std::ostream* os) {
+  *os << (k == LawKind::Paper ? "paper" : "hertz_mindlin");
+}
+}  // namespace sandfish::contact
+
 // Both laws share the normal force, so head-on impacts (no tangential
 // motion) must match the reference under either.
 class HeadOnImpact : public ::testing::TestWithParam<std::tuple<bool, double, contact::LawKind>> {};

@@ -276,6 +276,6 @@ TEST(Results, NameThatIsNotUtf8StillWritesTheSummary) {
   ASSERT_NO_THROW(run::run_scene(s, opt));
   std::ifstream f(dir + "/summary.json");
   const json j = json::parse(f);
-  EXPECT_EQ(j["scene"].get<std::string>(), "caf\xef\xbf\xbd");  // U+FFFD
+  EXPECT_EQ(j["name"].get<std::string>(), "caf\xef\xbf\xbd");  // U+FFFD
   EXPECT_TRUE(fs::exists(dir + "/run.h5"));
 }

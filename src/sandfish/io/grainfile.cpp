@@ -8,6 +8,7 @@
 
 #include "sandfish/errors.hpp"
 #include "sandfish/io/h5.hpp"
+#include "sandfish/version.hpp"
 
 namespace sandfish::io {
 
@@ -60,6 +61,28 @@ void write_grain_file(const std::string& path, const GrainFile& f) {
     write_doubles(g, "angular_velocity", interleave(s.wx, s.wy, s.wz), {n, 3}, "rad s-1");
     write_doubles(g, "radius", s.r, {n}, "m");
     write_ints(g, "id", std::vector<std::int64_t>(s.id.begin(), s.id.end()), {n});
+    // H5MD 1.1 (the grains as a particles group of time-independent elements:
+    // the same datasets, hard-linked, so readers of either layout find them).
+    Handle h5md = require_group(file, "/h5md");
+    attr_ints(h5md, "version", {1, 1});
+    attr_string(require_group(file, "/h5md/author"), "name",
+                f.author.empty() ? "unknown" : f.author);
+    Handle creator = require_group(file, "/h5md/creator");
+    attr_string(creator, "name", "sandfish");
+    attr_string(creator, "version", std::string(kVersion) + " (" + kGitVersion + ")");
+    Handle units = require_group(file, "/h5md/modules/units");
+    attr_ints(units, "version", {1, 0});
+    attr_string(units, "system", "SI");
+    Handle pg = require_group(file, "/particles/grains");
+    for (const char* d : {"position", "velocity", "angular_velocity", "radius", "id"}) {
+      const std::string src = std::string("/grains/") + d;
+      if (H5Lcreate_hard(file, src.c_str(), pg, d, H5P_DEFAULT, H5P_DEFAULT) < 0)
+        throw IoError(tmp + ": HDF5: cannot link " + src + system_reason());
+    }
+    Handle box = require_group(file, "/particles/grains/box");
+    attr_int(box, "dimension", 3);
+    attr_strings(box, "boundary", {"none", "none", "none"});
+    write_doubles(box, "edges", {f.container[0], f.container[1], f.container[2]}, {3}, "m");
     if (!f.state.empty()) {
       Handle st = require_group(file, "/state");
       for (const auto& [name, v] : f.state.all()) write_doubles(st, name, v, {v.size()});

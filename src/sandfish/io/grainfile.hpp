@@ -4,6 +4,8 @@
 //   /grains/{position, velocity, angular_velocity} (N x 3), radius, id (N)
 //   root attributes: format, time, step, phase, container (x, y, z), density
 //   /scene: the resolved scene that wrote it
+//   /h5md and /particles/grains: the same grains as an H5MD 1.1 particles
+//   group (hard links to /grains/*, with a box), so H5MD readers open it
 //   /state/<name>: a checkpoint's whole state beyond the grains (state.hpp;
 //   format sandfish-checkpoint-2), the grains then in the engine's order
 // Written to <path>.partial and renamed, so a file is whole or absent.
@@ -30,7 +32,8 @@ struct GrainFile {
   std::array<double, 3> container{0, 0, 0};
   double density = 0;
   std::string scene_yaml;
-  StateMap state;  // empty for bed files and grains-only checkpoints
+  StateMap state;      // empty for bed files and grains-only checkpoints
+  std::string author;  // /h5md/author/name
   bool whole_state() const { return format == kWholeCheckpointFormat; }
 };
 

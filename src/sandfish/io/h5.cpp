@@ -140,34 +140,31 @@ Handle open_group(hid_t file, const std::string& path) {
   return Handle(g, H5Gclose);
 }
 
-void attr_string(hid_t obj, const std::string& name, const std::string& value) {
+namespace {
+// Variable-length UTF-8 strings (H5MD 1.1 asks for them, units included).
+void write_vstrings(hid_t obj, const std::string& name, const std::vector<std::string>& values,
+                    bool scalar) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, std::max<size_t>(1, value.size()));
-  H5Tset_strpad(type, H5T_STR_NULLPAD);
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  hsize_t n = values.size();
+  Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
                  "attribute " + name),
            H5Aclose);
-  if (H5Awrite(a, type, value.empty() ? "\0" : value.c_str()) < 0)
-    fail(obj, "cannot write attribute " + name);
+  std::vector<const char*> p;
+  for (const auto& v : values) p.push_back(v.c_str());
+  if (H5Awrite(a, type, p.data()) < 0) fail(obj, "cannot write attribute " + name);
+}
+}  // namespace
+
+void attr_string(hid_t obj, const std::string& name, const std::string& value) {
+  write_vstrings(obj, name, {value}, true);
 }
 
 void attr_strings(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
-  size_t len = 1;
-  for (const auto& v : values) len = std::max(len, v.size());
-  std::vector<char> buf(len * values.size(), '\0');
-  for (size_t i = 0; i < values.size(); ++i) values[i].copy(&buf[i * len], len);
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, len);
-  H5Tset_strpad(type, H5T_STR_NULLPAD);
-  hsize_t n = values.size();
-  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
-                 "attribute " + name),
-           H5Aclose);
-  if (H5Awrite(a, type, buf.data()) < 0) fail(obj, "cannot write attribute " + name);
+  write_vstrings(obj, name, values, false);
 }
 
 namespace {

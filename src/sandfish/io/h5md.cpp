@@ -16,7 +16,7 @@ H5mdFile::H5mdFile(const std::string& final_path, const RunInfo& info)
   attr_ints(h5md, "version", {1, 1});
   {
     Handle author = require_group(file_, "/h5md/author");
-    attr_string(author, "name", "sandfish user");
+    attr_string(author, "name", info.author.empty() ? "unknown" : info.author);
     Handle creator = require_group(file_, "/h5md/creator");
     attr_string(creator, "name", "sandfish");
     attr_string(creator, "version", std::string(kVersion) + " (" + kGitVersion + ")");

@@ -22,6 +22,7 @@ struct RunInfo {
   std::string scene_yaml;    // resolved scene
   std::string command_line;  // argv joined
   std::uint64_t seed = 0;
+  std::string author;  // /h5md/author/name: --author, $SANDFISH_AUTHOR, $USER or "unknown"
 };
 
 class H5mdFile {

@@ -138,6 +138,7 @@ void write_bed_file(RunContext& ctx, const dem::Engine& e) {
   f.container = e.params().box;
   f.density = e.params().density;
   f.scene_yaml = ctx.s.resolved_yaml;
+  f.author = ctx.author();
   io::write_grain_file(ctx.dir + "/bed.h5", f);
   ctx.con.line("Bed file written to " + ctx.dir + "/bed.h5");
 }

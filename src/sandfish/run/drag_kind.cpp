@@ -8,6 +8,7 @@
 #include "sandfish/body/segments.hpp"
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
+#include "sandfish/run/visual.hpp"
 #include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {
@@ -287,6 +288,10 @@ void DragRod::summarize(json& summary, Console& con) const {
         "Oscillation: {} half-cycles, force reaches 90 % of its steady value after {:.3f} of a "
         "half-cycle on average",
         dj["half_cycles"].get<int>(), dj["mean_rise_fraction"].get<double>()));
+}
+
+void DragRod::snapshot(io::H5mdFile& h5, std::int64_t step, double t) {
+  record_body(h5, "rod", layer_->prisms(), poses_, loads_, step, t);
 }
 
 }  // namespace sandfish::run

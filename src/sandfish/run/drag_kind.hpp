@@ -29,6 +29,7 @@ class DragRod : public Body {
   void save(StateMap& s) const override;
   void step(dem::Engine* engine) override;
   void record(io::H5mdFile& h5, std::int64_t step, double t) override;
+  void snapshot(io::H5mdFile& h5, std::int64_t step, double t) override;
   // summary["drag"] (below), the rod's overlap under summary["error"], the closing lines.
   void summarize(nlohmann::json& summary, Console& con) const override;
   nlohmann::json summary() const;

@@ -160,6 +160,7 @@ void common_summary(RunContext& ctx, const dem::Engine& e, const Loop& loop, con
 RunResult run_with_grains(RunContext& ctx) {
   const scene::Scene& s = ctx.s;
   Start st = set_up(ctx);
+  if (s.bed) ctx.container = st.params.box;  // the bed file's container, in the outputs
   dem::Engine engine(st.params, std::move(st.grains));
   engine.set_clock(st.time, st.step);
   const StateMap* restore = st.state ? &*st.state : nullptr;
@@ -171,6 +172,7 @@ RunResult run_with_grains(RunContext& ctx) {
   Loop loop(s, ctx.con, *h5, ctx.dir, &engine, body.get(), st.ts.dt,
             bed ? s.pour->settle_time_max : s.time.duration);
   loop.interrupt_after(ctx.opt.interrupt_after_step);
+  loop.set_author(ctx.author());
   if (restore) {
     loop.restore(*restore);
   } else {
@@ -183,7 +185,7 @@ RunResult run_with_grains(RunContext& ctx) {
     loop.account().reset(engine);
   }
   loop.start(st.phase.empty(), !bed);
-  json summary = summary_header(s);
+  json summary = summary_header(ctx);
   if (bed) {
     prepare_bed(ctx, loop, engine, st.phase, summary);
   } else {

@@ -134,6 +134,9 @@ void Loop::observe() {
   guard(th);
   guards_.note_overlap(th.max_overlap);
   const auto step = static_cast<std::int64_t>(engine_->steps());
+  // One sample per step (H5MD: step increases), whoever asks twice.
+  if (step == last_observed_) return;
+  last_observed_ = step;
   const double t = engine_->time();
   auto put = [&](const char* name, double v, const char* unit) {
     h5_.append(std::string("/observables/") + name, step, t, v, unit);
@@ -154,7 +157,7 @@ void Loop::observe() {
   put("wall_contacts", static_cast<double>(th.wall_contacts), "");
   h5_.append("/observables/momentum", step, t, th.momentum.data(), {3}, "kg m s-1");
   h5_.append("/observables/angular_momentum", step, t, th.angular_momentum.data(), {3},
-             "kg m2 s-1");
+             "kg m+2 s-1");
 }
 
 void Loop::thermo_line() {
@@ -180,6 +183,9 @@ void Loop::snapshot() {
     for (size_t i = 0; i < n; ++i) radius[g.id[i]] = g.r[i];
     io::Handle grp = io::require_group(h5_.file(), "/particles/grains");
     io::write_doubles(grp, "radius", radius, {n}, "m");
+    std::vector<std::int64_t> id(n);  // snapshots are in grain-id order
+    for (size_t i = 0; i < n; ++i) id[i] = static_cast<std::int64_t>(i);
+    io::write_ints(grp, "id", id, {n});
     io::Handle box = io::require_group(h5_.file(), "/particles/grains/box");
     io::attr_int(box, "dimension", 3);
     io::attr_strings(box, "boundary", {"none", "none", "none"});
@@ -187,7 +193,7 @@ void Loop::snapshot() {
     io::write_doubles(box, "edges", {L[0], L[1], L[2]}, {3}, "m");
   }
   if (n != snap_n_) return;  // grain count changed (a trimmed bed): snapshots stop
-  std::vector<double> pos(3 * n), vel(3 * n);
+  std::vector<double> pos(3 * n), vel(3 * n), spin(3 * n);
   for (size_t i = 0; i < n; ++i) {
     const size_t k = 3 * g.id[i];
     pos[k] = g.x[i];
@@ -196,10 +202,16 @@ void Loop::snapshot() {
     vel[k] = g.vx[i];
     vel[k + 1] = g.vy[i];
     vel[k + 2] = g.vz[i];
+    spin[k] = g.wx[i];
+    spin[k + 1] = g.wy[i];
+    spin[k + 2] = g.wz[i];
   }
   const auto step = static_cast<std::int64_t>(engine_->steps());
   h5_.append("/particles/grains/position", step, engine_->time(), pos.data(), {n, 3}, "m");
   h5_.append("/particles/grains/velocity", step, engine_->time(), vel.data(), {n, 3}, "m s-1");
+  h5_.append("/particles/grains/angular_velocity", step, engine_->time(), spin.data(), {n, 3},
+             "rad s-1");
+  if (body_) body_->snapshot(h5_, step, engine_->time());
   snap_times_.push_back(engine_->time());
 }
 
@@ -210,6 +222,7 @@ io::GrainFile Loop::checkpoint_file(const char* format, double t, std::uint64_t 
   f.step = step;
   f.phase = phase_;
   f.scene_yaml = s_.resolved_yaml;
+  f.author = author_;
   if (engine_) {
     f.container = engine_->params().box;
     f.density = engine_->params().density;
@@ -242,6 +255,7 @@ void Loop::save(StateMap& s) const {
   s.put("loop.snapshot_times", snap_times_);
   s.put("loop.counters",
         {static_cast<double>(snap_n_), loop_s_, static_cast<double>(loop_steps_), target_});
+  s.put("loop.last_observed", static_cast<double>(last_observed_));
   const auto& a = account_.from;
   s.put("loop.account", {a.kinetic, a.potential, a.elastic, a.dissipated, a.input_work, a.exchanged,
                          account_.from_time});
@@ -257,6 +271,8 @@ void Loop::restore(const StateMap& s) {
   loop_s_ = c[1];
   loop_steps_ = static_cast<std::uint64_t>(c[2]);
   resumed_target_ = c[3];
+  if (s.has("loop.last_observed"))
+    last_observed_ = static_cast<std::int64_t>(s.get("loop.last_observed"));
   const auto& a = s.vec("loop.account", 7);
   account_.from = dem::Ledger{a[0], a[1], a[2], a[3], a[4], a[5]};
   account_.from_time = a[6];

@@ -38,6 +38,9 @@ class Body {
   virtual void step(dem::Engine* e) = 0;
   // The body's series at an observation step.
   virtual void record(io::H5mdFile& h5, std::int64_t step, double t) = 0;
+  // The body at a grain snapshot (run/visual.hpp: its particle group and
+  // its surface for ParaView); none by default.
+  virtual void snapshot(io::H5mdFile&, std::int64_t, double) {}
   // Its part of the summary, and its closing console lines.
   virtual void summarize(nlohmann::json& summary, Console& con) const = 0;
   // Its evolving state, for checkpoints (a kind restores it when it builds
@@ -68,6 +71,7 @@ class Loop {
        dem::Engine* engine, Body* body, double dt, double end_time);
 
   void set_end(double t) { end_ = t; }
+  void set_author(std::string a) { author_ = std::move(a); }  // for checkpoints' /h5md
   // The force pass of the initial state; the engine's checks of the grains
   // (engine.hpp, check_grains) fail the run as a guard does.
   void first_force_pass();
@@ -133,6 +137,8 @@ class Loop {
   // run.h5.partial marked with `what` (or the message), InstabilityError.
   [[noreturn]] void fail(const std::string& message, const std::string& what = "");
   bool guarded_ = false;
+  std::int64_t last_observed_ = -1;  // the step of the last observation
+  std::string author_;
   std::uint64_t checkpoints_ = 0;
   double checkpoint_s_ = 0;  // fail() has run: the error carries its record
   io::GrainFile checkpoint_file(const char* format, double t, std::uint64_t step) const;

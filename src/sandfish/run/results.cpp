@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "sandfish/errors.hpp"
@@ -47,9 +49,60 @@ std::unique_ptr<io::H5mdFile> results_file(RunContext& ctx,
   return std::make_unique<io::H5mdFile>(path, ctx.info());
 }
 
-nlohmann::json summary_header(const scene::Scene& s) {
+std::string RunContext::author() const {
+  if (!opt.author.empty()) return opt.author;
+  for (const char* v : {"SANDFISH_AUTHOR", "USER", "LOGNAME"})
+    if (const char* a = std::getenv(v); a && *a) return a;
+  return "unknown";
+}
+
+scene::Value RunContext::effective_scene() const {
+  scene::Value v = s.resolved;
+  if (container) {
+    scene::Value size;
+    size.kind = scene::Value::Kind::Seq;
+    for (const double x : *container) {
+      scene::Value e;
+      e.kind = scene::Value::Kind::Scalar;
+      e.scalar = fmt::format("{}", x);
+      size.seq.push_back(e);
+    }
+    if (scene::Value* c = v.find("container")) c->set("size", size, SourceMark{});
+  }
+  return v;
+}
+
+namespace {
+nlohmann::json to_json(const scene::Value& v) {
+  switch (v.kind) {
+    case scene::Value::Kind::Map: {
+      nlohmann::json j = nlohmann::json::object();
+      for (const auto& [k, x] : v.map) j[k] = to_json(x);
+      return j;
+    }
+    case scene::Value::Kind::Seq: {
+      nlohmann::json j = nlohmann::json::array();
+      for (const auto& x : v.seq) j.push_back(to_json(x));
+      return j;
+    }
+    case scene::Value::Kind::Scalar: {
+      if (v.scalar == "true" || v.scalar == "false") return v.scalar == "true";
+      char* end = nullptr;
+      const double x = std::strtod(v.scalar.c_str(), &end);
+      if (!v.scalar.empty() && end && *end == '\0' && std::isfinite(x)) return x;
+      return v.scalar;
+    }
+    default:
+      return nullptr;
+  }
+}
+}  // namespace
+
+nlohmann::json summary_header(const RunContext& ctx) {
+  const scene::Scene& s = ctx.s;
   nlohmann::json j;
-  j["scene"] = s.name;
+  j["name"] = s.name;
+  j["scene"] = to_json(ctx.effective_scene());
   j["kind"] = s.kind;
   j["sandfish_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
   return j;
@@ -62,10 +115,16 @@ RunResult write_results(RunContext& ctx, io::H5mdFile& h5, const nlohmann::json&
   // become U+FFFD instead of failing the run at its end.
   const std::string text = summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   h5.write_summary(text);
+  std::string xmf;
+  if (!snapshots.empty()) {  // the sidecar's views go into run.h5 before it closes
+    const io::XdmfLayout layout = io::xdmf_layout(h5.file(), "run.h5", grains, snapshots);
+    io::write_xdmf_views(h5.file(), layout);
+    xmf = io::xdmf_text(layout);
+  }
   h5.finish();
   std::string files = "run.h5";
-  if (!snapshots.empty()) {
-    io::write_text_atomic(dir + "/run.xmf", io::xdmf_text("run.h5", grains, snapshots));
+  if (!xmf.empty()) {
+    io::write_text_atomic(dir + "/run.xmf", xmf);
     files += ", run.xmf";
   }
   io::write_text_atomic(dir + "/summary.json", text + "\n");

@@ -24,7 +24,17 @@ struct RunContext {
   std::string dir;
   int threads = 1;   // OpenMP threads of the run
   double wall0 = 0;  // s, wall clock at the start
-  io::RunInfo info() const { return {s.resolved_yaml, opt.command_line, s.seed}; }
+  // A bed file's container, which replaces the scene's (set when loaded).
+  std::optional<std::array<double, 3>> container;
+  // The scene as this run uses it: the resolved scene, with the container
+  // the grains are in.
+  scene::Value effective_scene() const;
+  io::RunInfo info() const {
+    return {scene::to_yaml(effective_scene()), opt.command_line, s.seed, author()};
+  }
+  // The run's author for /h5md/author: --author, else $SANDFISH_AUTHOR,
+  // else the login name, else "unknown".
+  std::string author() const;
 };
 
 // With --resume, the folder's checkpoint.h5 if there is one, after checking
@@ -38,7 +48,9 @@ std::unique_ptr<io::H5mdFile> results_file(RunContext& ctx,
                                            std::optional<std::uint64_t> resume_step);
 
 // "scene", "kind" and "sandfish_version".
-nlohmann::json summary_header(const scene::Scene& s);
+// The summary's first keys: `name`, `kind`, `sandfish_version` and `scene`
+// (the effective scene as a JSON object: numbers as numbers).
+nlohmann::json summary_header(const RunContext& ctx);
 
 // Write the results (see above). `snapshots`: the grain snapshot times and
 // grain count for the XDMF sidecar (none: no sidecar). Lists the files

@@ -145,7 +145,7 @@ RunResult rft_along(RunContext& ctx, const rft::SwimConfig& cfg) {
   const double M = static_cast<double>(S.m), ns_ = static_cast<double>(S.samples);
   const double cov = S.sxy / M - S.sx / M * S.sy / M;
   const double vx = S.sxx / M - S.sx / M * S.sx / M, vy = S.syy / M - S.sy / M * S.sy / M;
-  json summary = summary_header(ctx.s);
+  json summary = summary_header(ctx);
   summary["rft_along"] = {
       {"kinematics", src},
       {"samples", S.samples},
@@ -207,7 +207,7 @@ RunResult run_rft(RunContext& ctx) {
     }
     h5.append(g + "segment_force", step, t, f.data(), {nel, 2}, "N");
   }
-  json summary = summary_header(s);
+  json summary = summary_header(ctx);
   summary["rft"] = {{"model", c.model},
                     {"body", w.body},
                     {"a_over_lambda", w.a_over_lambda},

@@ -25,6 +25,7 @@ struct RunOptions {
   // Refuse a run whose memory estimate exceeds this many bytes (0: three
   // quarters of the machine's memory).
   double max_memory = 0;
+  std::string author;  // /h5md/author/name (empty: $SANDFISH_AUTHOR, $USER)
 };
 
 struct RunResult {

@@ -10,6 +10,7 @@
 #include "sandfish/run/ledger.hpp"
 #include "sandfish/run/placement.hpp"
 #include "sandfish/run/setup.hpp"
+#include "sandfish/run/visual.hpp"
 #include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {
@@ -592,6 +593,10 @@ void SwimCoupling::summarize(json& summary, Console& con) const {
         sj["speed_oscillation_dominant_frequency_over_f"].get<int>(),
         sj["max_yaw_deg"].get<double>(), sj["cost_of_transport_j_per_kg_m"].get<double>(),
         sj["energy_balance_residual"].get<double>()));
+}
+
+void SwimCoupling::snapshot(io::H5mdFile& h5, std::int64_t step, double t) {
+  record_body(h5, "swimmer", layer_->prisms(), poses_, loads_, step, t);
 }
 
 }  // namespace sandfish::run

@@ -38,6 +38,7 @@ class SwimCoupling : public Body {
   void step(dem::Engine* engine) override;
   // Swimmer time series at the current step.
   void record(io::H5mdFile& h5, std::int64_t step, double t) override;
+  void snapshot(io::H5mdFile& h5, std::int64_t step, double t) override;
   // summary["swim"] (the measurements below), its error indicators under
   // summary["error"], and the closing lines.
   void summarize(nlohmann::json& summary, Console& con) const override;

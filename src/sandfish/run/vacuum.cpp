@@ -115,7 +115,7 @@ void VacuumSwimmer::record(io::H5mdFile& h5, std::int64_t step, double t) {
   h5.append(g + "link_position", step, t, pos.data(), {nl, 3}, "m");
   h5.append(g + "link_heading", step, t, heading.data(), {nl}, "rad");
   const auto L = sw_.angular_momentum();
-  h5.append(g + "angular_momentum", step, t, L.data(), {3}, "kg m2 s-1");
+  h5.append(g + "angular_momentum", step, t, L.data(), {3}, "kg m+2 s-1");
   h5.append(g + "tracking_error", step, t, sw_.tracking_error(), "rad");
   h5.append(g + "kinetic_energy", step, t, sw_.kinetic_energy(), "J");
   if (step == 0) return;  // the drift and momentum bounds are over the steps
@@ -183,6 +183,7 @@ RunResult run_vacuum(RunContext& ctx) {
       results_file(ctx, ckpt ? std::optional<std::uint64_t>(ckpt->step) : std::nullopt);
   Loop loop(s, ctx.con, *h5, ctx.dir, nullptr, &body, ts.dt, s.time.duration);
   loop.interrupt_after(ctx.opt.interrupt_after_step);
+  loop.set_author(ctx.author());
   if (ckpt) {
     loop.restore(ckpt->state);
     ctx.con.line(fmt::format("Resuming from {}/checkpoint.h5 at step {} (t = {:.6g} s)", ctx.dir,
@@ -191,7 +192,7 @@ RunResult run_vacuum(RunContext& ctx) {
   loop.start(!ckpt, false);
   loop.run_until(s.time.duration);
   loop.finish();
-  json summary = summary_header(s);
+  json summary = summary_header(ctx);
   summary["performance"] = {{"loop_s", loop.loop_seconds()}};
   body.summarize(summary, ctx.con);
   ctx.con.line(
