@@ -75,22 +75,14 @@ def contact_time(r):
     return 3.2180655 * (0.5 * m / K) ** 0.4
 
 
-def write_lammps(bed, dt, steps, path, mean_overlap):
-    radii = sorted(set(np.round(bed["r"], 9)))
+def write_lammps(bed, bed_h5, dt, steps, path, mean_overlap):
+    """The LAMMPS input: the data file is the bed exported by `sandfish export`
+    (atom_style sphere, one type per radius in increasing order), the input
+    script the same contact law."""
+    radii = sorted(set(bed["r"]))
     types = {r: i + 1 for i, r in enumerate(radii)}
     L = bed["container"]
-    ztop = float(bed["pos"][:, 2].max() + 0.01)
-    n = len(bed["r"])
-    with open(path + ".data", "w") as f:
-        f.write(f"sandfish benchmark bed\n\n{n} atoms\n{len(radii)} atom types\n\n")
-        f.write(f"0 {L[0]} xlo xhi\n0 {L[1]} ylo yhi\n-0.001 {2 * ztop} zlo zhi\n\nAtoms # sphere\n\n")
-        for i in range(n):
-            x, y, z = bed["pos"][i]
-            f.write(f"{i + 1} {types[round(bed['r'][i], 9)]} {2 * bed['r'][i]:.9g} {RHO} {x:.17g} {y:.17g} {z:.17g}\n")
-        f.write("\nVelocities\n\n")
-        for i in range(n):
-            v, w = bed["vel"][i], bed["omega"][i]
-            f.write(f"{i + 1} {v[0]:.17g} {v[1]:.17g} {v[2]:.17g} {w[0]:.17g} {w[1]:.17g} {w[2]:.17g}\n")
+    subprocess.run([EXE[0], "export", bed_h5, path + ".data"], check=True, capture_output=True)
     mass = {r: RHO * 4 / 3 * math.pi * r ** 3 for r in radii}
     # processors * 1 1: split along the long x axis (the default splits the
     # shrink-wrapped z axis and leaves one rank nearly empty).
@@ -218,7 +210,7 @@ def main():
         # counts, and the ratio is also taken round by round.
         configs = [(f"sf{t}", lambda t=t: run_sandfish(bpath, dt, a.steps, t, work)) for t in (1, 2)]
         if not a.no_lammps:
-            write_lammps(bed, dt, a.steps, os.path.join(work, "in.bench"), 1e-6)
+            write_lammps(bed, bpath, dt, a.steps, os.path.join(work, "in.bench"), 1e-6)
             configs += [(f"lmp{r}", lambda r=r: run_lammps(os.path.join(work, "in.bench"), r))
                         for r in (1, 2)]
         runs = {k: [] for k, _ in configs}

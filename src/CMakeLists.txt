@@ -13,6 +13,7 @@ add_library(sandfish_lib
   sandfish/io/h5.cpp
   sandfish/io/h5md.cpp
   sandfish/io/grainfile.cpp
+  sandfish/io/interchange.cpp
   sandfish/io/atomic.cpp
   sandfish/io/xdmf.cpp
   sandfish/run/console.cpp

@@ -5,9 +5,11 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "sandfish/errors.hpp"
+#include "sandfish/io/interchange.hpp"
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/runner.hpp"
 #include "sandfish/run/setup.hpp"
@@ -63,6 +65,17 @@ int main(int argc, char** argv) {
   check->add_option("scene", scene_path, "Scene file (YAML)")->required();
   check->add_option("--set", sets, "Override a scene key: --set key.path=value (repeatable)");
 
+  auto* exp = app.add_subcommand(
+      "export", "Write a bed or checkpoint file as a LAMMPS data file (atom_style sphere) or CSV");
+  std::string export_in, export_out, export_format = "auto";
+  double export_unit = 1;
+  exp->add_option("bed", export_in, "A sandfish bed or checkpoint file (HDF5)")->required();
+  exp->add_option("out", export_out, "The file to write (.data: LAMMPS, .csv: CSV)")->required();
+  exp->add_option("--format", export_format, "lammps-data, csv, or auto (by the extension)")
+      ->check(CLI::IsMember({"auto", "lammps-data", "csv"}));
+  exp->add_option("--length-unit", export_unit, "Metres per length unit of the output (1)")
+      ->check(CLI::PositiveNumber);
+
   auto* info = app.add_subcommand("info", "Version, build flags and scene kinds");
   auto* schema = app.add_subcommand("schema", "Print the scene reference (Markdown)");
 
@@ -85,6 +98,27 @@ int main(int argc, char** argv) {
       for (const auto& f : sandfish::scene::scene_schema().fields)
         if (f.key == "kind")
           for (const auto& c : f.choices) std::printf("  %s\n", c.c_str());
+      return kOk;
+    }
+    if (*exp) {
+      const auto f = sandfish::io::read_grain_file(export_in);
+      std::string fmt = export_format;
+      if (fmt == "auto") {
+        const std::string ext = std::filesystem::path(export_out).extension().string();
+        if (ext == ".data" || ext == ".lmp")
+          fmt = "lammps-data";
+        else if (ext == ".csv")
+          fmt = "csv";
+        else
+          throw sandfish::UsageError(export_out +
+                                     ": name a .data (LAMMPS) or .csv file, or give --format");
+      }
+      if (fmt == "lammps-data")
+        sandfish::io::write_lammps_data(export_out, f, export_unit);
+      else
+        sandfish::io::write_csv_grains(export_out, f, export_unit);
+      std::printf("%zu grains written to %s (%s)\n", f.grains.size(), export_out.c_str(),
+                  fmt.c_str());
       return kOk;
     }
     if (*schema) {

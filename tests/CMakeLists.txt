@@ -4,6 +4,7 @@ include(GoogleTest)
 set(SANDFISH_TEST_SOURCES
   scene/test_scene.cpp
   io/test_h5md.cpp
+  io/test_interchange.cpp
   contact/test_hertz.cpp
   contact/test_laws.cpp
   dem/test_engine.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "sandfish/contact/hertz.hpp"
 #include "sandfish/dem/engine.hpp"
@@ -20,6 +21,35 @@ inline dem::EngineParams free_space(double dt) {
   p.gravity = {0, 0, 0};
   p.dt = dt;
   return p;
+}
+
+// 100 grains of 3.0 and 3.4 mm on a lattice 0.2-0.4 mm apart, converging
+// with spin: many frictional, damped collisions in free space. scale_p and
+// scale_l: the cloud's momentum and angular-momentum scales.
+struct Cloud {
+  dem::Grains grains;
+  double scale_p = 0, scale_l = 0;
+};
+inline Cloud converging_cloud() {
+  Cloud c;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  dem::Grains& g = c.grains;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 4; ++k)
+        g.add(3.6e-3 * i, 3.6e-3 * j, 3.6e-3 * k, i % 2 ? 1.5e-3 : 1.7e-3);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.vx[i] = -20 * (g.x[i] - 7.2e-3) + 0.2 * u(rng);
+    g.vy[i] = -20 * (g.y[i] - 7.2e-3) + 0.2 * u(rng);
+    g.vz[i] = -20 * (g.z[i] - 5.4e-3) + 0.2 * u(rng);
+    g.wx[i] = 100 * u(rng);
+    g.wz[i] = 100 * u(rng);
+    const double m = grain_mass(g.r[i]);
+    c.scale_p += m * 0.3;
+    c.scale_l += m * 0.3 * 0.02;
+  }
+  return c;
 }
 
 struct Impact {

@@ -213,25 +213,9 @@ TEST(Conservation, ElasticFrictionlessGasConservesEnergy) {
 TEST(Conservation, FreeCloudConservesMomentumAndAngularMomentum) {
   dem::EngineParams p = test::free_space(2e-6);
   p.mu_pp = 0.3;
-  std::mt19937_64 rng(9);  // grains start 0.2-0.4 mm apart, converging
-  std::uniform_real_distribution<double> u(-1, 1);
-  dem::Grains g;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 5; ++j)
-      for (int k = 0; k < 4; ++k)
-        g.add(3.6e-3 * i, 3.6e-3 * j, 3.6e-3 * k, i % 2 ? 1.5e-3 : 1.7e-3);
-  double scale_p = 0, scale_l = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    // Converging velocities plus spin: many frictional, damped collisions.
-    g.vx[i] = -20 * (g.x[i] - 7.2e-3) + 0.2 * u(rng);
-    g.vy[i] = -20 * (g.y[i] - 7.2e-3) + 0.2 * u(rng);
-    g.vz[i] = -20 * (g.z[i] - 5.4e-3) + 0.2 * u(rng);
-    g.wx[i] = 100 * u(rng);
-    g.wz[i] = 100 * u(rng);
-    const double m = test::grain_mass(g.r[i]);
-    scale_p += m * 0.3;
-    scale_l += m * 0.3 * 0.02;
-  }
+  const test::Cloud c = test::converging_cloud();
+  const double scale_p = c.scale_p, scale_l = c.scale_l;
+  const dem::Grains& g = c.grains;
   dem::Engine e(p, g);
   const auto t0 = e.thermo();
   for (int s = 0; s < 20000; ++s) e.step();

@@ -24,7 +24,6 @@ import random
 import resource
 import shutil
 import signal
-import stat
 import subprocess
 import sys
 import time
@@ -123,7 +122,6 @@ os.makedirs(beds)
 
 
 def good_bed(n=50):
-    rng = np.random.default_rng(1)
     pos = np.zeros((n, 3))
     k = 0
     for i in range(5):

@@ -8,7 +8,7 @@
 
 #include "sandfish/errors.hpp"
 #include "sandfish/io/h5.hpp"
-#include "sandfish/version.hpp"
+#include "sandfish/io/h5md.hpp"
 
 namespace sandfish::io {
 
@@ -63,16 +63,7 @@ void write_grain_file(const std::string& path, const GrainFile& f) {
     write_ints(g, "id", std::vector<std::int64_t>(s.id.begin(), s.id.end()), {n});
     // H5MD 1.1 (the grains as a particles group of time-independent elements:
     // the same datasets, hard-linked, so readers of either layout find them).
-    Handle h5md = require_group(file, "/h5md");
-    attr_ints(h5md, "version", {1, 1});
-    attr_string(require_group(file, "/h5md/author"), "name",
-                f.author.empty() ? "unknown" : f.author);
-    Handle creator = require_group(file, "/h5md/creator");
-    attr_string(creator, "name", "sandfish");
-    attr_string(creator, "version", std::string(kVersion) + " (" + kGitVersion + ")");
-    Handle units = require_group(file, "/h5md/modules/units");
-    attr_ints(units, "version", {1, 0});
-    attr_string(units, "system", "SI");
+    write_h5md_header(file, f.author);
     Handle pg = require_group(file, "/particles/grains");
     for (const char* d : {"position", "velocity", "angular_velocity", "radius", "id"}) {
       const std::string src = std::string("/grains/") + d;

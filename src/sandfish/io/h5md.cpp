@@ -7,23 +7,24 @@
 
 namespace sandfish::io {
 
+void write_h5md_header(hid_t file, const std::string& author) {
+  Handle h5md = require_group(file, "/h5md");
+  attr_ints(h5md, "version", {1, 1});
+  attr_string(require_group(file, "/h5md/author"), "name", author.empty() ? "unknown" : author);
+  Handle creator = require_group(file, "/h5md/creator");
+  attr_string(creator, "name", "sandfish");
+  attr_string(creator, "version", std::string(kVersion) + " (" + kGitVersion + ")");
+  Handle units = require_group(file, "/h5md/modules/units");
+  attr_ints(units, "version", {1, 0});
+  attr_string(units, "system", "SI");
+}
+
 H5mdFile::H5mdFile(const std::string& final_path, const RunInfo& info)
     : final_(final_path), partial_(final_path + ".partial") {
   std::filesystem::remove(final_);  // an old complete file must not survive a new run
   file_ = create_file(partial_);
   attr_string(file_, "sandfish_status", "partial: running");
-  Handle h5md = require_group(file_, "/h5md");
-  attr_ints(h5md, "version", {1, 1});
-  {
-    Handle author = require_group(file_, "/h5md/author");
-    attr_string(author, "name", info.author.empty() ? "unknown" : info.author);
-    Handle creator = require_group(file_, "/h5md/creator");
-    attr_string(creator, "name", "sandfish");
-    attr_string(creator, "version", std::string(kVersion) + " (" + kGitVersion + ")");
-    Handle units = require_group(file_, "/h5md/modules/units");
-    attr_ints(units, "version", {1, 0});
-    attr_string(units, "system", "SI");
-  }
+  write_h5md_header(file_, info.author);
   Handle params = require_group(file_, "/parameters");
   write_string(params, "scene", info.scene_yaml);
   write_string(params, "command_line", info.command_line);

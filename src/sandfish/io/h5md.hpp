@@ -25,6 +25,10 @@ struct RunInfo {
   std::string author;  // /h5md/author/name: --author, $SANDFISH_AUTHOR, $USER or "unknown"
 };
 
+// /h5md of an H5MD 1.1 file: version, author, creator (sandfish and its
+// version), the units module (SI). run.h5, bed and checkpoint files.
+void write_h5md_header(hid_t file, const std::string& author);
+
 class H5mdFile {
  public:
   H5mdFile(const std::string& final_path, const RunInfo& info);

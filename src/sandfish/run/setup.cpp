@@ -12,6 +12,7 @@
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/io/grainfile.hpp"
 #include "sandfish/io/h5.hpp"
+#include "sandfish/io/interchange.hpp"
 
 namespace sandfish::run {
 
@@ -120,9 +121,13 @@ double smallest_radius(const scene::Scene& s) {
   if (s.grains) d = s.grains->diameter;
   if (s.pour) d = s.pour->diameters;
   if (s.bed) {
-    io::Handle f = io::open_file(s.bed->file);
-    io::Handle g = io::open_group(f, "/grains");
-    for (double r : io::read_doubles(g, "radius")) d.push_back(2 * r);
+    if (s.bed->format == "sandfish") {
+      io::Handle f = io::open_file(s.bed->file);
+      io::Handle g = io::open_group(f, "/grains");
+      for (double r : io::read_doubles(g, "radius")) d.push_back(2 * r);
+    } else {
+      for (double r : load_bed(s).grains.r) d.push_back(2 * r);
+    }
   }
   if (d.empty()) return 1.5e-3;
   return 0.5 * *std::min_element(d.begin(), d.end());
@@ -146,9 +151,20 @@ dem::EngineParams engine_params(const scene::Scene& s, double dt) {
   return p;
 }
 
+io::GrainFile load_bed(const scene::Scene& s) {
+  const auto& b = *s.bed;
+  if (b.format == "lammps-data")
+    return io::read_lammps_data(b.file, b.length_unit, s.container, s.material.density);
+  if (b.format == "csv")
+    return io::read_csv_grains(b.file, b.length_unit, s.container, s.material.density);
+  return io::read_grain_file(b.file);
+}
+
 GrainCount expected_grains(const scene::Scene& s) {
   if (s.grains) return {static_cast<double>(s.grains->positions.size()), "grains.positions"};
   if (s.bed) {
+    if (s.bed->format != "sandfish")
+      return {static_cast<double>(io::count_grains(s.bed->file, s.bed->format)), "bed.file"};
     io::Handle f = io::open_file(s.bed->file);
     io::Handle g = io::open_group(f, "/grains");
     const auto d = io::dataset_dims(g, "radius");
@@ -265,7 +281,7 @@ dem::Grains grains_of(const scene::Scene& s, std::array<double, 3>& container) {
     return dem::pour_lattice(spec, s.container);
   }
   if (s.bed) {
-    io::GrainFile f = io::read_grain_file(s.bed->file);
+    io::GrainFile f = load_bed(s);
     // The bed settled under its own density: another one would start it
     // out of equilibrium (and its mass would not be the file's).
     if (std::abs(f.density - s.material.density) > 1e-9 * f.density)

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sandfish/dem/engine.hpp"
+#include "sandfish/io/grainfile.hpp"
 #include "sandfish/scene/scene.hpp"
 #include "sandfish/swimmer/multibody.hpp"
 
@@ -35,6 +36,10 @@ swimmer::SwimmerConfig swimmer_config(const scene::Scene& s, double dt);
 double smallest_radius(const scene::Scene& s);
 
 dem::EngineParams engine_params(const scene::Scene& s, double dt);
+
+// The grains of a scene's `bed` section, in whichever format it names
+// (validated: io::validate).
+io::GrainFile load_bed(const scene::Scene& s);
 
 // The number of grains a scene will hold, before building them (a bed
 // file's row count is read without its data), and the key that sets it.

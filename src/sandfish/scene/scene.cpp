@@ -146,7 +146,19 @@ Scene build_scene(const Value& merged, const std::string& source) {
       if (!(d > 0)) throw SceneError(need(*p, "diameters").mark, "pour.diameters", "must be > 0");
     s.pour = c;
   }
-  if (const Value* b = r.find("bed")) s.bed = BedCfg{need(*b, "file").scalar};
+  if (const Value* b = r.find("bed")) {
+    BedCfg c;
+    c.file = need(*b, "file").scalar;
+    c.format = need(*b, "format").scalar;
+    c.length_unit = num(*b, "length_unit");
+    if (c.format == "auto") {
+      const std::string ext = std::filesystem::path(c.file).extension().string();
+      c.format = ext == ".data" || ext == ".lmp" ? "lammps-data"
+                 : ext == ".csv"                 ? "csv"
+                                                 : "sandfish";
+    }
+    s.bed = c;
+  }
   if (const Value* w = r.find("swimmer")) {
     SwimmerCfg c;
     c.body = need(*w, "body").scalar;

@@ -83,6 +83,8 @@ struct DragCfg {
 
 struct BedCfg {
   std::string file;
+  std::string format;    // sandfish | lammps-data | csv (auto resolved by extension)
+  double length_unit{};  // m per file unit (LAMMPS, CSV)
 };
 
 struct OutputCfg {

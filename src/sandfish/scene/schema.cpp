@@ -413,9 +413,22 @@ Field build_schema() {
                   "above included); 0 integrates every grain (docs/physics.md).")
                   .range(0, 10),
           }),
-      sec("bed", "Start from a prepared bed file (written by a `bed` scene).",
+      sec("bed",
+          "Start from a prepared bed: a sandfish bed file (written by a `bed` scene), a "
+          "LAMMPS data file or a CSV table (docs/interchange.md).",
           {
-              val("file", Type::Path, "", "", "The bed file (HDF5)."),
+              val("file", Type::Path, "", "", "The bed file."),
+              choice("format", {"auto", "sandfish", "lammps-data", "csv"}, "auto",
+                     "`sandfish`: HDF5 from a `bed` scene (or a checkpoint); `lammps-data`: a "
+                     "LAMMPS data file, atom_style sphere (id type diameter density x y z; "
+                     "Velocities id vx vy vz wx wy wz); `csv`: columns x, y, z, radius and "
+                     "optionally vx, vy, vz. `auto`: by the file's extension (.h5, .data, "
+                     ".csv)."),
+              num("length_unit", "1", "m",
+                  "Metres per length unit of a LAMMPS or CSV file (0.001 for millimetres); "
+                  "velocities are in length units per second.")
+                  .range(1e-9, 1e3, true)
+                  .because("from nanometres to kilometres"),
           }),
       sec("output", "What to write and how often.",
           {
