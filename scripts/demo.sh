@@ -12,7 +12,7 @@ if [ $# -gt 0 ]; then
   exec ./build/sandfish run "$1" --overwrite
 fi
 if [ ! -f runs/bed_swim_small/bed.h5 ]; then
-  ./build/sandfish run scenes/bed_swim_small.yaml
+  ./build/sandfish run scenes/bed_swim_small.yaml --overwrite
 fi
 ./build/sandfish run scenes/default.yaml --overwrite
 /usr/bin/python3 scripts/plot_swim.py runs/default
