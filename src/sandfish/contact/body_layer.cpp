@@ -105,8 +105,8 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
       const V3 F{f[0], f[1], f[2]};
       // On the grain: F at lever rg; on the segment: -F at lever rs.
       V3 tg = cross(rg, F), ts = cross(rs, F);
-      if constexpr (kHistory)  // the law's rolling couple: on the grain, and minus it on the
-                               // segment
+      // The law's rolling couple: on the grain, and minus it on the segment.
+      if constexpr (kHistory)
         for (int d = 0; d < 3; ++d) {
           tg[d] += cpl[d];
           ts[d] += cpl[d];

@@ -35,6 +35,7 @@ void Engine::refresh_mass() {
   inv_mass.resize(n);
   inv_inertia.resize(n);
   r_max_ = 0;
+  r_min_ = n ? 1e300 : 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double r = g_.r[i];
     const double m = p_.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
@@ -42,6 +43,7 @@ void Engine::refresh_mass() {
     inv_mass[i] = 1.0 / m;
     inv_inertia[i] = 1.0 / (0.4 * m * r * r);
     r_max_ = std::max(r_max_, r);
+    r_min_ = std::min(r_min_, r);
   }
 }
 

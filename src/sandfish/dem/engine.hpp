@@ -308,7 +308,7 @@ class Engine {
   double grid_cell_ = 1;
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> slab_start_;  // grain index range of each x-slab
-  double r_max_ = 0;
+  double r_max_ = 0, r_min_ = 0;           // largest and smallest radius (refresh_mass)
   // Above this height a grain has left through the open top: ten times the
   // container's height or the highest grain when the grains were set
   // (construction, invalidate()), whichever is higher.

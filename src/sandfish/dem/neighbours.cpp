@@ -201,8 +201,7 @@ void Engine::check_grains() const {
   // A grain may move at most this far per step (a fifth of the smallest
   // radius): faster, its contacts are not resolved and it can pass through
   // a grain or a wall.
-  double r_min = 1e300;
-  for (std::size_t i = 0; i < n; ++i) r_min = std::min(r_min, g_.r[i]);
+  const double r_min = r_min_;
   const double v_max = 0.2 * r_min / p_.dt;
   for (std::size_t i = 0; i < n; ++i) {
     const double v2 = g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i];
