@@ -38,6 +38,10 @@ add_library(sandfish_lib
   sandfish/contact/prism.cpp
   sandfish/contact/body_layer.cpp
   sandfish/rft/rft_swimming.cpp
+  sandfish/study/study.cpp
+  sandfish/study/stats.cpp
+  sandfish/study/executor.cpp
+  sandfish/study/aggregate.cpp
 )
 target_include_directories(sandfish_lib PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
@@ -61,5 +65,6 @@ add_dependencies(sandfish_lib sandfish_version)
 
 add_executable(sandfish main.cpp)
 target_link_libraries(sandfish PRIVATE sandfish_lib CLI11::CLI11)
+target_compile_definitions(sandfish PRIVATE SANDFISH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(sandfish sandfish_version)
 set_target_properties(sandfish PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

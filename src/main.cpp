@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "sandfish/errors.hpp"
 #include "sandfish/io/interchange.hpp"
@@ -15,12 +16,80 @@
 #include "sandfish/run/setup.hpp"
 #include "sandfish/scene/scene.hpp"
 #include "sandfish/scene/schema.hpp"
+#include "sandfish/study/aggregate.hpp"
+#include "sandfish/study/executor.hpp"
+#include "sandfish/study/study.hpp"
 #include "sandfish/version.hpp"
 
 namespace {
 constexpr int kOk = 0, kFailure = 1, kUsage = 64, kSceneError = 65, kIoError = 74,
               kInterrupted = 130;
+
+// The figures of a study: scripts/plot_study.py of this source tree, with
+// Debian's python3 (matplotlib); a missing script or module is a note, not
+// a failure (the numbers are written already).
+void plot_study(const std::string& folder, bool quiet) {
+  const std::string script = std::string(SANDFISH_SOURCE_DIR) + "/scripts/plot_study.py";
+  if (!std::filesystem::exists(script) || !std::filesystem::exists("/usr/bin/python3")) {
+    std::printf("figures: skipped (%s or /usr/bin/python3 not found)\n", script.c_str());
+    return;
+  }
+  const std::string cmd =
+      "/usr/bin/python3 '" + script + "' '" + folder + "'" + (quiet ? " > /dev/null" : "");
+  if (std::system(cmd.c_str()) != 0)
+    std::printf("figures: %s failed (the numbers are written; run it again to see why)\n",
+                script.c_str());
 }
+
+int run_study(const std::string& path, const std::string& out, const std::string& executor,
+              bool dry_run, bool status, bool aggregate_only, bool replace_changed, bool no_plots,
+              int jobs, int threads, bool quiet) {
+  namespace st = sandfish::study;
+  st::Study s = st::load_study(path);
+  if (!out.empty()) s.output = std::filesystem::absolute(out).lexically_normal().string();
+  if (threads > 0) {
+    s.threads = threads;
+    for (auto& g : s.stages) g.threads = 0;
+  }
+  st::Plan plan = st::plan_study(s);
+  if (status) {
+    st::print_status(plan);
+    return kOk;
+  }
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int local = st::local_jobs(plan, jobs, cores);
+  if (!quiet || dry_run) st::print_plan(plan, local, cores);
+  if (dry_run) return kOk;
+  st::check_unchanged(plan, replace_changed);
+  st::write_plan(plan);
+  int failed = 0;
+  if (!aggregate_only) {
+    st::ExecOptions opt;
+    opt.exe = st::self_exe();
+    opt.jobs = local;
+    opt.quiet = quiet;
+    if (executor == "slurm") {
+      std::printf("submitted to Slurm:\n%s", st::submit_slurm(plan, opt).c_str());
+      std::printf("follow with: sandfish study %s --status (the last job aggregates)\n",
+                  path.c_str());
+      return kOk;
+    }
+    failed = st::run_local(plan, opt);
+  }
+  const auto res = st::aggregate(plan);
+  const std::string report = st::write_results(plan, res);
+  std::printf("results: %s (study.h5, study.csv, runs.csv beside it)\n", report.c_str());
+  if (!no_plots) plot_study(s.output, quiet);
+  if (failed > 0) {
+    std::fprintf(stderr,
+                 "error: %d run(s) of the study failed (their logs are named above); "
+                 "the results hold the runs that finished\n",
+                 failed);
+    return kFailure;
+  }
+  return kOk;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   // HDF5 closes what is still open at exit; a file whose writes failed (a
@@ -78,6 +147,39 @@ int main(int argc, char** argv) {
 
   auto* info = app.add_subcommand("info", "Version, build flags and scene kinds");
   auto* schema = app.add_subcommand("schema", "Print the scene reference (Markdown)");
+  bool schema_study = false;
+  schema->add_flag("--study", schema_study, "Print the study file reference instead");
+
+  auto* study = app.add_subcommand(
+      "study", "Plan, run and aggregate a study: parameter points x seeds, in stages");
+  std::string study_path, executor = "local";
+  bool dry_run = false, status = false, aggregate_only = false, replace_changed = false,
+       no_plots = false;
+  int jobs = 0;
+  study->add_option("study", study_path, "Study file (YAML; docs/study-reference.md)")->required();
+  study->add_option("-o,--output", out_dir, "The study folder (overrides the study's output)");
+  study->add_option("--executor", executor, "local (this machine) or slurm (sbatch job arrays)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  study->add_flag("--dry-run", dry_run, "Print the plan and its estimated cost; run nothing");
+  study->add_flag("--status", status,
+                  "Print each stage's runs by state and the Slurm jobs' states");
+  study->add_flag("--aggregate-only", aggregate_only,
+                  "Aggregate the finished runs (study.h5, study.csv, report.md); run nothing");
+  study->add_flag("--replace-changed", replace_changed,
+                  "Discard the results of runs whose scene the study has changed, and run them "
+                  "again");
+  study->add_flag("--no-plots", no_plots, "Skip the figures (scripts/plot_study.py)");
+  study->add_option("--jobs", jobs, "Runs at once on this machine (default: cores / threads)")
+      ->check(CLI::Range(1, 1024));
+  study->add_option("--threads", threads, "Threads per run (overrides the study's)")
+      ->check(CLI::Range(1, 1024));
+  study->add_flag("-q,--quiet", quiet, "Print only the plan's totals and the result files");
+
+  auto* study_run = app.add_subcommand(
+      "study-run", "Run one run folder of a study (DIR/scene.yaml; resumes from its checkpoint)");
+  std::string run_dir;
+  study_run->add_option("dir", run_dir, "The run folder")->required();
+  study_run->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
 
   try {
     app.parse(argc, argv);
@@ -122,8 +224,20 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (*schema) {
-      std::cout << sandfish::scene::schema_markdown(sandfish::scene::scene_schema());
+      std::cout << (schema_study
+                        ? sandfish::study::study_reference_markdown()
+                        : sandfish::scene::schema_markdown(sandfish::scene::scene_schema()));
       return kOk;
+    }
+    if (*study_run) {
+      sandfish::run::install_signal_handlers();
+      sandfish::study::run_one(run_dir, threads);
+      return kOk;
+    }
+    if (*study) {
+      sandfish::run::install_signal_handlers();
+      return run_study(study_path, out_dir, executor, dry_run, status, aggregate_only,
+                       replace_changed, no_plots, jobs, threads, quiet);
     }
     const sandfish::scene::Scene scene = sandfish::scene::load_scene(scene_path, sets);
     if (*check) {

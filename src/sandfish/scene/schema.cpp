@@ -501,6 +501,12 @@ std::string expected_text(const Field& f) {
       return "a list of [x, y, z] triples" + unit;
     case Type::FloatOrAuto:
       return "a number" + unit + " or 'auto'";
+    case Type::MapList:
+      return "a list of sections";
+    case Type::AnyMap:
+      return "a section of scene keys (dotted) and values";
+    case Type::StringList:
+      return "a word or a list of words";
   }
   return "";
 }
@@ -673,6 +679,33 @@ Value resolve_value(const Field& f, const std::string& path, const Value& v) {
         out.seq.push_back(resolve_value(elem, fmt::format("{}[{}]", path, i), v.seq[i]));
       return out;
     }
+    case Type::MapList: {
+      if (!v.is_seq()) not_list("a list of sections (each line starting with '- ')");
+      Field elem = f;
+      elem.type = Type::Map;
+      Value out = v;
+      for (size_t i = 0; i < v.seq.size(); ++i)
+        out.seq[i] = resolve_map(elem, fmt::format("{}[{}]", path, i), v.seq[i]);
+      return out;
+    }
+    case Type::AnyMap:
+      if (!v.is_map()) throw SceneError(v.mark, path, "expected " + expected_text(f));
+      return v;
+    case Type::StringList: {
+      Value out;
+      out.kind = Value::Kind::Seq;
+      out.mark = v.mark;
+      if (v.is_scalar()) {
+        out.seq.push_back(v);
+        return out;
+      }
+      if (!v.is_seq()) not_list("a word or a list of words");
+      for (const auto& c : v.seq) {
+        if (!c.is_scalar()) throw SceneError(c.mark, path, "expected a word, got a list or map");
+        out.seq.push_back(c);
+      }
+      return out;
+    }
     case Type::Vec3List: {
       if (!v.is_seq()) not_list("a list of [x, y, z] triples");
       Field elem = f;
@@ -690,7 +723,7 @@ Value resolve_value(const Field& f, const std::string& path, const Value& v) {
 void markdown_table(const Field& f, std::ostringstream& md) {
   md << "| key | type | default | unit | range | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& g : f.fields) {
-    if (g.type == Type::Map) continue;
+    if (g.type == Type::Map || g.type == Type::MapList) continue;
     md << "| `" << g.key << "` | " << expected_text(g) << " | "
        << (g.required      ? "**required**"
            : g.def.empty() ? "—"
@@ -709,6 +742,10 @@ void markdown_fields(const Field& f, const std::string& path, std::ostringstream
          << c.doc << "\n\n";
       markdown_table(c, md);
       markdown_fields(c, cp, md);
+    } else if (c.type == Type::MapList) {
+      md << "\n## `" << cp << "[]` (a list; each entry has these keys)\n\n" << c.doc << "\n\n";
+      markdown_table(c, md);
+      markdown_fields(c, cp + "[]", md);
     }
   }
 }
@@ -746,6 +783,49 @@ std::string nearest(const std::string& word, const std::vector<std::string>& can
     }
   }
   return best;
+}
+
+std::string schema_markdown(const Field& schema, const std::string& title,
+                            const std::string& intro) {
+  std::ostringstream md;
+  md << "# " << title << "\n\n" << intro << "\n\n## Top level\n\n";
+  markdown_table(schema, md);
+  markdown_fields(schema, "", md);
+  return md.str();
+}
+
+const Field* field_at(const Field& schema, const std::string& dotted) {
+  const Field* f = &schema;
+  std::stringstream ss(dotted);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    if (f->type != Type::Map) return nullptr;
+    const Field* next = nullptr;
+    for (const auto& c : f->fields)
+      if (c.key == part) next = &c;
+    if (!next) return nullptr;
+    f = next;
+  }
+  return f == &schema ? nullptr : f;
+}
+
+namespace {
+void absolutize(const Field& f, Value& v) {
+  if (f.type == Type::Map && v.is_map()) {
+    for (auto& [k, c] : v.map)
+      for (const auto& sub : f.fields)
+        if (sub.key == k) absolutize(sub, c);
+  } else if (f.type == Type::Path && v.is_scalar() && !v.scalar.empty()) {
+    fs::path p(v.scalar);
+    if (p.is_relative() && v.mark.line > 0) p = fs::path(v.mark.file).parent_path() / p;
+    v.scalar = fs::absolute(p).lexically_normal().string();
+  }
+}
+}  // namespace
+
+Value absolute_paths(const Field& schema, Value tree) {
+  absolutize(schema, tree);
+  return tree;
 }
 
 std::string schema_markdown(const Field& schema) {

@@ -23,6 +23,9 @@ enum class Type {
   FloatList,    // [a, b, ...]
   Vec3List,     // [[x, y, z], ...]
   FloatOrAuto,  // a real number or the word 'auto'
+  MapList,      // a list of sections, each with the keys in `fields` (study stages)
+  AnyMap,       // a section of free keys (scene keys in a study), checked by its user
+  StringList,   // [a, b, ...] of words
 };
 
 struct Field {
@@ -64,6 +67,17 @@ Value resolve(const Field& schema, const Value& in);
 
 // The reference page (Markdown) generated from the schema.
 std::string schema_markdown(const Field& schema);
+// The same for another file's schema (the study file), under its own title
+// and opening paragraph.
+std::string schema_markdown(const Field& schema, const std::string& title,
+                            const std::string& intro);
+
+// `tree` with every relative Path value made absolute (relative to the file
+// that set it, as resolve() does) without requiring the file to exist yet.
+Value absolute_paths(const Field& schema, Value tree);
+
+// The field a dotted key ("swimmer.body") names in `schema`, or nullptr.
+const Field* field_at(const Field& schema, const std::string& dotted);
 
 // Nearest of `candidates` to `word` by edit distance, or "" if none is close.
 std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
