@@ -8,6 +8,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   python3 python3-numpy python3-h5py python3-matplotlib python3-scipy python3-yaml
   paraview python3-paraview xvfb
+  slurm-wlm munge
 )
 # LAMMPS is only for the speed reference and cross-checks (scripts/bench_dem.py).
 if [[ "${SANDFISH_WITH_LAMMPS:-0}" == 1 ]]; then packages+=(lammps openmpi-bin); fi

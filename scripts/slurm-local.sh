@@ -17,7 +17,7 @@ DIR=${SANDFISH_SLURM_DIR:-/tmp/sandfish-slurm}
 CONF=$DIR/slurm.conf
 export SLURM_CONF=$CONF
 
-need() { command -v "$1" >/dev/null || { echo "slurm-local: $1 not found; install slurm-wlm (bash scripts/install-deps.sh with SANDFISH_WITH_SLURM=1)" >&2; exit 1; }; }
+need() { command -v "$1" >/dev/null || { echo "slurm-local: $1 not found; install slurm-wlm (bash scripts/install-deps.sh installs it)" >&2; exit 1; }; }
 
 running() { [[ -f $1 ]] && kill -0 "$(cat "$1")" 2>/dev/null; }
 

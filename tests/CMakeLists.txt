@@ -20,6 +20,8 @@ set(SANDFISH_TEST_SOURCES
   run/test_swim.cpp
   run/test_drag.cpp
   run/test_resume.cpp
+  study/test_stats.cpp
+  study/test_plan.cpp
 )
 add_executable(sandfish_tests ${SANDFISH_TEST_SOURCES})
 target_link_libraries(sandfish_tests PRIVATE sandfish_lib GTest::gtest GTest::gtest_main)
@@ -59,3 +61,11 @@ endif()
 add_test(NAME cli.h5md_conformance
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/io/test_h5md_conformance.py
           $<TARGET_FILE:sandfish> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/h5md)
+
+# `sandfish study` on a tiny study: locally (resume, change refusal, the
+# numbers recomputed in Python) and through a real single-node Slurm that
+# the test starts (scripts/slurm-local.sh).
+add_test(NAME cli.study
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_study.py $<TARGET_FILE:sandfish>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/study-cli)
+set_tests_properties(cli.study PROPERTIES TIMEOUT 900)

@@ -9,7 +9,7 @@ stages:
   - name: swims
     scene: ../golden/swim.yaml
     inputs: {bed.file: beds/bed.h5}
-    set: {time.duration: 0.0835, swimmer.frequency: 16}
+    set: {time.duration: 0.0835, swimmer.frequency: 16, output.observables_interval: 0.002}
     grid: {swimmer.body: [uniform, tapered]}
 compare:
   - {stage: swims, key: swimmer.body, a: tapered, b: uniform}

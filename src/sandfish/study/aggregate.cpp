@@ -233,6 +233,18 @@ StudyResult aggregate(const Plan& plan) {
         for (const auto& [key, e] : A.scalars) {
           if (!B.scalars.count(key)) continue;
           std::vector<double> xa, xb;
+          if (c.paired) {  // the runs of one seed on both sides
+            for (int qa : A.runs)
+              for (int qb : B.runs) {
+                if (plan.runs[qa].seed != plan.runs[qb].seed) continue;
+                auto ia = res.run_values[qa].find(key), ib = res.run_values[qb].find(key);
+                if (ia == res.run_values[qa].end() || ib == res.run_values[qb].end()) continue;
+                xa.push_back(ia->second);
+                xb.push_back(ib->second);
+              }
+            cr.diffs[key] = paired_difference(xa, xb);
+            continue;
+          }
           for (int q : A.runs)
             if (auto it = res.run_values[q].find(key); it != res.run_values[q].end())
               xa.push_back(it->second);
@@ -398,13 +410,15 @@ void write_h5(const Plan& plan, const StudyResult& res, const std::string& path)
     io::attr_string(g, "a", cr.cmp.a);
     io::attr_string(g, "b", cr.cmp.b);
     io::attr_string(g, "shared_parameters", cr.label);
+    io::attr_string(g, "interval", cr.cmp.paired ? "paired (per-seed differences, Student t)"
+                                                 : "Welch (unequal variances)");
     for (const auto& [k, d] : cr.diffs) {
       io::Handle h = io::require_group(f, fmt::format("/compare/{}/{}", c, k));
       const std::string unit = unit_of(k);
       io::write_doubles(h, "difference", {d.diff}, {1}, unit);
       io::write_doubles(h, "ci95_low", {d.defined ? d.lo : kNaN}, {1}, unit);
       io::write_doubles(h, "ci95_high", {d.defined ? d.hi : kNaN}, {1}, unit);
-      io::write_doubles(h, "welch_df", {d.defined ? d.df : kNaN}, {1});
+      io::write_doubles(h, "df", {d.defined ? d.df : kNaN}, {1});
       io::write_doubles(h, "relative", {d.relative}, {1});
     }
   }
@@ -531,8 +545,8 @@ std::string write_results(const Plan& plan, const StudyResult& res) {
     }
   }
   if (!res.compares.empty()) {
-    md << "\n## Differences\n\nmean(a) − mean(b) with its 95 % Welch interval; *differs* when "
-          "the interval excludes 0.\n";
+    md << "\n## Differences\n\nmean(a) − mean(b) with its 95 % interval (Welch's, or of the "
+          "per-seed differences where paired); *differs* when the interval excludes 0.\n";
     for (const auto& cr : res.compares) {
       std::string kind;
       const int si = st.stage_index(cr.cmp.stage);
@@ -541,8 +555,9 @@ std::string write_results(const Plan& plan, const StudyResult& res) {
       const std::vector<std::string> show =
           st.report_keys.empty() ? headline(kind) : st.report_keys;
       md << "\n### " << cr.cmp.name() << " (stage " << cr.cmp.stage
-         << (cr.label.empty() ? "" : ", " + cr.label) << ")\n\n"
-         << "| key | a − b | 95 % interval | relative to b | Welch df | verdict |\n"
+         << (cr.label.empty() ? "" : ", " + cr.label) << (cr.cmp.paired ? ", paired by seed" : "")
+         << ")\n\n"
+         << "| key | a − b | 95 % interval | relative to b | df | verdict |\n"
          << "|---|---|---|---|---|---|\n";
       for (const auto& k : show) {
         auto it = cr.diffs.find(k);

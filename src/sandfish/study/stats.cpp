@@ -94,6 +94,27 @@ Estimate estimate(const std::vector<double>& x, double level) {
   return e;
 }
 
+Difference paired_difference(const std::vector<double>& a, const std::vector<double>& b,
+                             double level) {
+  if (a.size() != b.size()) throw std::invalid_argument("paired_difference: unequal lengths");
+  std::vector<double> d(a.size());
+  double mb = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    d[i] = a[i] - b[i];
+    mb += b[i];
+  }
+  const Estimate e = estimate(d, level);
+  Difference out;
+  out.diff = e.mean;
+  out.lo = e.lo;
+  out.hi = e.hi;
+  out.df = e.n - 1;
+  mb = b.empty() ? 0 : mb / static_cast<double>(b.size());
+  out.relative = mb != 0 ? e.mean / std::abs(mb) : 0;
+  out.defined = e.n >= 2 && e.sd > 0;
+  return out;
+}
+
 Difference welch(const std::vector<double>& a, const std::vector<double>& b, double level) {
   const Estimate ea = estimate(a, level), eb = estimate(b, level);
   Difference d;

@@ -30,6 +30,10 @@ struct Difference {
   double relative = 0;    // diff / |mean(b)| (0 when mean(b) is 0)
   bool defined = false;   // both sides have n >= 2 and some spread
 };
+// The interval of the mean of paired differences a[i] - b[i] (Student t,
+// n - 1 degrees of freedom); a and b have one length.
+Difference paired_difference(const std::vector<double>& a, const std::vector<double>& b,
+                             double level = 0.95);
 // Welch's interval for mean(a) - mean(b) (unequal variances).
 Difference welch(const std::vector<double>& a, const std::vector<double>& b, double level = 0.95);
 

@@ -78,6 +78,10 @@ Field build_study_schema() {
       key("key", Type::String, "", "The varied scene key (`swimmer.body`).", true),
       key("a", Type::String, "", "Its value on the first side (`tapered`).", true),
       key("b", Type::String, "", "Its value on the second side (`uniform`).", true),
+      key("paired", Type::Bool, "false",
+          "Pair the runs by seed (both sides in the same beds): the interval of the mean "
+          "per-seed difference, Student t with n - 1 degrees of freedom, instead of Welch's. "
+          "Narrower where the bed explains much of the spread."),
   };
   Field slurm;
   slurm.type = Type::Map;
@@ -449,7 +453,7 @@ Study build_study(const Value& raw, const std::string& file) {
       const Value& c = cs->seq[i];
       const std::string where = fmt::format("compare[{}]", i);
       Compare cmp{c.find("stage")->scalar, c.find("key")->scalar, c.find("a")->scalar,
-                  c.find("b")->scalar, c.mark};
+                  c.find("b")->scalar, c.find("paired")->scalar == "true", c.mark};
       const int si = s.stage_index(cmp.stage);
       if (si < 0)
         throw SceneError(c.find("stage")->mark, where + ".stage",
@@ -542,12 +546,28 @@ std::string first_change(const Value& a, const Value& b, const std::string& path
 
 namespace {
 
-// The rough cost model of a run that has not run (docs/studies.md): grain
-// steps at 60 ns each on one thread (the small beds' measured figure) plus
+// The rough cost model of a run that has not run (docs/studies.md; within
+// a factor of two, and scaled by the stage's finished runs once there are
+// some): grain steps at 60 ns each on one thread (the small beds' figure) plus
 // a per-step cost of the body (0.8 ms per multibody step with the swimmer,
 // measured on the golden swim; 0.05 ms for a rod), divided by threads^0.8.
 double model_seconds(const scene::Scene& s, double grains, double steps, int threads) {
-  double per_step = grains * 60e-9;
+  // An active region integrates only the grains near the body: about the
+  // body's box (length L = 0.12 m x scale / 0.001, width 0.3 L, height
+  // 0.15 L) grown by the margin on every side, as a share of the container.
+  double margin = s.swimmer && s.kind == "swim" ? s.swimmer->active_margin
+                  : s.drag                      ? s.drag->active_margin
+                                                : 0.0;
+  double active = grains;
+  if (margin > 0 && s.swimmer) {
+    const double L = 0.12 * s.swimmer->scale / 0.001;
+    const double box = (L + 2 * margin) * (0.3 * L + 2 * margin) * (0.15 * L + 2 * margin);
+    const double vol = s.container[0] * s.container[1] * s.container[2];
+    if (vol > 0) active = grains * std::min(1.0, box / vol);
+  }
+  // Frozen grains still cost about 10 ns each (the region's bookkeeping and
+  // the neighbour grid; measured on the paper swim: 3 ms per step on 2 cores).
+  double per_step = active * 60e-9 + (grains - active) * 10e-9;
   if (s.swimmer && s.kind == "swim") per_step += 0.8e-3 / std::max(1, s.swimmer->coupling_substeps);
   if (s.drag) per_step += 0.05e-3;
   return steps * per_step / std::pow(std::max(1, threads), 0.8);
@@ -634,10 +654,10 @@ Plan plan_study(const Study& st) {
                 r.id, st.name, st.file, r.dir) +
             scene::to_yaml(tree);
         // Validate: the scene as the run will build it; an input not yet
-        // written is stood in for by the study file (only its existence is
-        // checked before the run reads it).
+        // written is stood in for by the stage's scene file (only its
+        // existence is checked before the run reads it).
         Value check = tree;
-        for (const auto& [k, f] : stand_ins) set_at(check, k, scalar(st.file, here), here);
+        for (const auto& [k, f] : stand_ins) set_at(check, k, scalar(stage.scene, here), here);
         scene::Scene sc;
         try {
           sc = scene::build_scene(check, stage.scene);

@@ -46,6 +46,7 @@ struct Stage {
 
 struct Compare {
   std::string stage, key, a, b;  // points with key = a against those with key = b
+  bool paired = false;           // per-seed differences (same beds), else Welch
   std::string name() const { return key + ": " + a + " - " + b; }
   SourceMark mark;
 };

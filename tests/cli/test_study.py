@@ -1,0 +1,184 @@
+#!/usr/bin/python3
+"""`sandfish study` end to end on tests/study/tiny.yaml (2 beds, then 2 bodies
+x 2 seeds of a short swim), on this machine and through a real single-node
+Slurm (scripts/slurm-local.sh: munged, slurmctld, slurmd from slurm-wlm):
+
+- the local run finishes; study.h5's means and 95 % intervals equal those
+  computed here from the runs' summary.json files (scipy's t quantiles), and
+  the tapered - uniform difference its Welch interval computed here;
+- a second call runs nothing and keeps every result;
+- Ctrl-C in the middle leaves checkpoints, exit 130; the next call resumes
+  and its results are bit-identical to the uninterrupted run's;
+- a changed study is refused (exit 65) naming the key;
+- the same study submitted to Slurm (a job array per stage, afterok, an
+  aggregating job) gives bit-identical run results and the same study.h5
+  numbers.
+
+    /usr/bin/python3 tests/cli/test_study.py SANDFISH SRC OUT
+"""
+import glob
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+from scipy import stats
+
+exe, src, out = sys.argv[1], sys.argv[2], sys.argv[3]
+shutil.rmtree(out, ignore_errors=True)
+os.makedirs(out)
+study = os.path.join(src, "tests/study/tiny.yaml")
+failures = []
+KEYS = ["swim.mean_forward_speed_m_s", "swim.mean_head_drag_n", "swim.mean_actuator_power_w",
+        "swim.wave_efficiency"]
+
+
+def expect(cond, what):
+    print(("ok   " if cond else "FAIL ") + what, flush=True)
+    if not cond:
+        failures.append(what)
+
+
+def sandfish(*args, env=None):
+    e = dict(os.environ)
+    e.update(env or {})
+    return subprocess.run([exe, *args], capture_output=True, text=True, env=e)
+
+
+def swim_values(folder):
+    """{run id: {key: value}} from the swims' summary.json files."""
+    vals = {}
+    for f in sorted(glob.glob(os.path.join(folder, "swims/*/seed*/summary.json"))):
+        s = json.load(open(f))
+        rid = os.path.relpath(os.path.dirname(f), folder)
+        vals[rid] = {k: s[k.split(".")[0]][k.split(".")[1]] for k in KEYS}
+    return vals
+
+
+# 1. Local: two runs at a time, one thread each.
+t0 = time.time()
+p = sandfish("study", study, "-o", f"{out}/local", "--jobs", "2")
+local_wall = time.time() - t0
+expect(p.returncode == 0, f"local study finishes (exit {p.returncode}, {local_wall:.0f} s)")
+if p.returncode != 0:
+    sys.exit(p.stdout[-3000:] + p.stderr[-3000:])
+for f in ["report.md", "study.h5", "study.csv", "runs.csv", "plan.json"]:
+    expect(os.path.exists(f"{out}/local/{f}"), f"{f} written")
+local = swim_values(f"{out}/local")
+expect(len(local) == 4, f"4 swim runs finished ({len(local)})")
+
+# Means and intervals recomputed here.
+with h5py.File(f"{out}/local/study.h5", "r") as f:
+    labels = list(f["stages/swims/points"].attrs["labels"])
+    labels = [x.decode() if isinstance(x, bytes) else x for x in labels]
+    for k in KEYS:
+        g = f[f"stages/swims/scalars/{k}"]
+        for i, lab in enumerate(labels):
+            x = np.array([v[k] for rid, v in local.items() if rid.split("/")[1] == lab])
+            m, sd = x.mean(), x.std(ddof=1)
+            h = stats.t.ppf(0.975, len(x) - 1) * sd / np.sqrt(len(x))
+            ok = (np.isclose(g["mean"][i], m, rtol=1e-12, atol=0)
+                  and np.isclose(g["ci95_high"][i] - g["ci95_low"][i], 2 * h, rtol=1e-9))
+            expect(ok, f"{k} at {lab}: mean {g['mean'][i]:.6g} [{g['ci95_low'][i]:.6g}, "
+                   f"{g['ci95_high'][i]:.6g}] = here {m:.6g} +- {h:.6g}")
+        unit = g["mean"].attrs.get("unit", b"")
+        unit = unit.decode() if isinstance(unit, bytes) else unit
+        if k.endswith("_m_s"):
+            expect(unit == "m s-1", f"{k} has unit 'm s-1' ({unit!r})")
+    # Welch: tapered - uniform.
+    c = f["compare/0/swim.mean_forward_speed_m_s"]
+    a = np.array([v[KEYS[0]] for rid, v in local.items() if "tapered" in rid])
+    b = np.array([v[KEYS[0]] for rid, v in local.items() if "uniform" in rid])
+    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
+    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    h = stats.t.ppf(0.975, df) * np.sqrt(va + vb)
+    d = a.mean() - b.mean()
+    expect(np.isclose(c["difference"][0], d, rtol=1e-12) and
+           np.isclose(c["ci95_high"][0], d + h, rtol=1e-9) and
+           np.isclose(c["df"][0], df, rtol=1e-9),
+           f"tapered - uniform speed {c['difference'][0]:.4g} [{c['ci95_low'][0]:.4g}, "
+           f"{c['ci95_high'][0]:.4g}], df {c['df'][0]:.3g} = here {d:.4g} +- {h:.4g}, "
+           f"df {df:.3g}")
+pngs = glob.glob(f"{out}/local/figures/*.png")
+expect(len(pngs) >= 2, f"figures written ({len(pngs)} PNG)")
+
+# 2. Again: nothing runs, nothing changes.
+mt = {f: os.path.getmtime(f) for f in glob.glob(f"{out}/local/*/*/seed*/summary.json")}
+p = sandfish("study", study, "-o", f"{out}/local", "--no-plots")
+expect(p.returncode == 0 and "0 run(s) to do" in p.stdout, "a second call runs nothing")
+expect(all(os.path.getmtime(f) == t for f, t in mt.items()), "and keeps every summary")
+
+# 3. Ctrl-C while the swims run, then resume.
+proc = subprocess.Popen([exe, "study", study, "-o", f"{out}/resume", "--jobs", "2", "--no-plots"],
+                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+deadline = time.time() + 300
+while time.time() < deadline and not glob.glob(f"{out}/resume/swims/*/seed*/log.txt"):
+    time.sleep(0.2)
+time.sleep(2)
+proc.send_signal(signal.SIGINT)
+text, _ = proc.communicate(timeout=120)
+ckpt = glob.glob(f"{out}/resume/swims/*/seed*/checkpoint.h5")
+expect(proc.returncode == 130 and len(ckpt) >= 1,
+       f"Ctrl-C: exit {proc.returncode}, {len(ckpt)} checkpoint(s) left")
+p = sandfish("study", study, "-o", f"{out}/resume", "--jobs", "2", "--no-plots")
+expect(p.returncode == 0, f"the next call resumes and finishes (exit {p.returncode})")
+resumed = swim_values(f"{out}/resume")
+expect(resumed == local, "resumed runs are bit-identical to the uninterrupted ones")
+
+# 4. A changed study is refused, naming the key.
+changed = open(study).read().replace("time.duration: 0.0835", "time.duration: 0.09")
+changed = changed.replace("../golden/", os.path.join(src, "tests/golden/"))
+open(f"{out}/changed.yaml", "w").write(changed)
+p = sandfish("study", f"{out}/changed.yaml", "-o", f"{out}/local", "--no-plots")
+expect(p.returncode == 65 and "time.duration = 0.0835" in p.stderr,
+       f"a changed study is refused naming the key (exit {p.returncode}): {p.stderr.strip()[:160]}")
+
+# 5. Slurm: a real single-node cluster started here.
+cluster = f"{out}/slurm-cluster"
+env = dict(os.environ, SANDFISH_SLURM_DIR=cluster, SANDFISH_SLURMCTLD_PORT="6917",
+           SANDFISH_SLURMD_PORT="6918", SLURM_CONF=f"{cluster}/slurm.conf")
+script = os.path.join(src, "scripts/slurm-local.sh")
+if shutil.which("slurmctld") is None:
+    expect(False, "slurm-wlm is installed (bash scripts/install-deps.sh installs it)")
+    sys.exit(1)
+t0 = time.time()
+up = subprocess.run(["bash", script, "start"], capture_output=True, text=True, env=env)
+expect(up.returncode == 0, f"single-node Slurm starts ({time.time() - t0:.1f} s): "
+       f"{(up.stdout + up.stderr).strip()[-300:]}")
+try:
+    if up.returncode == 0:
+        t0 = time.time()
+        p = sandfish("study", study, "-o", f"{out}/slurm", "--executor", "slurm", env=env)
+        expect(p.returncode == 0 and "swims=" in p.stdout,
+               f"submitted: {p.stdout.strip()} {p.stderr.strip()[-300:]}")
+        done = False
+        while time.time() - t0 < 400:
+            s = sandfish("study", study, "-o", f"{out}/slurm", "--status", env=env).stdout
+            if "aggregate" in s and "1 COMPLETED" in s.split("aggregate")[1].splitlines()[0]:
+                done = True
+                break
+            time.sleep(2)
+        slurm_wall = time.time() - t0
+        print(s)
+        expect(done, f"every job completed ({slurm_wall:.0f} s after submission)")
+        via = swim_values(f"{out}/slurm")
+        expect(via == local, "Slurm runs are bit-identical to the local ones")
+        with h5py.File(f"{out}/slurm/study.h5", "r") as a, h5py.File(f"{out}/local/study.h5") as b:
+            same = all(np.array_equal(a[f"stages/swims/scalars/{k}/mean"][()],
+                                      b[f"stages/swims/scalars/{k}/mean"][()]) for k in KEYS)
+        expect(same, "and the aggregating job's study.h5 means equal the local ones")
+        arrays = sorted(glob.glob(f"{out}/slurm/slurm/*.sbatch"))
+        expect(len(arrays) == 3, f"sbatch scripts: {[os.path.basename(x) for x in arrays]}")
+finally:
+    subprocess.run(["bash", script, "stop"], capture_output=True, text=True, env=env)
+
+print(f"local study {local_wall:.0f} s")
+if failures:
+    print(f"{len(failures)} check(s) failed")
+    sys.exit(1)
+print("all study checks passed")

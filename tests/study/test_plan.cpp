@@ -1,0 +1,197 @@
+// Planning a study: points, seeds, folders, inputs, validation with file
+// and line, the change check, and the aggregation of finished runs' numbers
+// against values computed here (src/sandfish/study/).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include "sandfish/errors.hpp"
+#include "sandfish/study/aggregate.hpp"
+#include "sandfish/study/study.hpp"
+
+using namespace sandfish;
+using namespace sandfish::study;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kGolden = std::string(SANDFISH_SOURCE_DIR) + "/tests/golden/";
+
+std::string out_dir(const std::string& name) {
+  const std::string d = std::string(SANDFISH_TEST_OUT) + "/study/" + name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string two_stage_text(const std::string& out, const std::string& swim_extra = "") {
+  return "name: t\noutput: " + out +
+         "\nseeds: [3, 5]\nstages:\n"
+         "  - name: beds\n    scene: " +
+         kGolden +
+         "bed.yaml\n"
+         "  - name: swims\n    scene: " +
+         kGolden +
+         "swim.yaml\n"
+         "    inputs: {bed.file: beds/bed.h5}\n"
+         "    grid: {swimmer.body: [uniform, tapered], swimmer.frequency: [4, 8]}\n"
+         "    zip: {swimmer.depth: [0.004, 0.006], swimmer.a_over_lambda: [0.2, 0.3]}\n" +
+         swim_extra;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+void write(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+}  // namespace
+
+TEST(StudyPlan, PointsSeedsFoldersAndInputs) {
+  const std::string out = out_dir("plan");
+  const Plan p = plan_study(study_from_text(two_stage_text(out), "inline.yaml"));
+  // beds: 1 point x 2 seeds; swims: (2 x 2 grid) x 2 zip rows x 2 seeds.
+  ASSERT_EQ(p.runs.size(), 2u + 16u);
+  const auto& pts = p.study.stages[1].points;
+  ASSERT_EQ(pts.size(), 8u);
+  EXPECT_EQ(p.runs[0].id, "beds/base/seed3");
+  EXPECT_EQ(p.runs[1].id, "beds/base/seed5");
+  // The first grid key varies slowest, the zip rows fastest.
+  EXPECT_EQ(pts[0].label, "body=uniform,frequency=4,depth=0.004,a_over_lambda=0.2");
+  EXPECT_EQ(pts[1].label, "body=uniform,frequency=4,depth=0.006,a_over_lambda=0.3");
+  EXPECT_EQ(pts[7].label, "body=tapered,frequency=8,depth=0.006,a_over_lambda=0.3");
+  for (const auto& r : p.runs) {
+    EXPECT_EQ(r.state, RunState::New);
+    EXPECT_NE(r.scene_yaml.find("seed: " + std::to_string(*r.seed)), std::string::npos);
+    if (r.stage != 1) continue;
+    ASSERT_EQ(r.needs.size(), 1u);
+    EXPECT_EQ(p.runs[r.needs[0]].seed, r.seed);  // each swim reads the bed of its seed
+    EXPECT_TRUE(r.pending_inputs);
+    EXPECT_NE(r.scene_yaml.find("file: " + p.runs[r.needs[0]].dir + "/bed.h5"),
+              std::string::npos);
+    EXPECT_EQ(r.kind, "swim");
+    // The cost estimate takes the bed's grains (~3,600) from the bed run.
+    EXPECT_NEAR(r.est_grains, p.runs[0].est_grains, 1e-9);
+    EXPECT_GT(r.est_seconds, 0);
+  }
+}
+
+TEST(StudyPlan, ErrorsNameLineAndKey) {
+  const std::string out = out_dir("errors");
+  auto err = [&](const std::string& extra) {
+    return error_of([&] { plan_study(study_from_text(two_stage_text(out, extra), "s.yaml")); });
+  };
+  // A misspelt scene key, with the nearest one.
+  EXPECT_NE(err("    set: {swimmer.frequncy: 3}\n").find("s.yaml:12:11: stages[1].set.swimmer.frequncy: not a scene key; did you mean 'swimmer.frequency'"),
+            std::string::npos)
+      << err("    set: {swimmer.frequncy: 3}\n");
+  // A value the scene schema refuses, named at the study file's line.
+  const std::string bad = err("    set: {time.duration: -1}\n");
+  EXPECT_NE(bad.find("s.yaml:12:"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("time.duration"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("study stage 'swims'"), std::string::npos) << bad;
+  // An input from a stage that is not earlier.
+  const std::string in = error_of([&] {
+    study_from_text("stages:\n  - name: a\n    scene: " + kGolden +
+                        "swim.yaml\n    inputs: {bed.file: later/bed.h5}\n",
+                    "s.yaml");
+  });
+  EXPECT_NE(in.find("s.yaml:4:24: stages[0].inputs.bed.file: no earlier stage is named 'later'"),
+            std::string::npos)
+      << in;
+  // A compare of a value no point has.
+  const std::string cmp = error_of([&] {
+    study_from_text(two_stage_text(out) +
+                        "compare:\n  - {stage: swims, key: swimmer.body, a: tapred, b: uniform}\n",
+                    "s.yaml");
+  });
+  EXPECT_NE(cmp.find("no point with swimmer.body = tapred"), std::string::npos) << cmp;
+  // Seeds are not a parameter.
+  EXPECT_NE(err("    set: {seed: 4}\n").find("the seed of a per_seed stage comes from 'seeds'"),
+            std::string::npos);
+}
+
+TEST(StudyPlan, ChangedStudyIsRefusedNamingTheKey) {
+  const std::string out = out_dir("changed");
+  const std::string text = "name: c\noutput: " + out + "\nstages:\n  - name: beds\n    scene: " +
+                           kGolden + "bed.yaml\n    set: {pour.relax_time: 0.005}\n";
+  Plan p = plan_study(study_from_text(text, "c.yaml"));
+  write_plan(p);
+  // A finished run: its folder holds a summary.
+  write(fs::path(p.runs[0].dir) / "summary.json", "{\"grains\": 1}");
+  std::string changed = text;
+  changed.replace(changed.find("0.005"), 5, "0.007");
+  Plan q = plan_study(study_from_text(changed, "c.yaml"));
+  ASSERT_EQ(q.runs[0].state, RunState::Finished);
+  const std::string e = error_of([&] { check_unchanged(q, false); });
+  EXPECT_NE(e.find("pour.relax_time = 0.005, and the study now gives 0.007"), std::string::npos)
+      << e;
+  // The same study again is no change; threads and the run name are not
+  // changes either.
+  Plan same = plan_study(study_from_text(text + "threads: 2\n", "c.yaml"));
+  EXPECT_NO_THROW(check_unchanged(same, false));
+  // --replace-changed discards the changed run.
+  check_unchanged(q, true);
+  EXPECT_EQ(q.runs[0].state, RunState::New);
+  EXPECT_FALSE(fs::exists(fs::path(p.runs[0].dir) / "summary.json"));
+}
+
+// Aggregation of hand-written summaries: the mean, the interval with
+// t_{0.975,3} = 3.1824463 (four seeds) and Welch's difference, computed here.
+TEST(StudyAggregate, MeansIntervalsAndDifferences) {
+  const std::string out = out_dir("aggregate");
+  const std::string text = "name: a\noutput: " + out +
+                           "\nseeds: [1, 2, 3, 4]\nstages:\n  - name: s\n    scene: " + kGolden +
+                           "bed.yaml\n    grid: {pour.relax_time: [0.005, 0.01]}\n"
+                           "compare:\n  - {stage: s, key: pour.relax_time, a: 0.01, b: 0.005}\n";
+  Plan p = plan_study(study_from_text(text, "a.yaml"));
+  ASSERT_EQ(p.runs.size(), 8u);
+  const double xa[] = {1, 2, 3, 4}, xb[] = {2, 4, 4, 6};
+  for (const auto& r : p.runs) {
+    const double v = (r.point == 0 ? xa : xb)[*r.seed - 1];
+    write(fs::path(r.dir) / "summary.json",
+          "{\"bed\": {\"speed_m_s\": " + std::to_string(v) +
+              ", \"profile\": [1, " + std::to_string(v) + "]}, \"name\": \"x\"}");
+  }
+  const Plan again = plan_study(study_from_text(text, "a.yaml"));
+  const StudyResult res = aggregate(again);
+  ASSERT_EQ(res.points.size(), 2u);
+  const Estimate& a = res.points[0].scalars.at("bed.speed_m_s");
+  EXPECT_EQ(a.n, 4);
+  EXPECT_DOUBLE_EQ(a.mean, 2.5);
+  EXPECT_NEAR(a.hi - a.mean, 3.1824463 * std::sqrt(5.0 / 3.0) / 2, 1e-6);
+  const Estimate& b = res.points[1].scalars.at("bed.speed_m_s");
+  EXPECT_DOUBLE_EQ(b.mean, 4);
+  EXPECT_NEAR(b.sd, std::sqrt(8.0 / 3.0), 1e-12);
+  // The list is aggregated element by element.
+  EXPECT_DOUBLE_EQ(res.points[1].lists.at("bed.profile")[1].mean, 4);
+  EXPECT_DOUBLE_EQ(res.points[1].lists.at("bed.profile")[0].sd, 0);
+  // 0.01 - 0.005: b's values minus a's; Welch's df with equal n is
+  // (va + vb)^2 / ((va^2 + vb^2) / 3), va = (5/3)/4, vb = (8/3)/4.
+  ASSERT_EQ(res.compares.size(), 1u);
+  const Difference& d = res.compares[0].diffs.at("bed.speed_m_s");
+  EXPECT_DOUBLE_EQ(d.diff, 1.5);
+  const double va = 5.0 / 12, vb = 8.0 / 12;
+  EXPECT_NEAR(d.df, (va + vb) * (va + vb) / ((va * va + vb * vb) / 3), 1e-12);
+  EXPECT_NEAR(d.relative, 1.5 / 2.5, 1e-15);
+  EXPECT_EQ(unit_of("bed.speed_m_s"), "m s-1");
+  EXPECT_EQ(unit_of("swim.cost_of_transport_j_per_kg_m"), "J kg-1 m-1");
+  EXPECT_EQ(unit_of("swim.wave_efficiency"), "");
+  // The files: study.h5, study.csv (2 points), runs.csv (8 runs), report.md.
+  write_results(again, res);
+  for (const char* f : {"study.h5", "study.csv", "runs.csv", "report.md"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  std::ifstream csv(fs::path(out) / "runs.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 9);
+}
