@@ -1,29 +1,33 @@
 #!/usr/bin/python3
 """Write the golden summary of the swim regression test (tests/run/test_swim.cpp).
 
-Runs tests/golden/bed.yaml and tests/golden/swim.yaml for several bed seeds
-with the built `sandfish`, and writes tests/golden/swim_summary.json: the
-seed-1 value of each compared key and its tolerance, `K` times the
-seed-to-seed standard deviation (floored at 1 % of the value).
+Runs the study tests/golden/ensemble.yaml (the golden bed and swim, twelve
+bed seeds) with `sandfish study`, and writes tests/golden/swim_summary.json:
+for each compared key the ensemble mean as the value and `K` standard
+deviations of the seed spread as the tolerance (floored at 1 % of the
+value), with n and the standard error.
 
-Why the spread: a swim run is chaotic, so a change of floating-point rounding
-(another compiler, -march, a library update) moves the result as far as a
-different bed of the same statistics does; a band of K standard deviations of
-that spread accepts such changes and flags physics changes larger than it.
-The test itself checks physics separately (momentum and energy balance).
+Why the ensemble: a swim run is chaotic, so a change of floating-point
+rounding (another compiler, -march, a library update, a reordered sum)
+moves the result as far as a different bed of the same statistics does.
+The old band (K sigma around seed 1's value, sigma from six seeds) failed a
+pure rounding change: six seeds underestimate sigma, and seed 1 sat off
+centre. Centred on the mean of twelve, a band of 4 sigma accepts every
+member of the ensemble and flags physics changes larger than it. The test
+checks physics separately (momentum and energy balance).
 
-    /usr/bin/python3 scripts/golden_swim.py [--seeds 6] [--sandfish build/sandfish]
+    /usr/bin/python3 scripts/golden_swim.py [--sandfish build/sandfish] [--study-dir DIR]
 """
 import argparse
 import json
 import os
-import statistics
+import subprocess
 import sys
-import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import sandfish_tools as sf  # noqa: E402
+import h5py
+import numpy as np
 
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 KEYS = [
     "mean_forward_speed_m_s",
     "wave_efficiency",
@@ -39,40 +43,39 @@ KEYS = [
 K = 4.0
 
 
-def run(exe, seed, tmp):
-    bed = os.path.join(tmp, f"bed{seed}")
-    swim = os.path.join(tmp, f"swim{seed}")
-    sf.run("tests/golden/bed.yaml", bed, sets=[f"seed={seed}"], threads=1, sandfish=exe)
-    s = sf.run("tests/golden/swim.yaml", swim, sets=[f"bed.file={bed}/bed.h5"], threads=1,
-               sandfish=exe).summary
-    return s["swim"], s["performance"]["wall_s"]
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=6)
-    ap.add_argument("--sandfish", default="build/sandfish")
-    ap.add_argument("--out", default="tests/golden/swim_summary.json")
+    ap.add_argument("--sandfish", default=os.path.join(ROOT, "build/sandfish"))
+    ap.add_argument("--study-dir", default=os.path.join(ROOT, "runs/studies/golden_ensemble"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "tests/golden/swim_summary.json"))
     a = ap.parse_args()
-    rows = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for seed in range(1, a.seeds + 1):
-            sw, wall = run(a.sandfish, seed, tmp)
-            rows.append(sw)
-            print(f"seed {seed}: " + ", ".join(f"{k} {sw[k]:.4g}" for k in KEYS[:4]) +
-                  f"; swim wall {wall:.1f} s", flush=True)
-    golden = {"about": "tests/run/test_swim.cpp; written by scripts/golden_swim.py "
-              f"from {a.seeds} bed seeds: value = seed 1, tolerance = {K:g} x seed-to-seed "
-              "standard deviation (at least 1 % of the value)",
-              "keys": {}}
-    print(f"{'key':34s} {'seed 1':>11s} {'mean':>11s} {'std':>10s} {'tolerance':>10s}")
-    for k in KEYS:
-        v = [r[k] for r in rows]
-        sd = statistics.stdev(v)
-        tol = max(K * sd, 0.01 * abs(v[0]))
-        golden["keys"][k] = {"value": v[0], "tolerance": tol, "seed_mean": statistics.mean(v),
-                             "seed_std": sd}
-        print(f"{k:34s} {v[0]:11.4g} {statistics.mean(v):11.4g} {sd:10.3g} {tol:10.3g}")
+    study = os.path.join(ROOT, "tests/golden/ensemble.yaml")
+    p = subprocess.run([a.sandfish, "study", study, "-o", a.study_dir, "--no-plots", "-q"])
+    if p.returncode != 0:
+        sys.exit(f"the study {study} failed (exit {p.returncode}); see {a.study_dir}")
+    with h5py.File(os.path.join(a.study_dir, "study.h5"), "r") as f:
+        sc = f["stages/swims/scalars"]
+        runs = f["stages/swims/runs"]
+        n = int(sc[f"swim.{KEYS[0]}/n"][0])
+        golden = {"about": "tests/run/test_swim.cpp; written by scripts/golden_swim.py from the "
+                  f"study tests/golden/ensemble.yaml ({n} bed seeds): value = ensemble mean, "
+                  f"tolerance = {K:g} x seed-to-seed standard deviation (at least 1 % of the "
+                  "value)", "keys": {}}
+        print(f"{'key':34s} {'mean':>11s} {'std':>10s} {'seed 1':>11s} {'tolerance':>10s}")
+        for k in KEYS:
+            g = sc[f"swim.{k}"]
+            m, sd, se = float(g["mean"][0]), float(g["sd"][0]), float(g["se"][0])
+            v1 = float(runs[f"swim.{k}"][list(runs["seed"][()]).index(1)])
+            tol = max(K * sd, 0.01 * abs(m))
+            golden["keys"][k] = {"value": m, "tolerance": tol, "seed_std": sd, "standard_error": se,
+                                 "n": n, "seed_1": v1}
+            print(f"{k:34s} {m:11.4g} {sd:10.3g} {v1:11.4g} {tol:10.3g}")
+            # Every member of the ensemble lies in the band (the test would
+            # accept any of them).
+            vals = np.asarray(runs[f"swim.{k}"][()])
+            worst = np.max(np.abs(vals - m)) / tol
+            if worst > 1:
+                sys.exit(f"{k}: a seed lies {worst:.2f} tolerances from the mean; more seeds?")
     tmp = a.out + ".partial"
     with open(tmp, "w") as f:
         json.dump(golden, f, indent=2)

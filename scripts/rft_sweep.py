@@ -1,14 +1,18 @@
 #!/usr/bin/python3
 """RFT sweeps: speed and wave efficiency against A/lambda and against f, for
-both bodies and both models (forward thrust-drag balance, 3-DOF). Prints the
-tables and writes rft_sweep.png into OUT_DIR.
+both bodies and both models (forward thrust-drag balance, 3-DOF), through the
+study scenes/studies/rft_sweep.yaml (`sandfish study`). Prints the tables and
+writes rft_sweep.png into the study folder.
 
-usage: /usr/bin/python3 scripts/rft_sweep.py [OUT_DIR]   (default runs/rft_sweep)
+usage: /usr/bin/python3 scripts/rft_sweep.py [OUT_DIR]   (default runs/studies/rft_sweep)
 """
 import os
+import subprocess
 import sys
 
+import h5py
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -17,31 +21,45 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sandfish_tools as sf  # noqa: E402
 
 
-def run(body, model, a, f, out):
-    d = os.path.join(out, f"{body}_{model}_{a:.3f}_{f:g}")
-    sets = [f"rft.model={model}", f"swimmer.a_over_lambda={a}", f"swimmer.frequency={f}"]
-    return sf.run(f"scenes/rft_{body}.yaml", d, sets=sets).summary["rft"]
+def text(x):
+    return x.decode() if isinstance(x, bytes) else str(x)
+
+
+def stage(f, name):
+    pts = f[f"stages/{name}/points"]
+    params = {k: [text(v) for v in pts.attrs[k]] for k in pts.attrs if k != "labels"}
+    sc = f[f"stages/{name}/scalars"]
+    return params, {k: sc[f"rft.{k}/mean"][()] for k in ("speed_m_s", "wave_efficiency")}
 
 
 def main(out):
-    os.makedirs(out, exist_ok=True)
-    amps = [0.05, 0.1, 0.15, 0.2, 0.22, 0.25, 0.3, 0.35, 0.4, 0.5]
-    freqs = [0.5, 1, 2, 4, 8, 16]
+    study = os.path.join(sf.ROOT, "scenes/studies/rft_sweep.yaml")
+    subprocess.run([sf.exe(), "study", study, "-o", out, "-q", "--no-plots"], check=True)
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    print("speed (m/s) and wave efficiency against A/lambda at f = 4 Hz")
-    print(f"{'A/lambda':>9} " + " ".join(f"{b + '/' + m:>22}" for b in ("uniform", "tapered") for m in ("forward", "3dof")))
-    table = {}
-    for b in ("uniform", "tapered"):
-        for m in ("forward", "3dof"):
-            table[(b, m)] = [run(b, m, a, 4, out) for a in amps]
-            ax[0].plot(amps, [r["wave_efficiency"] for r in table[(b, m)]], "o-", label=f"{b}, {m}")
-    for i, a in enumerate(amps):
-        print(f"{a:9.3f} " + " ".join(f"{table[k][i]['speed_m_s']:10.4f} ({table[k][i]['wave_efficiency']:.3f})   " for k in table))
-    print("\nspeed (m/s) against f at A/lambda = 0.22 (3dof)")
-    for b in ("uniform", "tapered"):
-        rs = [run(b, "3dof", 0.22, f, out) for f in freqs]
-        print(f"{b:>8}: " + "  ".join(f"{f:g} Hz {r['speed_m_s']:.4f}" for f, r in zip(freqs, rs)))
-        ax[1].plot(freqs, [r["speed_m_s"] for r in rs], "o-", label=b)
+    with h5py.File(os.path.join(out, "study.h5"), "r") as f:
+        p, v = stage(f, "amplitude")
+        amps = sorted(set(float(a) for a in p["swimmer.a_over_lambda"]))
+        print("speed (m/s) and wave efficiency against A/lambda at f = 4 Hz")
+        cols = [(b, m) for b in ("uniform", "tapered") for m in ("forward", "3dof")]
+        print(f"{'A/lambda':>9} " + " ".join(f"{b + '/' + m:>22}" for b, m in cols))
+        idx = {}
+        for i in range(len(p["swimmer.body"])):
+            idx[(p["swimmer.body"][i], p["rft.model"][i], float(p["swimmer.a_over_lambda"][i]))] = i
+        for b, m in cols:
+            ax[0].plot(amps, [v["wave_efficiency"][idx[(b, m, a)]] for a in amps], "o-",
+                       label=f"{b}, {m}")
+        for a in amps:
+            print(f"{a:9.3f} " + " ".join(
+                f"{v['speed_m_s'][idx[(b, m, a)]]:10.4f} ({v['wave_efficiency'][idx[(b, m, a)]]:.3f})   "
+                for b, m in cols))
+        p, v = stage(f, "frequency")
+        print("\nspeed (m/s) against f at A/lambda = 0.22 (3dof)")
+        for b in ("uniform", "tapered"):
+            sel = [i for i in range(len(p["swimmer.body"])) if p["swimmer.body"][i] == b]
+            fr = np.array([float(p["swimmer.frequency"][i]) for i in sel])
+            sp = np.array([v["speed_m_s"][i] for i in sel])
+            print(f"{b:>8}: " + "  ".join(f"{x:g} Hz {y:.4f}" for x, y in zip(fr, sp)))
+            ax[1].plot(fr, sp, "o-", label=b)
     ax[0].set_xlabel("A/λ")
     ax[0].set_ylabel("wave efficiency v/(fλ)")
     ax[0].legend()
@@ -49,9 +67,9 @@ def main(out):
     ax[1].set_ylabel("speed (m/s)")
     ax[1].legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "rft_sweep.png"), dpi=120)
+    fig.savefig(os.path.join(out, "rft_sweep.png"), dpi=200)
     print(f"\nplot: {out}/rft_sweep.png")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(sf.ROOT, "runs", "rft_sweep"))
+    main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(sf.ROOT, "runs", "studies", "rft_sweep"))

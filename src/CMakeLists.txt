@@ -16,6 +16,7 @@ add_library(sandfish_lib
   sandfish/io/interchange.cpp
   sandfish/io/atomic.cpp
   sandfish/io/xdmf.cpp
+  sandfish/io/vtk.cpp
   sandfish/run/console.cpp
   sandfish/run/setup.cpp
   sandfish/run/guards.cpp

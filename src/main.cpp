@@ -11,6 +11,7 @@
 
 #include "sandfish/errors.hpp"
 #include "sandfish/io/interchange.hpp"
+#include "sandfish/io/vtk.hpp"
 #include "sandfish/run/console.hpp"
 #include "sandfish/run/runner.hpp"
 #include "sandfish/run/setup.hpp"
@@ -135,13 +136,18 @@ int main(int argc, char** argv) {
   check->add_option("--set", sets, "Override a scene key: --set key.path=value (repeatable)");
 
   auto* exp = app.add_subcommand(
-      "export", "Write a bed or checkpoint file as a LAMMPS data file (atom_style sphere) or CSV");
+      "export",
+      "Write a bed or checkpoint file as a LAMMPS data file (atom_style sphere) or CSV, or a "
+      "run's snapshots (run.h5) as VTK files (OUT.pvd)");
   std::string export_in, export_out, export_format = "auto";
   double export_unit = 1;
-  exp->add_option("bed", export_in, "A sandfish bed or checkpoint file (HDF5)")->required();
-  exp->add_option("out", export_out, "The file to write (.data: LAMMPS, .csv: CSV)")->required();
-  exp->add_option("--format", export_format, "lammps-data, csv, or auto (by the extension)")
-      ->check(CLI::IsMember({"auto", "lammps-data", "csv"}));
+  exp->add_option("bed", export_in, "A sandfish bed or checkpoint file, or a run's run.h5")
+      ->required();
+  exp->add_option("out", export_out,
+                  "The file to write (.data: LAMMPS, .csv: CSV, .pvd: VTK series of run.h5)")
+      ->required();
+  exp->add_option("--format", export_format, "lammps-data, csv, vtk, or auto (by the extension)")
+      ->check(CLI::IsMember({"auto", "lammps-data", "csv", "vtk"}));
   exp->add_option("--length-unit", export_unit, "Metres per length unit of the output (1)")
       ->check(CLI::PositiveNumber);
 
@@ -203,7 +209,6 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (*exp) {
-      const auto f = sandfish::io::read_grain_file(export_in);
       std::string fmt = export_format;
       if (fmt == "auto") {
         const std::string ext = std::filesystem::path(export_out).extension().string();
@@ -211,10 +216,23 @@ int main(int argc, char** argv) {
           fmt = "lammps-data";
         else if (ext == ".csv")
           fmt = "csv";
+        else if (ext == ".pvd")
+          fmt = "vtk";
         else
-          throw sandfish::UsageError(export_out +
-                                     ": name a .data (LAMMPS) or .csv file, or give --format");
+          throw sandfish::UsageError(
+              export_out + ": name a .data (LAMMPS), .csv or .pvd (VTK) file, or give --format");
       }
+      if (fmt == "vtk") {
+        const auto v = sandfish::io::export_vtk(export_in, export_out);
+        std::printf("%zu snapshots of %zu grains and %zu bodies written to %s (files in %s_vtk/)\n",
+                    v.snapshots, v.grains, v.bodies.size(), export_out.c_str(),
+                    (std::filesystem::path(export_out).parent_path() /
+                     std::filesystem::path(export_out).stem())
+                        .string()
+                        .c_str());
+        return kOk;
+      }
+      const auto f = sandfish::io::read_grain_file(export_in);
       if (fmt == "lammps-data")
         sandfish::io::write_lammps_data(export_out, f, export_unit);
       else

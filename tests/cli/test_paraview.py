@@ -4,7 +4,8 @@ starts itself) opens a swim run and a drag run through run.xmf, with the
 reader ParaView picks by default and with the legacy XDMF reader, and
 scripts/paraview_state.py renders each: the grain points, body cells,
 container walls and time steps must be what run.h5 holds, and the image must
-not be blank.
+not be blank. The same runs exported as VTK files (`sandfish export run.h5
+run.pvd`) read through ParaView's PVD reader with the same counts.
 
     /usr/bin/python3 tests/cli/test_paraview.py SANDFISH SRC OUT
 """
@@ -97,6 +98,39 @@ try:
             drawn = np.mean(np.any(np.abs(img - 1.0) > 0.05, axis=-1))  # not the white background
             expect(drawn > 0.05 and img.std() > 0.05,
                    f"{body}/{reader}: the image is not blank ({100 * drawn:.0f}% of pixels drawn)")
+    # VTK files (sandfish export run.h5 run.pvd) through ParaView's PVD reader.
+    counter = f"{out}/count_pvd.py"
+    open(counter, "w").write(
+        "import json, sys\n"
+        "from paraview.simple import PVDReader\n"
+        "from paraview import servermanager\n"
+        "r = PVDReader(FileName=sys.argv[1])\n"
+        "times = list(r.TimestepValues)\n"
+        "r.UpdatePipeline(times[-1])\n"
+        "d = servermanager.Fetch(r)\n"
+        "blocks = [d.GetBlock(i) for i in range(d.GetNumberOfBlocks())]\n"
+        "json.dump({'times': len(times), 'points': [b.GetNumberOfPoints() for b in blocks],\n"
+        "           'cells': [b.GetNumberOfCells() for b in blocks]}, open(sys.argv[2], 'w'))\n")
+    for run, body in ((swim, "swimmer"), (drag, "rod")):
+        p = subprocess.run([exe, "export", f"{run}/run.h5", f"{run}/run.pvd"], capture_output=True,
+                           text=True)
+        expect(p.returncode == 0, f"{body}: sandfish export run.h5 run.pvd ({p.stdout.strip()})")
+        p = subprocess.run(["pvpython", counter, f"{run}/run.pvd", f"{run}/pvd.json"],
+                           capture_output=True, text=True, timeout=600,
+                           env=dict(os.environ, DISPLAY=display))
+        if p.returncode != 0:
+            expect(False, f"{body}/pvd: pvpython ran ({p.returncode}): {p.stderr[-1500:]}")
+            continue
+        r = json.load(open(f"{run}/pvd.json"))
+        with h5py.File(f"{run}/run.h5", "r") as f:
+            n = f["particles/grains/radius"].shape[0]
+            steps = f["particles/grains/position/step"].shape[0]
+            tri = f[f"visual/{body}/triangles"].shape[0]
+            verts = f[f"visual/{body}/vertices/value"].shape[1]
+        expect(r["times"] == steps, f"{body}/pvd: {r['times']} time steps, run.h5 has {steps}")
+        expect(r["points"] == [n, verts, 8] and r["cells"] == [n, tri, 5],
+               f"{body}/pvd: blocks of {r['points']} points and {r['cells']} cells: grains "
+               f"{n}, body {verts} vertices and {tri} triangles, container 8 corners, 5 walls")
 finally:
     xvfb.terminate()
     xvfb.wait()

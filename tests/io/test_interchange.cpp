@@ -123,3 +123,50 @@ TEST(Interchange, UnreadableFilesNameTheFileAndLine) {
     EXPECT_NE(std::string(e.what()).find("no 'radius'"), std::string::npos) << e.what();
   }
 }
+
+// A LAMMPS custom dump: the last snapshot is the bed, its atoms in id order
+// whatever order the ranks wrote them in, scaled coordinates mapped through
+// the box, a diameter column halved, angular velocities kept.
+TEST(Interchange, LammpsDumpLastSnapshotInIdOrder) {
+  fs::create_directories(kOut);
+  const std::string path = kOut + "/bed.dump";
+  std::ofstream(path) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n"
+                         "ITEM: BOX BOUNDS ff ff ff\n0 0.05\n0 0.04\n0 0.03\n"
+                         "ITEM: ATOMS id x y z radius\n1 0.01 0.01 0.01 0.0015\n"
+                         "2 0.02 0.01 0.01 0.0015\n"
+                         "ITEM: TIMESTEP\n1000\nITEM: NUMBER OF ATOMS\n3\n"
+                         "ITEM: BOX BOUNDS ff ff ff\n-0.01 0.04\n0 0.04\n0 0.02\n"
+                         "ITEM: ATOMS id type xs ys zs diameter vx vy vz omegax omegay omegaz\n"
+                         "7 1 0.5 0.25 0.5 0.004 0.1 0 0 1 2 3\n"
+                         "3 1 0.2 0.5 0.25 0.003 0 0.2 0 0 0 0\n"
+                         "5 2 0.8 0.75 0.75 0.0035 0 0 -0.3 0 0 0\n";
+  const io::GrainFile b = io::read_lammps_dump(path, 1.0, {0.05, 0.04, 0.03}, 2500);
+  ASSERT_EQ(b.grains.size(), 3u);
+  const auto& g = b.grains;
+  // id 3, 5, 7 in that order; x = lo + xs (hi - lo).
+  EXPECT_NEAR(g.x[0], -0.01 + 0.2 * 0.05, 1e-17);
+  EXPECT_NEAR(g.z[0], 0.25 * 0.02, 1e-17);
+  EXPECT_DOUBLE_EQ(g.r[0], 0.0015);
+  EXPECT_DOUBLE_EQ(g.vy[0], 0.2);
+  EXPECT_DOUBLE_EQ(g.r[1], 0.00175);
+  EXPECT_DOUBLE_EQ(g.vz[1], -0.3);
+  EXPECT_NEAR(g.x[2], -0.01 + 0.5 * 0.05, 1e-17);
+  EXPECT_DOUBLE_EQ(g.wz[2], 3);
+  EXPECT_EQ(b.density, 2500);                            // a dump holds no density: the scene's
+  EXPECT_EQ(io::count_grains(path, "lammps-dump"), 2u);  // the first snapshot's count
+  // Millimetres.
+  const io::GrainFile mm = io::read_lammps_dump(path, 1e-3, {0.05, 0.04, 0.03}, 2500);
+  EXPECT_DOUBLE_EQ(mm.grains.r[0], 0.0015e-3);
+  // Refusals name the file and line.
+  std::ofstream(kOut + "/bad.dump") << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n"
+                                       "ITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n"
+                                       "ITEM: ATOMS id x y z\n1 0.5 0.5 0.5\n";
+  try {
+    io::read_lammps_dump(kOut + "/bad.dump", 1.0, {1, 1, 1}, 2500);
+    FAIL() << "a dump without radii was read";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.dump:9: the atoms need a 'radius' or 'diameter'"),
+              std::string::npos)
+        << e.what();
+  }
+}

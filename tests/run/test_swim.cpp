@@ -6,7 +6,8 @@
 //   the work done on the grains plus the body's energy change, and the mean
 //   net in-plane force is small against the head drag;
 // - regression: the summary matches tests/golden/swim_summary.json within the
-//   tolerances stored there (4 seed-to-seed standard deviations, written by
+//   tolerances stored there (4 seed-to-seed standard deviations around the
+//   mean of a twelve-bed ensemble, tests/golden/ensemble.yaml, written by
 //   scripts/golden_swim.py, which explains why).
 #include <gtest/gtest.h>
 

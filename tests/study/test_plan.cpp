@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "sandfish/errors.hpp"
 #include "sandfish/study/aggregate.hpp"
@@ -76,8 +77,7 @@ TEST(StudyPlan, PointsSeedsFoldersAndInputs) {
     ASSERT_EQ(r.needs.size(), 1u);
     EXPECT_EQ(p.runs[r.needs[0]].seed, r.seed);  // each swim reads the bed of its seed
     EXPECT_TRUE(r.pending_inputs);
-    EXPECT_NE(r.scene_yaml.find("file: " + p.runs[r.needs[0]].dir + "/bed.h5"),
-              std::string::npos);
+    EXPECT_NE(r.scene_yaml.find("file: " + p.runs[r.needs[0]].dir + "/bed.h5"), std::string::npos);
     EXPECT_EQ(r.kind, "swim");
     // The cost estimate takes the bed's grains (~3,600) from the bed run.
     EXPECT_NEAR(r.est_grains, p.runs[0].est_grains, 1e-9);
@@ -91,7 +91,9 @@ TEST(StudyPlan, ErrorsNameLineAndKey) {
     return error_of([&] { plan_study(study_from_text(two_stage_text(out, extra), "s.yaml")); });
   };
   // A misspelt scene key, with the nearest one.
-  EXPECT_NE(err("    set: {swimmer.frequncy: 3}\n").find("s.yaml:12:11: stages[1].set.swimmer.frequncy: not a scene key; did you mean 'swimmer.frequency'"),
+  EXPECT_NE(err("    set: {swimmer.frequncy: 3}\n")
+                .find("s.yaml:12:11: stages[1].set.swimmer.frequncy: not a scene key; did you mean "
+                      "'swimmer.frequency'"),
             std::string::npos)
       << err("    set: {swimmer.frequncy: 3}\n");
   // A value the scene schema refuses, named at the study file's line.
@@ -122,8 +124,9 @@ TEST(StudyPlan, ErrorsNameLineAndKey) {
 
 TEST(StudyPlan, ChangedStudyIsRefusedNamingTheKey) {
   const std::string out = out_dir("changed");
-  const std::string text = "name: c\noutput: " + out + "\nstages:\n  - name: beds\n    scene: " +
-                           kGolden + "bed.yaml\n    set: {pour.relax_time: 0.005}\n";
+  const std::string text = "name: c\noutput: " + out +
+                           "\nstages:\n  - name: beds\n    scene: " + kGolden +
+                           "bed.yaml\n    set: {pour.relax_time: 0.005}\n";
   Plan p = plan_study(study_from_text(text, "c.yaml"));
   write_plan(p);
   // A finished run: its folder holds a summary.
@@ -158,9 +161,9 @@ TEST(StudyAggregate, MeansIntervalsAndDifferences) {
   const double xa[] = {1, 2, 3, 4}, xb[] = {2, 4, 4, 6};
   for (const auto& r : p.runs) {
     const double v = (r.point == 0 ? xa : xb)[*r.seed - 1];
-    write(fs::path(r.dir) / "summary.json",
-          "{\"bed\": {\"speed_m_s\": " + std::to_string(v) +
-              ", \"profile\": [1, " + std::to_string(v) + "]}, \"name\": \"x\"}");
+    write(fs::path(r.dir) / "summary.json", "{\"bed\": {\"speed_m_s\": " + std::to_string(v) +
+                                                ", \"profile\": [1, " + std::to_string(v) +
+                                                "]}, \"name\": \"x\"}");
   }
   const Plan again = plan_study(study_from_text(text, "a.yaml"));
   const StudyResult res = aggregate(again);
@@ -194,4 +197,32 @@ TEST(StudyAggregate, MeansIntervalsAndDifferences) {
   int lines = 0;
   for (std::string l; std::getline(csv, l);) ++lines;
   EXPECT_EQ(lines, 9);
+}
+
+TEST(StudyPlan, ReferencePageMatchesSchema) {
+  std::ifstream in(std::string(SANDFISH_SOURCE_DIR) + "/docs/study-reference.md");
+  ASSERT_TRUE(in) << "docs/study-reference.md is missing; run `build/sandfish schema --study > "
+                     "docs/study-reference.md`";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), study_reference_markdown())
+      << "docs/study-reference.md is out of date: run `build/sandfish schema --study > "
+         "docs/study-reference.md`";
+}
+
+// Every shipped study plans: its scenes load, its keys exist and every run's
+// scene validates (runs reading a bed not yet poured included).
+TEST(StudyPlan, ShippedStudiesPlan) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(SANDFISH_SOURCE_DIR) / "scenes/studies")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    Study s = load_study(e.path().string());
+    s.output = out_dir("shipped-" + e.path().stem().string());
+    Plan p;
+    EXPECT_NO_THROW(p = plan_study(s)) << e.path();
+    EXPECT_GE(p.runs.size(), 2u) << e.path();
+    for (const auto& r : p.runs) EXPECT_GT(r.est_seconds, 0) << r.id;
+  }
+  EXPECT_GE(n, 7);
 }

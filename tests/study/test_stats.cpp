@@ -11,8 +11,8 @@ using namespace sandfish::study;
 
 TEST(StudyStats, IncompleteBetaClosedForms) {
   for (double x : {0.0, 0.1, 0.37, 0.5, 0.9, 1.0}) {
-    EXPECT_NEAR(incomplete_beta(1, 1, x), x, 1e-14);                          // uniform
-    EXPECT_NEAR(incomplete_beta(3, 1, x), std::pow(x, 3), 1e-14);             // x^a
+    EXPECT_NEAR(incomplete_beta(1, 1, x), x, 1e-14);                           // uniform
+    EXPECT_NEAR(incomplete_beta(3, 1, x), std::pow(x, 3), 1e-14);              // x^a
     EXPECT_NEAR(incomplete_beta(1, 2.5, x), 1 - std::pow(1 - x, 2.5), 1e-14);  // 1 - (1-x)^b
   }
   // I_x(a, b) = 1 - I_{1-x}(b, a).
@@ -22,8 +22,8 @@ TEST(StudyStats, IncompleteBetaClosedForms) {
 TEST(StudyStats, StudentTAgainstTables) {
   // Two-sided 95 % critical values t_{0.975, df} (e.g. Abramowitz & Stegun
   // table 26.10; NIST/SEMATECH e-Handbook 1.3.6.7.2).
-  const std::pair<double, double> table[] = {{1, 12.7062047}, {2, 4.3026527}, {3, 3.1824463},
-                                             {4, 2.7764451},  {7, 2.3646243}, {10, 2.2281389},
+  const std::pair<double, double> table[] = {{1, 12.7062047}, {2, 4.3026527},  {3, 3.1824463},
+                                             {4, 2.7764451},  {7, 2.3646243},  {10, 2.2281389},
                                              {30, 2.0422725}, {100, 1.9839715}};
   for (auto [df, t] : table) EXPECT_NEAR(student_t_quantile(0.975, df), t, 1e-6) << "df " << df;
   // df = 1 is the Cauchy distribution: F(t) = 1/2 + atan(t)/pi.

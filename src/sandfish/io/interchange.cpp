@@ -141,6 +141,106 @@ GrainFile read_lammps_data(const std::string& path, double unit,
   return f;
 }
 
+GrainFile read_lammps_dump(const std::string& path, double unit,
+                           const std::array<double, 3>& container, double density) {
+  std::ifstream in = open_text(path);
+  GrainFile f = empty_bed(container, density);
+  std::string line;
+  std::size_t ln = 0, snapshots = 0;
+  std::vector<double> v;
+  // Each snapshot replaces the one before: the bed is the file's last.
+  while (std::getline(in, line)) {
+    ++ln;
+    if (blank(line)) continue;
+    if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
+      ++snapshots;
+      continue;
+    }
+    if (line.rfind("ITEM: NUMBER OF ATOMS", 0) != 0) continue;
+    std::size_t n = 0;
+    if (!std::getline(in, line) || !numbers(line, v) || v.size() != 1 || v[0] < 0)
+      bad(path, ln + 1, "expected the number of atoms");
+    ++ln;
+    n = static_cast<std::size_t>(v[0]);
+    if (!std::getline(in, line) || line.rfind("ITEM: BOX BOUNDS", 0) != 0)
+      bad(path, ln + 1, "expected 'ITEM: BOX BOUNDS' after the number of atoms");
+    ++ln;
+    if (line.find("xy") != std::string::npos)
+      bad(path, ln, "a triclinic box; a bed's container is a rectangular box");
+    double lo[3], hi[3];
+    for (int d = 0; d < 3; ++d) {
+      if (!std::getline(in, line) || !numbers(line, v) || v.size() < 2)
+        bad(path, ln + 1, "expected the box bounds 'lo hi'");
+      ++ln;
+      lo[d] = v[0];
+      hi[d] = v[1];
+    }
+    if (!std::getline(in, line) || line.rfind("ITEM: ATOMS", 0) != 0)
+      bad(path, ln + 1, "expected 'ITEM: ATOMS' and the column names");
+    ++ln;
+    std::map<std::string, int> col;
+    {
+      std::istringstream is(line.substr(11));
+      std::string name;
+      for (int k = 0; is >> name; ++k) col[name] = k;
+    }
+    auto pick = [&](std::initializer_list<const char*> names) -> std::pair<int, std::string> {
+      for (const char* nm : names)
+        if (col.count(nm)) return {col[nm], nm};
+      return {-1, ""};
+    };
+    std::pair<int, std::string> pos[3] = {pick({"x", "xu", "xs", "xsu"}),
+                                          pick({"y", "yu", "ys", "ysu"}),
+                                          pick({"z", "zu", "zs", "zsu"})};
+    const auto rad = pick({"radius", "diameter"});
+    for (const auto& p : pos)
+      if (p.first < 0) bad(path, ln, "the atoms need positions (x y z, xu yu zu or xs ys zs)");
+    if (rad.first < 0) bad(path, ln, "the atoms need a 'radius' or 'diameter' column");
+    const int vx = col.count("vx") ? col["vx"] : -1, vy = col.count("vy") ? col["vy"] : -1,
+              vz = col.count("vz") ? col["vz"] : -1;
+    const int wx = col.count("omegax") ? col["omegax"] : -1,
+              wy = col.count("omegay") ? col["omegay"] : -1,
+              wz = col.count("omegaz") ? col["omegaz"] : -1;
+    const int id = col.count("id") ? col["id"] : -1;
+    dem::Grains g;
+    std::vector<std::pair<long, std::size_t>> ids;
+    for (std::size_t a = 0; a < n; ++a) {
+      if (!std::getline(in, line)) bad(path, ln, fmt::format("{} atoms declared, {} found", n, a));
+      ++ln;
+      if (!numbers(line, v) || v.size() != col.size())
+        bad(path, ln, fmt::format("expected {} numbers (the ATOMS columns)", col.size()));
+      double x[3];
+      for (int d = 0; d < 3; ++d) {
+        const bool scaled = pos[d].second.size() > 1 && pos[d].second[1] == 's';
+        x[d] = scaled ? lo[d] + v[pos[d].first] * (hi[d] - lo[d]) : v[pos[d].first];
+      }
+      const double r = v[rad.first] * (rad.second == "diameter" ? 0.5 : 1.0);
+      g.add(x[0] * unit, x[1] * unit, x[2] * unit, r * unit);
+      const std::size_t i = g.size() - 1;
+      if (vx >= 0 && vy >= 0 && vz >= 0)
+        g.vx[i] = v[vx] * unit, g.vy[i] = v[vy] * unit, g.vz[i] = v[vz] * unit;
+      if (wx >= 0 && wy >= 0 && wz >= 0) g.wx[i] = v[wx], g.wy[i] = v[wy], g.wz[i] = v[wz];
+      ids.emplace_back(id >= 0 ? static_cast<long>(v[id]) : static_cast<long>(a), i);
+    }
+    // Grains in atom-id order (a dump lists them as the ranks hold them).
+    std::sort(ids.begin(), ids.end());
+    for (std::size_t k = 1; k < ids.size(); ++k)
+      if (ids[k].first == ids[k - 1].first)
+        bad(path, ln, fmt::format("atom {} appears twice in one snapshot", ids[k].first));
+    f.grains = dem::Grains{};
+    for (const auto& [atom, i] : ids) {
+      f.grains.add(g.x[i], g.y[i], g.z[i], g.r[i]);
+      const std::size_t j = f.grains.size() - 1;
+      f.grains.vx[j] = g.vx[i], f.grains.vy[j] = g.vy[i], f.grains.vz[j] = g.vz[i];
+      f.grains.wx[j] = g.wx[i], f.grains.wy[j] = g.wy[i], f.grains.wz[j] = g.wz[i];
+    }
+  }
+  if (snapshots == 0) throw IoError(path + ": no 'ITEM: TIMESTEP': not a LAMMPS dump file");
+  for (std::size_t i = 0; i < f.grains.size(); ++i) f.grains.id[i] = static_cast<std::uint32_t>(i);
+  validate(f, path);
+  return f;
+}
+
 void write_lammps_data(const std::string& path, const GrainFile& f, double unit) {
   const auto& g = f.grains;
   const std::size_t n = g.size();
@@ -240,6 +340,13 @@ std::size_t count_grains(const std::string& path, const std::string& format) {
   std::string line;
   std::size_t rows = 0;
   std::vector<double> v;
+  if (format == "lammps-dump") {  // the first snapshot's count (a bed's grains do not change)
+    while (std::getline(in, line))
+      if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0 && std::getline(in, line) &&
+          numbers(line, v) && v.size() == 1)
+        return static_cast<std::size_t>(v[0]);
+    throw IoError(path + ": no 'ITEM: NUMBER OF ATOMS': not a LAMMPS dump file");
+  }
   if (format == "lammps-data") {
     while (std::getline(in, line)) {
       const std::string body = strip_comment(line);

@@ -7,6 +7,10 @@
 //     holds every grain; the first line (a comment to LAMMPS) records the
 //     container and density so that sandfish reads its own exports back
 //     exactly (17 significant digits).
+//   LAMMPS dump files (`dump ... custom`): the last snapshot; columns named
+//     by "ITEM: ATOMS": id, x y z (or xu yu zu, or scaled xs ys zs), radius
+//     or diameter, and optionally vx vy vz and omegax omegay omegaz; grains
+//     in atom-id order. Reading only.
 //   CSV: a header naming the columns x, y, z, radius and optionally vx, vy,
 //     vz (any order), one grain per row.
 // Lengths are multiplied by `length_unit` (metres per file unit) on reading
@@ -21,13 +25,15 @@ namespace sandfish::io {
 // file sandfish did not write); `density` likewise.
 GrainFile read_lammps_data(const std::string& path, double length_unit,
                            const std::array<double, 3>& container, double density);
+GrainFile read_lammps_dump(const std::string& path, double length_unit,
+                           const std::array<double, 3>& container, double density);
 GrainFile read_csv_grains(const std::string& path, double length_unit,
                           const std::array<double, 3>& container, double density);
 void write_lammps_data(const std::string& path, const GrainFile& f, double length_unit = 1);
 void write_csv_grains(const std::string& path, const GrainFile& f, double length_unit = 1);
 
-// The number of grains a file declares (LAMMPS: its "atoms" line; CSV: its
-// rows), without reading them.
+// The number of grains a file declares (LAMMPS: its "atoms" line, a dump's
+// first snapshot; CSV: its rows), without reading them.
 std::size_t count_grains(const std::string& path, const std::string& format);
 
 }  // namespace sandfish::io

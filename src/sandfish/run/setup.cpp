@@ -157,6 +157,8 @@ io::GrainFile load_bed(const scene::Scene& s) {
     return io::read_lammps_data(b.file, b.length_unit, s.container, s.material.density);
   if (b.format == "csv")
     return io::read_csv_grains(b.file, b.length_unit, s.container, s.material.density);
+  if (b.format == "lammps-dump")
+    return io::read_lammps_dump(b.file, b.length_unit, s.container, s.material.density);
   return io::read_grain_file(b.file);
 }
 

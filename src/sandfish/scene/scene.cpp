@@ -153,9 +153,10 @@ Scene build_scene(const Value& merged, const std::string& source) {
     c.length_unit = num(*b, "length_unit");
     if (c.format == "auto") {
       const std::string ext = std::filesystem::path(c.file).extension().string();
-      c.format = ext == ".data" || ext == ".lmp" ? "lammps-data"
-                 : ext == ".csv"                 ? "csv"
-                                                 : "sandfish";
+      c.format = ext == ".data" || ext == ".lmp"         ? "lammps-data"
+                 : ext == ".csv"                         ? "csv"
+                 : ext == ".dump" || ext == ".lammpstrj" ? "lammps-dump"
+                                                         : "sandfish";
     }
     s.bed = c;
   }

@@ -418,12 +418,14 @@ Field build_schema() {
           "LAMMPS data file or a CSV table (docs/interchange.md).",
           {
               val("file", Type::Path, "", "", "The bed file."),
-              choice("format", {"auto", "sandfish", "lammps-data", "csv"}, "auto",
+              choice("format", {"auto", "sandfish", "lammps-data", "lammps-dump", "csv"}, "auto",
                      "`sandfish`: HDF5 from a `bed` scene (or a checkpoint); `lammps-data`: a "
                      "LAMMPS data file, atom_style sphere (id type diameter density x y z; "
-                     "Velocities id vx vy vz wx wy wz); `csv`: columns x, y, z, radius and "
-                     "optionally vx, vy, vz. `auto`: by the file's extension (.h5, .data, "
-                     ".csv)."),
+                     "Velocities id vx vy vz wx wy wz); `lammps-dump`: the last snapshot of a "
+                     "LAMMPS custom dump (columns id, x y z or xs ys zs, radius or diameter, "
+                     "optionally vx vy vz, omegax omegay omegaz); `csv`: columns x, y, z, "
+                     "radius and optionally vx, vy, vz. `auto`: by the file's extension (.h5, "
+                     ".data, .dump or .lammpstrj, .csv)."),
               num("length_unit", "1", "m",
                   "Metres per length unit of a LAMMPS or CSV file (0.001 for millimetres); "
                   "velocities are in length units per second.")

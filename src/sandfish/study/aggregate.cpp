@@ -67,7 +67,7 @@ std::vector<std::string> headline(const std::string& kind) {
   if (kind == "drag")
     return {"drag.drag_n", "drag.drag_std_n", "drag.steady_lateral_force_n",
             "drag.mean_rise_fraction", "performance.wall_s"};
-  if (kind == "rft") return {"rft.mean_forward_speed_m_s", "rft.wave_efficiency"};
+  if (kind == "rft") return {"rft.speed_m_s", "rft.wave_efficiency"};
   return {"performance.wall_s"};
 }
 
@@ -410,8 +410,9 @@ void write_h5(const Plan& plan, const StudyResult& res, const std::string& path)
     io::attr_string(g, "a", cr.cmp.a);
     io::attr_string(g, "b", cr.cmp.b);
     io::attr_string(g, "shared_parameters", cr.label);
-    io::attr_string(g, "interval", cr.cmp.paired ? "paired (per-seed differences, Student t)"
-                                                 : "Welch (unequal variances)");
+    io::attr_string(
+        g, "interval",
+        cr.cmp.paired ? "paired (per-seed differences, Student t)" : "Welch (unequal variances)");
     for (const auto& [k, d] : cr.diffs) {
       io::Handle h = io::require_group(f, fmt::format("/compare/{}/{}", c, k));
       const std::string unit = unit_of(k);

@@ -83,8 +83,10 @@ int local_jobs(const Plan& plan, int requested, int cores) {
   if (jobs * threads > cores)
     throw UsageError(fmt::format(
         "{} jobs x {} threads = {} threads on {} cores: runs would wait on each other's cores "
-        "(and GOMP's spin-wait makes that far slower); use --jobs {} or fewer threads",
-        jobs, threads, jobs * threads, cores, std::max(1, cores / threads)));
+        "(and GOMP's spin-wait makes that far slower); {}",
+        jobs, threads, jobs * threads, cores,
+        threads <= cores ? fmt::format("use --jobs {}", std::max(1, cores / threads))
+                         : fmt::format("use --threads {} (or fewer)", cores)));
   return jobs;
 }
 

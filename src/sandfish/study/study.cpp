@@ -72,7 +72,7 @@ Field build_study_schema() {
   compare.doc =
       "Differences between points: for every pair of points of `stage` whose `key` is `a` and "
       "`b` and whose other parameters agree, mean(a) - mean(b) of every summary number with its "
-      "95 % Welch interval.";
+      "95 % interval (Welch's, or of the per-seed differences with `paired`).";
   compare.fields = {
       key("stage", Type::String, "", "The stage whose points are compared.", true),
       key("key", Type::String, "", "The varied scene key (`swimmer.body`).", true),
@@ -452,8 +452,12 @@ Study build_study(const Value& raw, const std::string& file) {
     for (size_t i = 0; i < cs->seq.size(); ++i) {
       const Value& c = cs->seq[i];
       const std::string where = fmt::format("compare[{}]", i);
-      Compare cmp{c.find("stage")->scalar, c.find("key")->scalar, c.find("a")->scalar,
-                  c.find("b")->scalar, c.find("paired")->scalar == "true", c.mark};
+      Compare cmp{c.find("stage")->scalar,
+                  c.find("key")->scalar,
+                  c.find("a")->scalar,
+                  c.find("b")->scalar,
+                  c.find("paired")->scalar == "true",
+                  c.mark};
       const int si = s.stage_index(cmp.stage);
       if (si < 0)
         throw SceneError(c.find("stage")->mark, where + ".stage",
@@ -570,6 +574,8 @@ double model_seconds(const scene::Scene& s, double grains, double steps, int thr
   double per_step = active * 60e-9 + (grains - active) * 10e-9;
   if (s.swimmer && s.kind == "swim") per_step += 0.8e-3 / std::max(1, s.swimmer->coupling_substeps);
   if (s.drag) per_step += 0.05e-3;
+  if (s.kind == "vacuum") per_step += 0.3e-3;  // the multibody alone (4 s for two cycles)
+  if (s.kind == "rft") per_step += 2.5e-3;     // 0.2 s for three cycles of 80 steps
   return steps * per_step / std::pow(std::max(1, threads), 0.8);
 }
 
