@@ -3,7 +3,10 @@
 
     /usr/bin/python3 scripts/plot_swim.py RUN_DIR [RUN_DIR2 ...]
 
-For each run folder (with run.h5 and summary.json) writes into it:
+For each run folder (with run.h5 and summary.json) writes into it, each as
+PNG (200 dpi) and PDF, with panel letters, a caption line of the run's
+parameters, cycle averages over the faint raw samples, and the paper's
+values dashed where it states them:
   fig4_kinematics.png   COM trajectory, forward and lateral COM velocity, yaw
   fig5d_y_rms.png       y_RMS along the body, with the COM and yaw parts
   fig7_forces.png       head drag and net forward force against time
@@ -130,80 +133,209 @@ def analyse(run_dir):
             prof["granular_temperature_max_m2_s2"] = [float(x[3].max()) for x in temps]
             prof["granular_temperature_times_s"] = [x[0] for x in temps]
     return dict(t=tw, X=X, Y=Y, vx=vx, vy=vy, yaw=yaw, drag=drag[w], netx=net[w] @ ex,
-                s_seg=s_seg, s_joint=s_joint, prof=prof, temps=temps, sw=sw, freq=freq)
+                s_seg=s_seg, s_joint=s_joint, prof=prof, temps=temps, sw=sw, freq=freq,
+                scene=scene, summary=summary, cycles=cycles)
+
+
+# Paper values drawn where the paper states them (Ding et al. 2012).
+PAPER_YAW_DEG = 9.0            # Fig. 4: yaw amplitude, about 9 degrees
+PAPER_Y_RMS_MINIMA = (0.2, 0.8)  # Fig. 5D: the "w" shape's minima along the body
+PAPER_SPEED_P2P = 0.6          # Fig. 4: forward-speed oscillation, about 60 % peak to peak
+PAPER_HEAD_SHARE = 0.3         # Fig. 11: the head takes about 30 % of the power
+
+plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "axes.labelsize": 9,
+                     "legend.fontsize": 8, "savefig.bbox": "tight"})
+
+
+def caption(r):
+    """One line of the run's parameters, under every figure."""
+    sc, su = r["scene"], r["summary"]
+    w = sc["swimmer"]
+    return (f"{r['sw']['body']} body, A/λ = {w['a_over_lambda']}, f = {w['frequency']} Hz, "
+            f"top {100 * float(w.get('depth') or 0):.1f} cm deep, {su.get('grains', 0):,} grains, "
+            f"dt = {su['time']['dt_s'] * 1e6:.2f} µs, {r['cycles']} cycle(s) measured; "
+            f"seed {sc.get('seed')}; sandfish {su.get('sandfish_version', '')}")
+
+
+def cycle_average(t, y, freq, bins=40):
+    """The phase average of y over whole cycles, tiled back onto t."""
+    ph = (t * freq) % 1.0
+    b = np.minimum((ph * bins).astype(int), bins - 1)
+    mean = np.array([y[b == k].mean() if np.any(b == k) else np.nan for k in range(bins)])
+    return mean[b]
+
+
+def robust_limits(ax, *series, pad=0.15):
+    """y limits from the 1st-99th percentiles of the data, so that no single
+    spike (a start-up transient, the head segment) sets the axis."""
+    v = np.concatenate([np.ravel(x) for x in series])
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return
+    lo, hi = np.percentile(v, [1, 99])
+    if hi <= lo:
+        lo, hi = lo - 1, hi + 1
+    d = pad * (hi - lo)
+    ax.set_ylim(lo - d, hi + d)
+
+
+def letter(ax, i):
+    ax.set_title(f"({'abcdefgh'[i]})", loc="left", fontweight="bold")
+
+
+def finish(fg, name, runs, out_dirs):
+    text = "\n".join(caption(r) for r in runs)
+    fg.text(0.01, -0.01, text, ha="left", va="top", fontsize=7, color="0.3")
+    for d in out_dirs:
+        for ext, kw in ((".png", {"dpi": 200}), (".pdf", {})):
+            fg.savefig(os.path.join(d, name + ext), **kw)
+    plt.close(fg)
+
+
+def legend_if_several(ax):
+    h, lab = ax.get_legend_handles_labels()
+    if len(h) > 1:
+        ax.legend()
 
 
 def plot(runs, out_dirs):
-    figs = {}
-
-    def fig(name, rows, cols, size):
-        if name not in figs:
-            figs[name] = plt.subplots(rows, cols, figsize=size)
-        return figs[name][1]
-
+    colours = {"uniform": "C0", "tapered": "C3"}
+    # Fig. 4: kinematics, cycle-averaged over the raw samples.
+    fg, ax = plt.subplots(4, 1, figsize=(6.5, 8.5), sharex=False)
     for r in runs:
+        c = colours.get(r["sw"]["body"], "C2")
         lab = r["sw"]["body"]
-        ax = fig("fig4_kinematics", 3, 1, (7, 8))
-        ax[0].plot(100 * r["X"], 100 * r["Y"], label=lab)
-        ax[0].set_xlabel("forward x (cm)")
-        ax[0].set_ylabel("lateral y (cm)")
-        ax[0].set_aspect("equal", adjustable="datalim")
-        ax[1].plot(r["t"], r["vx"], label=f"{lab} v_x")
-        ax[1].plot(r["t"], r["vy"], "--", label=f"{lab} v_y")
-        ax[1].set_ylabel("COM velocity (m/s)")
-        ax[2].plot(r["t"], np.degrees(r["yaw"]), label=lab)
-        ax[2].set_ylabel("yaw (deg)")
-        ax[2].set_xlabel("time after actuation (s)")
-        ax = fig("fig5d_y_rms", 1, 1, (6, 4))
+        ax[0].plot(100 * r["X"], 100 * r["Y"], color=c, label=lab)
+        for k, (key, sym) in enumerate((("vx", "v_x"), ("vy", "v_y"))):
+            y = r[key]
+            ax[1 + k].plot(r["t"], y, color=c, alpha=0.25, lw=0.8)
+            ax[1 + k].plot(r["t"], cycle_average(r["t"], y, r["freq"]), color=c, lw=1.6, label=lab)
+        yaw = np.degrees(r["yaw"])
+        ax[3].plot(r["t"], yaw, color=c, alpha=0.25, lw=0.8)
+        ax[3].plot(r["t"], cycle_average(r["t"], yaw, r["freq"]), color=c, lw=1.6, label=lab)
+    v = runs[0]["sw"]["mean_forward_speed_m_s"]
+    ax[1].axhspan(v * (1 - PAPER_SPEED_P2P / 2), v * (1 + PAPER_SPEED_P2P / 2), color="0.85",
+                  zorder=0, label="paper: ±30 % of the mean")
+    for sgn in (1, -1):
+        ax[3].axhline(sgn * PAPER_YAW_DEG, color="k", ls="--", lw=0.8,
+                      label="paper: ±9°" if sgn > 0 else None)
+    ax[0].set_xlabel(r"forward $x$ (cm)")
+    ax[0].set_ylabel(r"lateral $y$ (cm)")
+    ax[0].set_aspect("equal", adjustable="datalim")
+    ax[1].set_ylabel(r"$v_x$ (m s$^{-1}$)")
+    ax[2].set_ylabel(r"$v_y$ (m s$^{-1}$)")
+    ax[3].set_ylabel(r"yaw $\theta$ (°)")
+    ax[3].set_xlabel(r"time after actuation $t$ (s)")
+    for i, a in enumerate(ax):
+        letter(a, i)
+        legend_if_several(a)
+    for a, key in ((ax[1], "vx"), (ax[2], "vy")):
+        robust_limits(a, *[r[key] for r in runs])
+    ax[1].set_title("COM forward speed: cycle average bold, samples faint", fontsize=8)
+    fg.tight_layout()
+    finish(fg, "fig4_kinematics", runs, out_dirs)
+    # Fig. 5D: y_RMS with the paper's minima.
+    fg, ax = plt.subplots(figsize=(5.5, 3.6))
+    for r in runs:
         p = r["prof"]
-        ax.plot(p["s_segment"], 100 * np.array(p["y_rms_m"]), label=f"{lab} y_RMS")
-        ax.set_xlabel("position along the body (0 tail, 1 snout)")
-        ax.set_ylabel("y_RMS (cm)")
-        ax = fig("fig7_forces", 2, 1, (7, 5))
-        ax[0].plot(r["t"], r["drag"], label=lab)
-        ax[0].set_ylabel("head drag (N)")
-        ax[1].plot(r["t"], r["netx"], label=lab)
-        ax[1].axhline(0, color="k", lw=0.5)
-        ax[1].set_ylabel("net forward force (N)")
-        ax[1].set_xlabel("time after actuation (s)")
-        ax = fig("fig10b_tau_rms", 1, 1, (6, 4))
-        ax.plot(p["s_joint"], 1e3 * np.array(p["tau_rms_n_m"]), label=lab)
-        ax.set_xlabel("position along the body (0 tail, 1 snout)")
-        ax.set_ylabel("τ_RMS (mN m)")
-        ax = fig("fig11_power", 2, 1, (6, 6))
-        ax[0].plot(p["s_joint"], 1e3 * np.array(p["joint_power_mean_w"]), label=lab)
-        ax[0].set_ylabel("actuator power per joint (mW)")
-        ax[1].plot(p["s_segment"], 1e3 * np.array(p["segment_power_mean_w"]), label=lab)
-        ax[1].set_ylabel("power to the medium per segment (mW)")
-        ax[1].set_xlabel("position along the body (0 tail, 1 snout)")
-    for name, (fg, ax) in figs.items():
-        for a in np.atleast_1d(ax):
-            if a.get_legend_handles_labels()[0]:
-                a.legend(fontsize=8)
-        fg.tight_layout()
-        for d in out_dirs:
-            fg.savefig(os.path.join(d, name + ".png"), dpi=120)
-        plt.close(fg)
+        ax.plot(p["s_segment"], 100 * np.array(p["y_rms_m"]), color=colours.get(r["sw"]["body"]),
+                label=r["sw"]["body"])
+    for k, s0 in enumerate(PAPER_Y_RMS_MINIMA):
+        ax.axvline(s0, color="k", ls="--", lw=0.8, label="paper: minima" if k == 0 else None)
+    ax.set_xlabel(r"position along the body $s/L$ (0 tail, 1 snout)")
+    ax.set_ylabel(r"$y_\mathrm{RMS}$ (cm)")
+    legend_if_several(ax)
+    fg.tight_layout()
+    finish(fg, "fig5d_y_rms", runs, out_dirs)
+    # Fig. 7: forces, cycle-averaged over the raw samples, robust limits.
+    fg, ax = plt.subplots(2, 1, figsize=(6.5, 5), sharex=True)
+    for r in runs:
+        c = colours.get(r["sw"]["body"], "C2")
+        for a, key in ((ax[0], "drag"), (ax[1], "netx")):
+            a.plot(r["t"], r[key], color=c, alpha=0.25, lw=0.8)
+            a.plot(r["t"], cycle_average(r["t"], r[key], r["freq"]), color=c, lw=1.6,
+                   label=r["sw"]["body"])
+    ax[1].axhline(0, color="k", lw=0.5)
+    ax[0].set_ylabel(r"head drag $F_\mathrm{head}$ (N)")
+    ax[1].set_ylabel(r"net forward force $F_x$ (N)")
+    ax[1].set_xlabel(r"time after actuation $t$ (s)")
+    for i, (a, key) in enumerate(((ax[0], "drag"), (ax[1], "netx"))):
+        robust_limits(a, *[r[key] for r in runs])
+        letter(a, i)
+        legend_if_several(a)
+    fg.tight_layout()
+    finish(fg, "fig7_forces", runs, out_dirs)
+    # Fig. 10B: tau_RMS.
+    fg, ax = plt.subplots(figsize=(5.5, 3.6))
+    for r in runs:
+        p = r["prof"]
+        ax.plot(p["s_joint"], 1e3 * np.array(p["tau_rms_n_m"]), color=colours.get(r["sw"]["body"]),
+                label=r["sw"]["body"])
+    ax.set_xlabel(r"position along the body $s/L$ (0 tail, 1 snout)")
+    ax.set_ylabel(r"$\tau_\mathrm{RMS}$ (mN m)")
+    legend_if_several(ax)
+    fg.tight_layout()
+    finish(fg, "fig10b_tau_rms", runs, out_dirs)
+    # Fig. 11: power along the body; the head segment's value written, not
+    # allowed to set the axis.
+    fg, ax = plt.subplots(2, 1, figsize=(6, 6), sharex=True)
+    for r in runs:
+        p = r["prof"]
+        c = colours.get(r["sw"]["body"], "C2")
+        jp = 1e3 * np.array(p["joint_power_mean_w"])
+        sp = 1e3 * np.array(p["segment_power_mean_w"])
+        ax[0].plot(p["s_joint"], jp, color=c, label=r["sw"]["body"])
+        ax[1].plot(p["s_segment"], sp, color=c, label=r["sw"]["body"])
+        robust_limits(ax[1], sp[:-2])
+        share = r["sw"].get("head_power_share", float("nan"))
+        ax[1].annotate(f"{r['sw']['body']} head segment: {sp[-1]:.3g} mW\n"
+                       f"head share {share:.2f} (paper ≈ {PAPER_HEAD_SHARE})",
+                       xy=(0.98, 0.95 - 0.2 * runs.index(r)), xycoords="axes fraction",
+                       ha="right", va="top", fontsize=7, color=c)
+    ax[0].set_ylabel(r"actuator power per joint $\bar P$ (mW)")
+    ax[1].set_ylabel("power to the medium\nper segment (mW)")
+    ax[1].set_xlabel(r"position along the body $s/L$ (0 tail, 1 snout)")
+    for i, a in enumerate(ax):
+        letter(a, i)
+        legend_if_several(a)
+    fg.tight_layout()
+    finish(fg, "fig11_power", runs, out_dirs)
     for r, d in zip(runs, out_dirs):
         if r["temps"]:
-            k = len(r["temps"]) // 2
-            tk, ix, iy, T, body = r["temps"][k]
-            fg, ax = plt.subplots(figsize=(8, 4))
-            sc = ax.scatter(0.3 * (ix + 0.5), 0.3 * (iy + 0.5), c=T, s=4, marker="s", cmap="inferno")
-            ax.plot(100 * body[:, 0], 100 * body[:, 1], "c-", lw=2)
-            fg.colorbar(sc, label="<(u - <u>)^2> (m²/s²)")
-            ax.set_aspect("equal")
-            ax.set_xlabel("x (cm)")
-            ax.set_ylabel("y (cm)")
-            ax.set_title(f"granular temperature at the body's depth, t = {tk:.3f} s")
-            fg.tight_layout()
-            fg.savefig(os.path.join(d, "granular_temperature.png"), dpi=120)
-            plt.close(fg)
+            granular_temperature(r, d)
         tmp = os.path.join(d, "profiles.json.partial")
         with open(tmp, "w") as fo:
             json.dump(r["prof"], fo, indent=1)
         os.replace(tmp, os.path.join(d, "profiles.json"))
         print(f"{d}: figures and profiles.json written")
+
+
+def granular_temperature(r, d):
+    """The map at the middle snapshot of the swimming window as an image of
+    0.3 x 0.3 cm cells over the whole bed footprint; cells with fewer than
+    two grains in the 1.6 cm band have no temperature and are grey."""
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
+
+    k = len(r["temps"]) // 2
+    tk, ix, iy, T, body = r["temps"][k]
+    nx, ny = ix.max() + 1, iy.max() + 1
+    img = np.full((ny, nx), np.nan)
+    img[iy, ix] = np.where(T > 0, T, np.nan)
+    fg, ax = plt.subplots(figsize=(8, 3.8))
+    cmap = plt.get_cmap("inferno").copy()
+    cmap.set_bad("0.8")
+    im = ax.imshow(img, origin="lower", extent=(0, 0.3 * nx, 0, 0.3 * ny), cmap=cmap,
+                   interpolation="nearest")
+    ax.plot(100 * body[:, 0], 100 * body[:, 1], color="c", lw=2.5, label="body (segment centres)")
+    cax = make_axes_locatable(ax).append_axes("right", size="3%", pad=0.08)
+    fg.colorbar(im, cax=cax, label=r"$T_g = \langle |u - \langle u\rangle|^2\rangle$ (m$^2$ s$^{-2}$)")
+    ax.set_xlabel(r"$x$ (cm)")
+    ax.set_ylabel(r"$y$ (cm)")
+    ax.set_title(f"granular temperature at the body's depth, t = {tk:.3f} s "
+                 "(grey: fewer than 2 grains in the cell)")
+    ax.legend(loc="upper right", fontsize=7)
+    fg.tight_layout()
+    finish(fg, "granular_temperature", [r], [d])
 
 
 if __name__ == "__main__":

@@ -20,6 +20,7 @@ set(SANDFISH_TEST_SOURCES
   run/test_swim.cpp
   run/test_drag.cpp
   run/test_resume.cpp
+  run/test_snapshot_fields.cpp
   study/test_stats.cpp
   study/test_plan.cpp
 )

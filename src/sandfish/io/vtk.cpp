@@ -74,8 +74,10 @@ std::string grains_vtu(hid_t f, hsize_t k, const std::vector<double>& radius,
   const std::size_t n = pos.size() / 3;
   VtkFile v;
   std::string pd = v.array("radius", "Float64", 1, radius) + v.array("id", "Int64", 1, id);
-  for (const auto& name : fields)
-    pd += v.array(name, "Float64", 3, read_row(f, "/particles/grains/" + name + "/value", k, dims));
+  for (const auto& name : fields) {
+    const auto row = read_row(f, "/particles/grains/" + name + "/value", k, dims);
+    pd += v.array(name, "Float64", dims.size() == 3 ? 3 : 1, row);
+  }
   std::vector<std::int64_t> conn(n), offs(n);
   std::vector<std::uint8_t> types(n, 1);  // VTK_VERTEX
   for (std::size_t i = 0; i < n; ++i) conn[i] = static_cast<std::int64_t>(i), offs[i] = i + 1;
@@ -127,7 +129,7 @@ VtkExport export_vtk(const std::string& run_h5, const std::string& pvd_path) {
                                      ? read_ints(f, "/particles/grains/id")
                                      : std::vector<std::int64_t>(radius.size());
   std::vector<std::string> fields;
-  for (const char* name : {"velocity", "angular_velocity", "force"})
+  for (const char* name : {"velocity", "angular_velocity", "force", "coordination"})
     if (exists(f, std::string("/particles/grains/") + name + "/value")) fields.emplace_back(name);
   fs::path pvd(pvd_path);
   const fs::path dir = pvd.parent_path() / (pvd.stem().string() + "_vtk");

@@ -3,7 +3,9 @@
 // VTK XML files that ParaView, VisIt and VTK's own readers open directly:
 //   OUT.pvd                          the time series (ParaView: File > Open)
 //   OUT_vtk/grains_<k>.vtu           grain points (vertex cells): radius,
-//                                    velocity, angular_velocity, id
+//                                    velocity, angular_velocity, id, and
+//                                    force and coordination where the run
+//                                    wrote them (output.snapshot_fields)
 //   OUT_vtk/<body>_<k>.vtp           each body's triangulated surface
 //                                    (swimmer segments, a drag rod), cells
 //                                    carrying their segment

@@ -51,9 +51,12 @@ XdmfLayout xdmf_layout(hid_t file, const std::string& h5_name, std::size_t grain
   l.h5 = h5_name;
   l.grains = grains;
   l.times = times;
-  for (const char* f : {"velocity", "angular_velocity"})
+  for (const char* f : {"velocity", "angular_velocity", "force"})
     if (dims_of(file, std::string("/particles/grains/") + f + "/value").size() == 3)
       l.grain_fields.emplace_back(f);
+  for (const char* f : {"coordination"})
+    if (dims_of(file, std::string("/particles/grains/") + f + "/value").size() == 2)
+      l.grain_scalars.emplace_back(f);
   if (const auto e = dims_of(file, "/particles/grains/box/edges"); e.size() == 1) {
     const auto v = read_doubles(file, "/particles/grains/box/edges");
     l.container = {v[0], v[1], v[2]};
@@ -74,6 +77,7 @@ void write_xdmf_views(hid_t file, const XdmfLayout& l) {
   for (hsize_t k = 0; k < l.times.size(); ++k) {
     std::vector<std::string> fields{"position"};
     fields.insert(fields.end(), l.grain_fields.begin(), l.grain_fields.end());
+    fields.insert(fields.end(), l.grain_scalars.begin(), l.grain_scalars.end());
     for (const auto& f : fields) {
       const std::string src = "/particles/grains/" + f + "/value";
       slice_view(file, fmt::format("/xdmf/grains/{}_{}", f, k), src, k, dims_of(file, src));
@@ -105,6 +109,10 @@ std::string xdmf_text(const XdmfLayout& l) {
       s +=
           fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Vector\" Center=\"Node\">\n", f) +
           item(n, 3, l.h5, fmt::format("/xdmf/grains/{}_{}", f, k)) + "    </Attribute>\n";
+    for (const auto& f : l.grain_scalars)
+      s +=
+          fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Node\">\n", f) +
+          item(n, 1, l.h5, fmt::format("/xdmf/grains/{}_{}", f, k)) + "    </Attribute>\n";
     s += "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n" +
          item(n, 1, l.h5, "/particles/grains/radius") + "    </Attribute>\n";
     s += "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n" +

@@ -27,8 +27,10 @@ struct XdmfBody {
 struct XdmfLayout {
   std::string h5;  // the HDF5 file's name as seen from the XDMF file's folder
   std::size_t grains = 0;
-  std::vector<double> times;              // the snapshots'
-  std::vector<std::string> grain_fields;  // time series in /particles/grains besides position
+  std::vector<double> times;  // the snapshots'
+  std::vector<std::string>
+      grain_fields;  // 3-vector time series in /particles/grains besides position
+  std::vector<std::string> grain_scalars;  // scalar ones (coordination)
   std::vector<XdmfBody> bodies;
   std::array<double, 3> container{0, 0, 0};  // 0: no walls drawn
 };

@@ -211,6 +211,26 @@ void Loop::snapshot() {
   h5_.append("/particles/grains/velocity", step, engine_->time(), vel.data(), {n, 3}, "m s-1");
   h5_.append("/particles/grains/angular_velocity", step, engine_->time(), spin.data(), {n, 3},
              "rad s-1");
+  for (const auto& field : s_.output.snapshot_fields) {
+    if (field == "force") {  // contact force: the wrench less gravity
+      const auto& G = engine_->params().gravity;
+      std::vector<double> f(3 * n);
+      for (size_t i = 0; i < n; ++i) {
+        const auto& w = engine_->wrench_on(static_cast<std::uint32_t>(i));
+        const double m = engine_->grain_mass(static_cast<std::uint32_t>(i));
+        for (int d = 0; d < 3; ++d) f[3 * g.id[i] + d] = w.f[d] - m * G[d];
+      }
+      h5_.append("/particles/grains/force", step, engine_->time(), f.data(), {n, 3}, "N");
+    } else if (field == "coordination") {
+      std::vector<double> c(n, 0.0);
+      engine_->for_each_contact(
+          [&](std::uint32_t i, std::uint32_t j, const double*, const double*) {
+            c[g.id[i]] += 1;
+            c[g.id[j]] += 1;
+          });
+      h5_.append("/particles/grains/coordination", step, engine_->time(), c.data(), {n}, "");
+    }
+  }
   if (body_) body_->snapshot(h5_, step, engine_->time());
   snap_times_.push_back(engine_->time());
 }

@@ -189,6 +189,8 @@ Scene build_scene(const Value& merged, const std::string& source) {
   s.output.thermo_interval = num(r, "output.thermo_interval");
   s.output.observables_interval = num(r, "output.observables_interval");
   s.output.snapshot_interval = num(r, "output.snapshot_interval");
+  for (const auto& w : need(r, "output.snapshot_fields").seq)
+    s.output.snapshot_fields.push_back(w.scalar);
   s.output.checkpoint_interval = num(r, "output.checkpoint_interval");
 
   // What each kind needs.

@@ -91,6 +91,7 @@ struct OutputCfg {
   std::string dir;
   double thermo_interval{}, observables_interval{}, snapshot_interval{};
   double checkpoint_interval{};
+  std::vector<std::string> snapshot_fields;  // force, coordination
 };
 
 struct Scene {

@@ -38,6 +38,19 @@ Field val(std::string key, Type type, std::string def, std::string unit, std::st
 Field num(std::string key, std::string def, std::string unit, std::string doc) {
   return val(std::move(key), Type::Float, std::move(def), std::move(unit), std::move(doc));
 }
+Field snapshot_fields() {
+  Field f;
+  f.key = "snapshot_fields";
+  f.type = Type::StringList;
+  f.def = "[]";
+  f.choices = {"force", "coordination"};
+  f.doc =
+      "Further grain fields in every snapshot: `force` (the contact force on each grain: "
+      "grains, walls and bodies, without gravity; N) and `coordination` (its grain-grain "
+      "contacts). In run.h5, run.xmf and the VTK export.";
+  return f;
+}
+
 Field choice(std::string key, std::vector<std::string> choices, std::string def, std::string doc) {
   Field f = val(std::move(key), Type::Enum, std::move(def), "", std::move(doc));
   f.choices = std::move(choices);
@@ -441,9 +454,11 @@ Field build_schema() {
               num("observables_interval", "0.001", "s", "Interval of time series in /observables.")
                   .range(0, 1e5, true),
               num("snapshot_interval", "0", "s",
-                  "Interval of grain snapshots (position, velocity, radius) for ParaView; 0 "
-                  "writes the first and last state only.")
+                  "Interval of grain snapshots (position, velocity, angular velocity, radius, "
+                  "id) for ParaView; 0 writes the first and last state only (a `bed` run: the "
+                  "finished bed only).")
                   .range(0, 1e5),
+              snapshot_fields(),
               num("checkpoint_interval", "120", "s",
                   "Wall-clock seconds between checkpoints of long runs (a kill loses at most "
                   "this much work; a checkpoint of the 181,000-grain paper bed costs 0.32 s "
@@ -508,7 +523,8 @@ std::string expected_text(const Field& f) {
     case Type::AnyMap:
       return "a section of scene keys (dotted) and values";
     case Type::StringList:
-      return "a word or a list of words";
+      return f.choices.empty() ? "a word or a list of words"
+                               : "a list of words from: " + join(f.choices, ", ");
   }
   return "";
 }
@@ -697,13 +713,21 @@ Value resolve_value(const Field& f, const std::string& path, const Value& v) {
       Value out;
       out.kind = Value::Kind::Seq;
       out.mark = v.mark;
+      Value list = v;
       if (v.is_scalar()) {
-        out.seq.push_back(v);
-        return out;
+        list.kind = Value::Kind::Seq;
+        list.seq = {v};
       }
-      if (!v.is_seq()) not_list("a word or a list of words");
-      for (const auto& c : v.seq) {
+      if (!list.is_seq()) not_list("a word or a list of words");
+      for (const auto& c : list.seq) {
         if (!c.is_scalar()) throw SceneError(c.mark, path, "expected a word, got a list or map");
+        if (!f.choices.empty() &&
+            std::find(f.choices.begin(), f.choices.end(), c.scalar) == f.choices.end()) {
+          const std::string near = nearest(c.scalar, f.choices);
+          throw SceneError(c.mark, path,
+                           "expected words from: " + join(f.choices, ", ") + "; got '" + c.scalar +
+                               "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+        }
         out.seq.push_back(c);
       }
       return out;
