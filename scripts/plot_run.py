@@ -26,12 +26,14 @@ def main(run_dir):
             if name in obs:
                 ax[0].semilogy(obs[name]["time"][:], obs[name]["value"][:] + 1e-30, label=name)
         ax[0].set_ylabel("energy (J)")
-        ax[0].legend()
+        if len(ax[0].get_lines()) > 1:
+            ax[0].legend()
         ax[1].semilogy(obs["max_speed/time"][:], obs["max_speed/value"][:] + 1e-30)
         ax[1].set_ylabel("fastest grain (m/s)")
         ax[1].set_xlabel("time (s)")
         fig.tight_layout()
-        fig.savefig(os.path.join(run_dir, "energies.png"), dpi=120)
+        for ext, kw in ((".png", {"dpi": 200}), (".pdf", {})):
+            fig.savefig(os.path.join(run_dir, "energies" + ext), **kw)
     summary = json.load(open(os.path.join(run_dir, "summary.json")))
     bed = summary.get("bed")
     if bed and bed.get("depth_m"):
@@ -50,7 +52,8 @@ def main(run_dir):
         ax[1].set_xlabel("volume fraction")
         fig.suptitle(f"{bed['grains']} grains, interior φ = {phi:.3f}, Z = {bed['coordination']:.2f}")
         fig.tight_layout()
-        fig.savefig(os.path.join(run_dir, "bed_profile.png"), dpi=120)
+        for ext, kw in ((".png", {"dpi": 200}), (".pdf", {})):
+            fig.savefig(os.path.join(run_dir, "bed_profile" + ext), **kw)
     print(f"plots written to {run_dir}")
 
 

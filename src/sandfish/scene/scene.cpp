@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "sandfish/scene/schema.hpp"
 
@@ -277,8 +278,6 @@ bool may_change_on_resume(const std::string& dotted) {
   return dotted == "output" || dotted.rfind("output.", 0) == 0;
 }
 
-namespace {
-
 bool same_number(const std::string& a, const std::string& b) {
   double x = 0, y = 0;
   const auto ra = std::from_chars(a.data(), a.data() + a.size(), x);
@@ -287,8 +286,10 @@ bool same_number(const std::string& a, const std::string& b) {
          rb.ptr == b.data() + b.size() && x == y;
 }
 
-std::string first_difference(const Value& a, const Value& b, const std::string& path) {
-  if (!path.empty() && may_change_on_resume(path)) return {};
+std::string first_difference(const Value& a, const Value& b,
+                             const std::function<bool(const std::string&)>& ignored,
+                             const std::string& path) {
+  if (!path.empty() && ignored(path)) return {};
   const std::string here = path.empty() ? "(the whole scene)" : path;
   if (a.kind != b.kind) return here;
   switch (a.kind) {
@@ -301,22 +302,22 @@ std::string first_difference(const Value& a, const Value& b, const std::string& 
     case Value::Kind::Seq:
       if (a.seq.size() != b.seq.size()) return here;
       for (std::size_t i = 0; i < a.seq.size(); ++i)
-        if (first_difference(a.seq[i], b.seq[i], "") != "") return here;
+        if (first_difference(a.seq[i], b.seq[i], ignored, "") != "") return here;
       return {};
     case Value::Kind::Map: {
       for (const auto& [k, va] : a.map) {
         const std::string sub = path.empty() ? k : path + "." + k;
         const Value* vb = b.find(k);
         if (!vb) {
-          if (!may_change_on_resume(sub)) return sub;
+          if (!ignored(sub)) return sub;
           continue;
         }
-        std::string d = first_difference(va, *vb, sub);
+        std::string d = first_difference(va, *vb, ignored, sub);
         if (!d.empty()) return d;
       }
       for (const auto& [k, vb] : b.map) {
         const std::string sub = path.empty() ? k : path + "." + k;
-        if (!a.find(k) && !may_change_on_resume(sub)) return sub;
+        if (!a.find(k) && !ignored(sub)) return sub;
       }
       return {};
     }
@@ -324,10 +325,9 @@ std::string first_difference(const Value& a, const Value& b, const std::string& 
   return {};
 }
 
-}  // namespace
-
 std::string resume_conflict(const std::string& old_yaml, const Scene& now) {
-  return first_difference(parse_yaml(old_yaml, "checkpoint scene"), now.resolved, "");
+  return first_difference(parse_yaml(old_yaml, "checkpoint scene"), now.resolved,
+                          may_change_on_resume);
 }
 
 }  // namespace sandfish::scene

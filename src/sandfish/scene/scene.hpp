@@ -6,6 +6,7 @@
 // scene/schema.cpp or sandfish/defaults.hpp).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -131,5 +132,13 @@ bool may_change_on_resume(const std::string& dotted);
 // (`old_yaml`, its resolved YAML) and `now` differ in a way that
 // may_change_on_resume refuses; empty when the checkpoint may be continued.
 std::string resume_conflict(const std::string& old_yaml, const Scene& now);
+
+// Two numbers written differently ("0.10", "0.1") that are the same value.
+bool same_number(const std::string& a, const std::string& b);
+// The first dotted key at which two scene trees differ, skipping the keys
+// `ignored` accepts (their whole subtree); "" when they agree.
+std::string first_difference(const Value& a, const Value& b,
+                             const std::function<bool(const std::string&)>& ignored,
+                             const std::string& path = "");
 
 }  // namespace sandfish::scene

@@ -221,8 +221,12 @@ void apply_override(Value& root, const std::string& assignment) {
     for (auto& c : x.seq) relabel(c);
   };
   relabel(val);
+  set_path(root, path, std::move(val), mark);
+}
+
+void set_path(Value& root, const std::string& dotted, Value val, const SourceMark& mark) {
   Value* node = &root;
-  std::stringstream ss(path);
+  std::stringstream ss(dotted);
   std::string part;
   std::vector<std::string> parts;
   while (std::getline(ss, part, '.')) parts.push_back(part);
@@ -240,7 +244,7 @@ void apply_override(Value& root, const std::string& assignment) {
   if (val.is_null())
     node->erase(parts.back());
   else
-    node->set(parts.back(), val, mark);
+    node->set(parts.back(), std::move(val), mark);
 }
 
 namespace {

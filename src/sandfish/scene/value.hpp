@@ -44,6 +44,9 @@ Value load_yaml_file(const std::string& path);
 Value load_scene_tree(const std::string& path);
 // Deep-merge `over` into `base`.
 void deep_merge(Value& base, const Value& over);
+// Set the value at a dotted path ("time.dt"), creating sections on the way
+// (a scalar in the way is replaced by a section); a null value erases the key.
+void set_path(Value& root, const std::string& dotted, Value v, const SourceMark& mark);
 // Apply one `--set key.path=value` override; the value is parsed as YAML.
 void apply_override(Value& root, const std::string& assignment);
 // Emit as YAML text (block style, comments dropped).

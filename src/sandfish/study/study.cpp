@@ -164,23 +164,7 @@ std::string folder_text(const std::string& s) {
 }
 
 void set_at(Value& root, const std::string& dotted, Value val, const SourceMark& mark) {
-  std::vector<std::string> parts;
-  std::stringstream ss(dotted);
-  std::string part;
-  while (std::getline(ss, part, '.')) parts.push_back(part);
-  Value* node = &root;
-  for (size_t i = 0; i + 1 < parts.size(); ++i) {
-    Value* child = node->find(parts[i]);
-    if (!child || !child->is_map()) {
-      Value fresh;
-      fresh.kind = Value::Kind::Map;
-      fresh.mark = mark;
-      node->set(parts[i], fresh, mark);
-      child = node->find(parts[i]);
-    }
-    node = child;
-  }
-  node->set(parts.back(), std::move(val), mark);
+  scene::set_path(root, dotted, std::move(val), mark);
 }
 
 Value scalar(const std::string& text, const SourceMark& mark) {
@@ -214,14 +198,6 @@ void check_scene_key(const std::string& k, const SourceMark& mark, const std::st
   if (f->type == Type::Map && !section_ok)
     throw SceneError(mark, where + "." + k,
                      "names a whole section; vary its keys one by one (" + k + ".<key>)");
-}
-
-bool same_number(const std::string& a, const std::string& b) {
-  double x = 0, y = 0;
-  const auto ra = std::from_chars(a.data(), a.data() + a.size(), x);
-  const auto rb = std::from_chars(b.data(), b.data() + b.size(), y);
-  return ra.ec == std::errc{} && ra.ptr == a.data() + a.size() && rb.ec == std::errc{} &&
-         rb.ptr == b.data() + b.size() && x == y;
 }
 
 // Keys of a run's scene that do not change its results: its name, threads
@@ -466,7 +442,7 @@ Study build_study(const Value& raw, const std::string& file) {
       auto has = [&](const std::string& val) {
         for (const auto& p : pts)
           for (const auto& q : p.params)
-            if (q.key == cmp.key && (q.text == val || same_number(q.text, val))) return true;
+            if (q.key == cmp.key && (q.text == val || scene::same_number(q.text, val))) return true;
         return false;
       };
       for (const auto* side : {&cmp.a, &cmp.b})
@@ -514,38 +490,7 @@ const char* state_name(RunState s) {
 }
 
 std::string first_change(const Value& a, const Value& b, const std::string& path) {
-  if (!path.empty() && ignored_key(path)) return {};
-  const std::string here = path.empty() ? "(the whole scene)" : path;
-  if (a.kind != b.kind) return here;
-  switch (a.kind) {
-    case Value::Kind::Null:
-      return {};
-    case Value::Kind::Scalar:
-      return a.scalar == b.scalar || same_number(a.scalar, b.scalar) ? std::string{} : here;
-    case Value::Kind::Seq:
-      if (a.seq.size() != b.seq.size()) return here;
-      for (size_t i = 0; i < a.seq.size(); ++i)
-        if (!first_change(a.seq[i], b.seq[i], "").empty()) return here;
-      return {};
-    case Value::Kind::Map: {
-      for (const auto& [k, va] : a.map) {
-        const std::string sub = path.empty() ? k : path + "." + k;
-        const Value* vb = b.find(k);
-        if (!vb) {
-          if (!ignored_key(sub)) return sub;
-          continue;
-        }
-        const std::string d = first_change(va, *vb, sub);
-        if (!d.empty()) return d;
-      }
-      for (const auto& [k, vb] : b.map) {
-        const std::string sub = path.empty() ? k : path + "." + k;
-        if (!a.find(k) && !ignored_key(sub)) return sub;
-      }
-      return {};
-    }
-  }
-  return {};
+  return scene::first_difference(a, b, ignored_key, path);
 }
 
 namespace {
@@ -631,7 +576,7 @@ Plan plan_study(const Study& st) {
             bool ok = true;
             for (const auto& op : st.stages[src].points[o.point].params)
               for (const auto& p : pt.params)
-                if (op.key == p.key && op.text != p.text && !same_number(op.text, p.text))
+                if (op.key == p.key && op.text != p.text && !scene::same_number(op.text, p.text))
                   ok = false;
             if (ok) match.push_back(q);
           }
