@@ -70,3 +70,12 @@ add_test(NAME cli.study
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_study.py $<TARGET_FILE:sandfish>
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/study-cli)
 set_tests_properties(cli.study PROPERTIES TIMEOUT 900)
+
+# A bed through a real LAMMPS and back (data file out, dump in), where LAMMPS
+# is installed (SANDFISH_WITH_LAMMPS=1 bash scripts/install-deps.sh).
+find_program(LMP lmp)
+if(LMP)
+  add_test(NAME cli.lammps_roundtrip
+    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/io/test_lammps_roundtrip.py
+            $<TARGET_FILE:sandfish> ${LMP} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/lammps)
+endif()
