@@ -32,6 +32,9 @@ def analyse(folder):
     key = [k for k in pts.attrs if k != "labels"][0]
     values = [text(v) for v in pts.attrs[key]]
     sc = f["stages/swims/scalars"]
+    if "swim.mean_forward_speed_m_s/mean" not in sc:
+        raise SystemExit(f"{folder}: the swims measured no whole cycle (no swim numbers in "
+                         "their summaries); lengthen time.duration")
     wall = sc["performance.wall_s/mean"][()]
     wall_hw = 0.5 * (sc["performance.wall_s/ci95_high"][()] - sc["performance.wall_s/ci95_low"][()])
     n = sc["performance.wall_s/n"][()]
@@ -66,8 +69,10 @@ def table(key, ref, rows):
         for k, _ in KEYS:
             m, hw, d = r["keys"][k]
             s = f"{m:.4g} ± {hw:.2g}"
-            if d is not None:
+            if d is not None and d[1] == d[1]:  # an interval (two seeds or more)
                 s += f", {100 * d[0]:+.1f} % [{100 * d[1]:+.1f}, {100 * d[2]:+.1f}]"
+            elif d is not None:
+                s += f", {100 * d[0]:+.1f} % (one seed: no interval)"
             else:
                 s += ", (reference)"
             cells.append(s)
@@ -76,15 +81,8 @@ def table(key, ref, rows):
     return "\n".join(out)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("folders", nargs="+")
-    ap.add_argument("--figure", default="docs/img/swim_error_vs_time.png")
-    a = ap.parse_args()
-    studies = [analyse(d) for d in a.folders]
-    for key, ref, rows in studies:
-        print(table(key, ref, rows))
-        print()
+def figure(studies, path):
+    """Each study's deviations (95 % interval bars) against wall time."""
     fig, axes = plt.subplots(1, len(KEYS), figsize=(4 * len(KEYS), 3.6), sharex=True)
     markers = "osd^v"
     for si, (key, ref, rows) in enumerate(studies):
@@ -96,8 +94,8 @@ def main():
                     continue
                 xs.append(r["wall"])
                 ys.append(100 * d[0])
-                lo.append(100 * (d[0] - d[1]))
-                hi.append(100 * (d[2] - d[0]))
+                lo.append(100 * (d[0] - d[1]) if d[1] == d[1] else 0)
+                hi.append(100 * (d[2] - d[0]) if d[2] == d[2] else 0)
                 names.append(r["value"])
             if not xs:
                 continue
@@ -107,15 +105,27 @@ def main():
                 ax.annotate(nm, (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7)
             ax.axhline(0, color="0.6", lw=0.8)
             ax.set_title(f"({'abcd'[KEYS.index((k, lab))]}) {lab}", loc="left", fontsize=10)
-            ax.set_xlabel("wall time per run (s, 1 thread)")
+            ax.set_xlabel("wall time per run (s)")
     axes[0].set_ylabel("deviation from the reference (%)")
     if len(studies) > 1:
         axes[0].legend(fontsize=7)
-    fig.suptitle("Regression swim: ensemble-mean deviation (paired by bed, 95 % interval) "
-                 "against run time", fontsize=10)
+    fig.suptitle("Ensemble-mean deviation (paired by bed, 95 % interval) against run time",
+                 fontsize=10)
     fig.tight_layout()
-    fig.savefig(a.figure, dpi=200)
-    fig.savefig(os.path.splitext(a.figure)[0] + ".pdf")
+    fig.savefig(path, dpi=200)
+    fig.savefig(os.path.splitext(path)[0] + ".pdf")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("folders", nargs="+")
+    ap.add_argument("--figure", default="docs/img/swim_error_vs_time.png")
+    a = ap.parse_args()
+    studies = [analyse(d) for d in a.folders]
+    for key, ref, rows in studies:
+        print(table(key, ref, rows))
+        print()
+    figure(studies, a.figure)
     print(f"figure: {a.figure}")
 
 

@@ -9,8 +9,10 @@
         [--cases 1:0.0159,4:0.0159,4:0.002] [--cycles 2] [common options]
 
 common options: --bed BED.h5 (default runs/bed_paper/bed.h5), --out DIR,
---sandfish build/sandfish, --threads N, --set key=value (passed to every run),
---rerun (run again even where a summary exists).
+--sandfish build/sandfish, --threads N, --set key=value (passed to every run).
+The runs of an experiment are one study (`sandfish study`, docs/studies.md)
+in DIR: runs at once where the threads allow, resumable, finished runs kept
+(a changed study is refused: give another --out).
 
 laws: drags the square rod (scenes/drag_rod.yaml) at each angle psi at the
 last speed (and at --check-angles at the other speeds), takes the steady
@@ -42,11 +44,40 @@ import sandfish_tools as sf  # noqa: E402
 TABLE2 = {"body": (5.57, 2.30, -1.74, 1.93), "head": (19.52, 1.24, -0.99, 0.14)}
 
 
-def run(a, scene, name, sets):
-    out = os.path.join(a.out, name)
-    r = sf.run(scene, out, sets=[f"bed.file={a.bed}"] + list(sets) + (a.set or []),
-               threads=a.threads, sandfish=a.sandfish, reuse=not a.rerun, echo=True)
-    return r.summary, out
+def common_set(a):
+    """The bed and every --set key=value, as a study stage's `set`."""
+    import yaml
+
+    out = {"bed.file": a.bed}
+    for kv in a.set or []:
+        k, v = kv.split("=", 1)
+        out[k] = yaml.safe_load(v)
+    return out
+
+
+def runs_by(a, stages):
+    """Run the stages as one study (sandfish study: two runs at a time where
+    the threads allow, resumable, finished runs kept) in a.out; returns a
+    function pick(stage, {key: value}) -> (summary, run folder)."""
+    study = {"name": "drag_" + a.experiment, "threads": a.threads,
+             "stages": [dict(st, per_seed=False) for st in stages]}
+    runs = sf.study(study, a.out, sandfish=a.sandfish)
+    for r in runs:
+        if r.summary is None:
+            raise SystemExit(f"{r.dir}: the run did not finish (see its study-run.log)")
+
+    def same(text, value):
+        try:
+            return float(text) == float(value)
+        except (TypeError, ValueError):
+            return text == str(value)
+
+    def pick(stage, values):
+        for r in runs:
+            if r.stage == stage and all(same(r.params[k], v) for k, v in values.items()):
+                return r.summary, r.dir
+        raise KeyError(f"no run of stage {stage} with {values}")
+    return pick
 
 
 def f_perp(psi, C_S, gamma):
@@ -75,12 +106,15 @@ def laws(a):
     speeds = [float(x) for x in a.speeds.split(",")]
     rows = []
     check = [float(x) for x in a.check_angles.split(",")] if a.check_angles else angles
+    stages = [{"name": f"v{v:g}", "scene": "scenes/drag_rod.yaml",
+               "set": dict(common_set(a), **{"drag.speed": v, "drag.depth": a.depth,
+                                             "time.duration": 0.02 + a.distance / v}),
+               "grid": {"drag.angle_deg": angles if v == speeds[-1] else check}}
+              for v in speeds]
+    done = runs_by(a, stages)
     for v in speeds:
-        dur = 0.02 + a.distance / v
         for psi in (angles if v == speeds[-1] else check):
-            s, _ = run(a, "scenes/drag_rod.yaml", f"v{v:g}_psi{psi:g}",
-                       [f"drag.angle_deg={psi}", f"drag.speed={v}", f"drag.depth={a.depth}",
-                        f"time.duration={dur}"])
+            s, _ = done(f"v{v:g}", {"drag.angle_deg": psi})
             d = s["drag"]
             rows.append((v, psi, d["long_faces"]["F_perp_n"], d["long_faces"]["F_par_n"],
                          d["end_caps"]["F_perp_n"], d["end_caps"]["F_par_n"], d["drag_n"],
@@ -150,7 +184,7 @@ def laws(a):
     ax[0].set_title("long faces (body law)")
     ax[1].set_title("end caps (head law)")
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "laws.png"), dpi=120)
+    fig.savefig(os.path.join(a.out, "laws.png"), dpi=200)
 
 
 def depth(a):
@@ -159,12 +193,15 @@ def depth(a):
              "|---|---:|---:|---:|"]
     fig, ax = plt.subplots(figsize=(6, 4))
     fits = []
-    for rod in a.rods.split(","):
+    rods = a.rods.split(",")
+    done = runs_by(a, [{"name": "depth", "scene": "scenes/drag_rod.yaml",
+                        "set": dict(common_set(a), **{"drag.angle_deg": 90,
+                                                      "time.duration": 0.02 + a.distance / 0.1}),
+                        "grid": {"drag.rod": rods, "drag.depth": depths}}])
+    for rod in rods:
         F = []
         for dep in depths:
-            s, _ = run(a, "scenes/drag_rod.yaml", f"{rod}_d{dep:g}",
-                       [f"drag.rod={rod}", f"drag.depth={dep}", "drag.angle_deg=90",
-                        f"time.duration={0.02 + a.distance / 0.1}"])
+            s, _ = done("depth", {"drag.rod": rod, "drag.depth": dep})
             F.append(s["drag"]["drag_n"])
             lines.append(f"| {rod} | {dep:g} | {s['drag']['drag_n']:.4g} | "
                          f"{s['drag']['drag_std_n']:.3g} |")
@@ -178,7 +215,7 @@ def depth(a):
     ax.set_ylabel("broadside drag (N)")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "depth.png"), dpi=120)
+    fig.savefig(os.path.join(a.out, "depth.png"), dpi=200)
 
 
 def oscillate(a):
@@ -191,12 +228,16 @@ def oscillate(a):
              "| f (Hz) | A (m) | half-cycles | steady force (N) | rise fraction (mean) | "
              "rise fractions | wall (s) |", "|---:|---:|---:|---:|---:|---|---:|"]
     cases = [tuple(float(x) for x in c.split(":")) for c in a.cases.split(",")]
+    done = runs_by(a, [{"name": "oscillate", "scene": "scenes/drag_oscillate.yaml",
+                        "set": common_set(a),
+                        "zip": {"drag.frequency": [f for f, _ in cases],
+                                "drag.amplitude": [A for _, A in cases],
+                                "time.duration": [0.02 + a.cycles / f for f, _ in cases],
+                                "output.observables_interval": [min(0.0005, 0.005 / f)
+                                                                for f, _ in cases]}}])
     fig, ax = plt.subplots(len(cases), 1, figsize=(7, 2.6 * len(cases)), squeeze=False)
     for k, (f, A) in enumerate(cases):
-        s, out = run(a, "scenes/drag_oscillate.yaml", f"f{f:g}_A{A:g}",
-                     [f"drag.frequency={f}", f"drag.amplitude={A}",
-                      f"time.duration={0.02 + a.cycles / f}",
-                      f"output.observables_interval={min(0.0005, 0.005 / f)}"])
+        s, out = done("oscillate", {"drag.frequency": f, "drag.amplitude": A})
         d = s["drag"]
         steady = np.mean(d["steady_lateral_force_n"]) if d["steady_lateral_force_n"] else 0
         rise = d.get("mean_rise_fraction", float("nan"))
@@ -217,7 +258,7 @@ def oscillate(a):
         x.legend(fontsize=7)
     ax[-1][0].set_xlabel("time (s)")
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "oscillate.png"), dpi=120)
+    fig.savefig(os.path.join(a.out, "oscillate.png"), dpi=200)
     write(os.path.join(a.out, "oscillate.md"), "\n".join(lines) + "\n")
 
 
@@ -229,7 +270,6 @@ def main():
     ap.add_argument("--sandfish", default="build/sandfish")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--set", action="append")
-    ap.add_argument("--rerun", action="store_true")
     ap.add_argument("--angles", default="0,15,30,45,60,75,90")
     ap.add_argument("--speeds", default="0.05,0.1", help="the last is fitted")
     ap.add_argument("--check-angles", default="0,45,90",

@@ -5,6 +5,7 @@
     r.summary["time"]["steps"]            # summary.json as a dict
     t, v = r.series("kinetic_energy")     # /observables/<name>: time and value
     sf.read_summary("runs/x")             # a finished run folder
+    runs = sf.study({"stages": [...]}, "runs/studies/x")   # a study: its runs and summaries
 
 Every script under scripts/ imports this module (it sits beside them, so
 `import sandfish_tools` works when a script is run from anywhere). Runs go
@@ -108,3 +109,53 @@ def read_series(out, name, group="/observables"):
     with h5py.File(os.path.join(out, "run.h5"), "r") as f:
         g = f[f"{group}/{name}"]
         return np.asarray(g["time"][()]), np.asarray(g["value"][()])
+
+
+class StudyRun:
+    """One run of a finished study: its parameters (scene key -> value as
+    text), seed, folder and summary."""
+
+    def __init__(self, rec):
+        self.id = rec["id"]
+        self.stage = rec["stage"]
+        self.params = rec["parameters"]
+        self.seed = rec.get("seed")
+        self.dir = rec["dir"]
+        path = os.path.join(self.dir, "summary.json")
+        self.summary = read_summary(self.dir) if os.path.exists(path) else None
+
+
+def study(spec, out, threads=None, jobs=None, sandfish=None, plots=False, check=True, echo=True):
+    """Run a study given as a dict (the study file's keys; scene paths
+    relative to the repository root or absolute) into `out` with `sandfish
+    study`, and return its runs (StudyRun) in plan order. Finished runs are
+    kept: calling it again runs only what is missing (a changed study is
+    refused, as on the command line)."""
+    import yaml
+
+    spec = dict(spec)
+    spec.setdefault("name", os.path.basename(os.path.normpath(out)))
+    for st in spec["stages"]:
+        st["scene"] = scene_path(st["scene"])
+        if not os.path.isabs(st["scene"]):
+            st["scene"] = os.path.abspath(st["scene"])
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, "study.input.yaml")
+    with open(path + ".partial", "w") as f:
+        f.write("# Written by scripts/sandfish_tools.study\n")
+        yaml.safe_dump(spec, f, sort_keys=False)
+    os.replace(path + ".partial", path)
+    cmd = [exe(sandfish), "study", path, "-o", out]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    if jobs:
+        cmd += ["--jobs", str(jobs)]
+    if not plots:
+        cmd.append("--no-plots")
+    if echo:
+        print(" ".join(cmd), flush=True)
+    p = subprocess.run(cmd, text=True, capture_output=not echo)
+    if p.returncode != 0 and check:
+        raise RunFailed(cmd, p.returncode, (p.stdout or "")[-3000:] + (p.stderr or "")[-3000:])
+    with open(os.path.join(out, "plan.json")) as f:
+        return [StudyRun(r) for r in json.load(f)["runs"]]

@@ -119,7 +119,7 @@ proc = subprocess.Popen([exe, "study", study, "-o", f"{out}/resume", "--jobs", "
 deadline = time.time() + 300
 while time.time() < deadline and not glob.glob(f"{out}/resume/swims/*/seed*/log.txt"):
     time.sleep(0.2)
-time.sleep(2)
+time.sleep(1)
 proc.send_signal(signal.SIGINT)
 text, _ = proc.communicate(timeout=120)
 ckpt = glob.glob(f"{out}/resume/swims/*/seed*/checkpoint.h5")
