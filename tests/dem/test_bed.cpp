@@ -25,6 +25,23 @@ TEST(SphereSlab, CapVolumesAddUp) {
               v, 1e-18);
 }
 
+// The fill measures on a simple cubic lattice of touching spheres filling
+// nz layers of a box: the 99th-percentile surface is the top of the top
+// layer, so the whole-bed fill is exactly pi/6; the container fraction is
+// the grain volume over the box's.
+TEST(Bed, FillFractionsOfACubicLattice) {
+  const double r = 1e-3, d = 2 * r;
+  dem::Grains g;
+  const int nx = 10, ny = 6, nz = 5;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) g.add(r + i * d, r + j * d, r + k * d, r);
+  const auto f = dem::fill_fractions(g, {nx * d, ny * d, 3 * nz * d});
+  EXPECT_NEAR(f.surface99, nz * d, 1e-15);
+  EXPECT_NEAR(f.global, std::numbers::pi / 6, 1e-12);
+  EXPECT_NEAR(f.container, std::numbers::pi / 18, 1e-12);
+}
+
 TEST(Bed, SmallPouredBedSettlesToPaperPacking) {
   const auto s = scene::scene_from_text(R"(
 kind: bed
@@ -42,8 +59,14 @@ output: {thermo_interval: 0.05}
   const auto res = run::run_scene(s, opt);
   const auto& b = res.summary["bed"];
   const double phi = b["volume_fraction_interior"];
-  std::cout << "small bed: " << b["grains"] << " grains, interior phi " << phi << ", coordination "
-            << b["coordination"] << ", settled at " << b["settle_time_s"] << " s\n";
+  std::cout << "small bed: " << b["grains"] << " grains, interior phi " << phi << ", whole-bed "
+            << b["volume_fraction_global"] << ", of the container "
+            << b["volume_fraction_container"] << ", coordination " << b["coordination"]
+            << ", settled at " << b["settle_time_s"] << " s\n";
+  // The whole-bed fill counts the loose surface layer and the wall layers,
+  // which the interior leaves out: it is the lower of the two (in this 4 cm
+  // box, 12 grains across, by several per cent).
+  EXPECT_LT(b["volume_fraction_global"].get<double>(), phi - 0.01);
   // Poured frictional spheres (mu = 0.1) pack near 0.60-0.62 (the paper's 0.60).
   EXPECT_GT(phi, 0.57);
   EXPECT_LT(phi, 0.64);

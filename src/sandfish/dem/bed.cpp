@@ -64,6 +64,27 @@ double sphere_slab_volume(double z0, double r, double a, double b) {
   return std::max(0.0, below(b) - below(a));
 }
 
+FillFractions fill_fractions(const Grains& g, const std::array<double, 3>& box) {
+  FillFractions f;
+  const size_t n = g.size();
+  if (n == 0) return f;
+  double vol = 0, rmean = 0;
+  std::vector<double> z(n);
+  for (size_t i = 0; i < n; ++i) {
+    vol += 4.0 / 3.0 * std::numbers::pi * g.r[i] * g.r[i] * g.r[i];
+    rmean += g.r[i];
+    z[i] = g.z[i];
+  }
+  rmean /= static_cast<double>(n);
+  const size_t k = static_cast<size_t>(std::floor(0.99 * static_cast<double>(n - 1)));
+  std::nth_element(z.begin(), z.begin() + k, z.end());
+  f.surface99 = z[k] + rmean;
+  const double foot = box[0] * box[1];
+  f.global = foot > 0 && f.surface99 > 0 ? vol / (foot * f.surface99) : 0;
+  f.container = foot * box[2] > 0 ? vol / (foot * box[2]) : 0;
+  return f;
+}
+
 BedStats measure_bed(Engine& engine, double bin) {
   BedStats st;
   engine.compute_forces();
@@ -118,6 +139,7 @@ BedStats measure_bed(Engine& engine, double bin) {
     }
     st.volume_fraction = z1 > z0 ? v / (area * (z1 - z0)) : 0;
   }
+  st.fill = fill_fractions(g, P.box);
   // Coordination: grain-grain contacts per grain (walls not counted).
   {
     std::vector<std::uint32_t> count(n, 0);

@@ -32,9 +32,21 @@ Grains pour_lattice(const PourSpec& spec, const std::array<double, 3>& box);
 // Volume of a sphere (centre z0, radius r) between heights a < b (exact caps).
 double sphere_slab_volume(double z0, double r, double a, double b);
 
+// The bed's fill as a whole (docs/physics.md, "Which volume fraction"): all
+// grain volume over the footprint times the surface height, the surface at
+// the 99th percentile of grain centres plus the mean radius (`global`); and
+// all grain volume over the container's volume (`container`: how the paper
+// sets its 0.60, and how `pour.volume_fraction` picks the grain count).
+struct FillFractions {
+  double global = 0, container = 0;
+  double surface99 = 0;  // m, the global measure's surface height
+};
+FillFractions fill_fractions(const Grains& g, const std::array<double, 3>& box);
+
 struct BedStats {
   double surface_height = 0;   // m, where the volume fraction falls below half its bulk value
   double volume_fraction = 0;  // interior: > 2 mean diameters from walls, floor and surface
+  FillFractions fill;          // the whole bed's (global, container)
   double coordination = 0;     // mean grain-grain contacts per grain (all grains)
   double coordination_nonrattler = 0;  // same, over grains with >= 2 contacts
   std::vector<double> depth;           // m, bin centres below the surface

@@ -108,6 +108,9 @@ void measure(RunContext& ctx, dem::Engine& e, double rmin, json& b) {
   b["grains"] = e.grains().size();
   b["surface_height_m"] = st.surface_height;
   b["volume_fraction_interior"] = st.volume_fraction;
+  b["volume_fraction_global"] = st.fill.global;
+  b["volume_fraction_container"] = st.fill.container;
+  b["surface_height_p99_m"] = st.fill.surface99;
   b["coordination"] = st.coordination;
   b["coordination_nonrattler"] = st.coordination_nonrattler;
   b["max_speed_m_s"] = th.max_speed;
@@ -122,6 +125,10 @@ void measure(RunContext& ctx, dem::Engine& e, double rmin, json& b) {
       "{:.3f} ({:.3f} without rattlers), surface creep {:.3g} m/s",
       e.grains().size(), st.surface_height, st.volume_fraction, st.coordination,
       st.coordination_nonrattler, creep));
+  ctx.con.line(fmt::format(
+      "  whole-bed fill {:.4f} (all grain volume below the 99th-percentile surface, {:.4g} m), "
+      "{:.4f} of the container (the paper's 'initial volume fraction')",
+      st.fill.global, st.fill.surface99, st.fill.container));
   for (size_t k = 0; k < st.depth.size(); k += std::max<size_t>(1, st.depth.size() / 8))
     ctx.con.line(
         fmt::format("  depth {:7.4f} m  pressure {:8.2f} Pa  sigma_zz {:8.2f} Pa  phi {:.3f}",
