@@ -11,6 +11,7 @@ docs/img/swim_error_vs_time.png (and .pdf).
 """
 import argparse
 import os
+import sys
 
 import h5py
 import matplotlib
@@ -18,19 +19,18 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sandfish_tools as sf  # noqa: E402
+
 KEYS = [("swim.mean_forward_speed_m_s", "speed"), ("swim.mean_head_drag_n", "head drag"),
         ("swim.mean_actuator_power_w", "power"), ("swim.wave_efficiency", "η")]
-
-
-def text(x):
-    return x.decode() if isinstance(x, bytes) else str(x)
 
 
 def analyse(folder):
     f = h5py.File(os.path.join(folder, "study.h5"), "r")
     pts = f["stages/swims/points"]
     key = [k for k in pts.attrs if k != "labels"][0]
-    values = [text(v) for v in pts.attrs[key]]
+    values = [sf.text(v) for v in pts.attrs[key]]
     sc = f["stages/swims/scalars"]
     if "swim.mean_forward_speed_m_s/mean" not in sc:
         raise SystemExit(f"{folder}: the swims measured no whole cycle (no swim numbers in "
@@ -40,7 +40,7 @@ def analyse(folder):
     n = sc["performance.wall_s/n"][()]
     comps = {}
     for c in f["compare"].values():
-        comps[text(c.attrs["a"])] = c
+        comps[sf.text(c.attrs["a"])] = c
     ref = [v for v in values if v not in comps]
     rows = []
     for i, v in enumerate(values):

@@ -32,6 +32,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_swim  # noqa: E402
+import sandfish_tools as sf  # noqa: E402
 
 HEADLINE = {
     "swim": ["swim.mean_forward_speed_m_s", "swim.wave_efficiency", "swim.mean_head_drag_n",
@@ -40,10 +41,6 @@ HEADLINE = {
     "drag": ["drag.drag_n", "drag.steady_lateral_force_n", "drag.mean_rise_fraction"],
 }
 PHASE_BINS = 20
-
-
-def text(x):
-    return x.decode() if isinstance(x, bytes) else str(x)
 
 
 def interval(x):
@@ -60,7 +57,7 @@ def interval(x):
 
 def number_plots(f, stage, kind, plan, out):
     pts = f[f"stages/{stage}/points"]
-    labels = [text(x) for x in pts.attrs["labels"]]
+    labels = [sf.text(x) for x in pts.attrs["labels"]]
     if len(labels) < 2:
         return []
     params = [k for k in pts.attrs if k != "labels"]
@@ -71,7 +68,7 @@ def number_plots(f, stage, kind, plan, out):
             continue
         g = f[f"stages/{stage}/scalars/{key}"]
         m, lo, hi = g["mean"][()], g["ci95_low"][()], g["ci95_high"][()]
-        unit = text(g["mean"].attrs.get("unit", ""))
+        unit = sf.text(g["mean"].attrs.get("unit", ""))
         fig, ax = plt.subplots(figsize=(5.5, 3.6))
         if len(numeric) >= 1:
             x_key = numeric[-1]
@@ -79,7 +76,7 @@ def number_plots(f, stage, kind, plan, out):
             others = [k for k in params if k != x_key]
             groups = {}
             for i in range(len(labels)):
-                tag = ", ".join(f"{k.split('.')[-1]} = {text(pts.attrs[k][i])}" for k in others)
+                tag = ", ".join(f"{k.split('.')[-1]} = {sf.text(pts.attrs[k][i])}" for k in others)
                 groups.setdefault(tag, []).append(i)
             for tag, idx in groups.items():
                 idx = sorted(idx, key=lambda i: x[i])

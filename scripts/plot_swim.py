@@ -198,6 +198,22 @@ def legend_if_several(ax):
         ax.legend()
 
 
+def profile_figure(runs, out_dirs, colours, name, s_key, key, scale, ylabel, extra=None):
+    """One profile along the body per run (scaled), with `extra(ax)` drawn on top."""
+    fg, ax = plt.subplots(figsize=(5.5, 3.6))
+    for r in runs:
+        p = r["prof"]
+        ax.plot(p[s_key], scale * np.array(p[key]), color=colours.get(r["sw"]["body"]),
+                label=r["sw"]["body"])
+    if extra:
+        extra(ax)
+    ax.set_xlabel(r"position along the body $s/L$ (0 tail, 1 snout)")
+    ax.set_ylabel(ylabel)
+    legend_if_several(ax)
+    fg.tight_layout()
+    finish(fg, name, runs, out_dirs)
+
+
 def plot(runs, out_dirs):
     colours = {"uniform": "C0", "tapered": "C3"}
     # Fig. 4: kinematics, cycle-averaged over the raw samples.
@@ -235,18 +251,11 @@ def plot(runs, out_dirs):
     fg.tight_layout()
     finish(fg, "fig4_kinematics", runs, out_dirs)
     # Fig. 5D: y_RMS with the paper's minima.
-    fg, ax = plt.subplots(figsize=(5.5, 3.6))
-    for r in runs:
-        p = r["prof"]
-        ax.plot(p["s_segment"], 100 * np.array(p["y_rms_m"]), color=colours.get(r["sw"]["body"]),
-                label=r["sw"]["body"])
-    for k, s0 in enumerate(PAPER_Y_RMS_MINIMA):
-        ax.axvline(s0, color="k", ls="--", lw=0.8, label="paper: minima" if k == 0 else None)
-    ax.set_xlabel(r"position along the body $s/L$ (0 tail, 1 snout)")
-    ax.set_ylabel(r"$y_\mathrm{RMS}$ (cm)")
-    legend_if_several(ax)
-    fg.tight_layout()
-    finish(fg, "fig5d_y_rms", runs, out_dirs)
+    def paper_minima(ax):
+        for k, s0 in enumerate(PAPER_Y_RMS_MINIMA):
+            ax.axvline(s0, color="k", ls="--", lw=0.8, label="paper: minima" if k == 0 else None)
+    profile_figure(runs, out_dirs, colours, "fig5d_y_rms", "s_segment", "y_rms_m", 100,
+                   r"$y_\mathrm{RMS}$ (cm)", paper_minima)
     # Fig. 7: forces, cycle-averaged over the raw samples, robust limits.
     fg, ax = plt.subplots(2, 1, figsize=(6.5, 5), sharex=True)
     for r in runs:
@@ -266,16 +275,8 @@ def plot(runs, out_dirs):
     fg.tight_layout()
     finish(fg, "fig7_forces", runs, out_dirs)
     # Fig. 10B: tau_RMS.
-    fg, ax = plt.subplots(figsize=(5.5, 3.6))
-    for r in runs:
-        p = r["prof"]
-        ax.plot(p["s_joint"], 1e3 * np.array(p["tau_rms_n_m"]), color=colours.get(r["sw"]["body"]),
-                label=r["sw"]["body"])
-    ax.set_xlabel(r"position along the body $s/L$ (0 tail, 1 snout)")
-    ax.set_ylabel(r"$\tau_\mathrm{RMS}$ (mN m)")
-    legend_if_several(ax)
-    fg.tight_layout()
-    finish(fg, "fig10b_tau_rms", runs, out_dirs)
+    profile_figure(runs, out_dirs, colours, "fig10b_tau_rms", "s_joint", "tau_rms_n_m", 1e3,
+                   r"$\tau_\mathrm{RMS}$ (mN m)")
     # Fig. 11: power along the body; the head segment's value written, not
     # allowed to set the axis.
     fg, ax = plt.subplots(2, 1, figsize=(6, 6), sharex=True)

@@ -21,13 +21,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sandfish_tools as sf  # noqa: E402
 
 
-def text(x):
-    return x.decode() if isinstance(x, bytes) else str(x)
-
-
 def stage(f, name):
     pts = f[f"stages/{name}/points"]
-    params = {k: [text(v) for v in pts.attrs[k]] for k in pts.attrs if k != "labels"}
+    params = {k: [sf.text(v) for v in pts.attrs[k]] for k in pts.attrs if k != "labels"}
     sc = f[f"stages/{name}/scalars"]
     return params, {k: sc[f"rft.{k}/mean"][()] for k in ("speed_m_s", "wave_efficiency")}
 

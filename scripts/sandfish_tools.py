@@ -96,6 +96,11 @@ def run(scene, out, sets=(), threads=None, resume=False, extra=(), sandfish=None
     return Run(out, wall)
 
 
+def text(x):
+    """An HDF5 string attribute or dataset value as str (h5py gives bytes or str)."""
+    return x.decode() if isinstance(x, bytes) else str(x)
+
+
 def read_summary(out):
     with open(os.path.join(out, "summary.json")) as f:
         return json.load(f)

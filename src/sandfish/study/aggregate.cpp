@@ -15,6 +15,7 @@
 #include "sandfish/io/atomic.hpp"
 #include "sandfish/io/h5.hpp"
 #include "sandfish/io/h5md.hpp"
+#include "sandfish/scene/scene.hpp"
 #include "sandfish/version.hpp"
 
 namespace sandfish::study {
@@ -196,14 +197,7 @@ StudyResult aggregate(const Plan& plan) {
     return nullptr;
   };
   auto same_value = [](const std::string& x, const std::string& y) {
-    if (x == y) return true;
-    try {
-      size_t a = 0, b = 0;
-      const double u = std::stod(x, &a), v = std::stod(y, &b);
-      return a == x.size() && b == y.size() && u == v;
-    } catch (const std::exception&) {
-      return false;
-    }
+    return x == y || scene::same_number(x, y);
   };
   for (const auto& c : st.compares) {
     const int si = st.stage_index(c.stage);
