@@ -71,6 +71,13 @@ add_test(NAME cli.study
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/study-cli)
 set_tests_properties(cli.study PROPERTIES TIMEOUT 900)
 
+# pour.target_volume_fraction: two seeds x two targets reached and held, and
+# the targets the law cannot hold refused (tests/bed/target.yaml).
+add_test(NAME cli.bed_target
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/bed/test_target.py $<TARGET_FILE:sandfish>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/bed-target)
+set_tests_properties(cli.bed_target PROPERTIES TIMEOUT 900)
+
 # A bed through a real LAMMPS and back (data file out, dump in), where LAMMPS
 # is installed (SANDFISH_WITH_LAMMPS=1 bash scripts/install-deps.sh).
 find_program(LMP lmp)

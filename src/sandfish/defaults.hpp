@@ -27,6 +27,12 @@ inline constexpr std::array<double, 2> pour_diameters{3.0e-3, 3.4e-3};  // m
 inline constexpr std::array<double, 2> pour_fractions{0.5, 0.5};
 inline constexpr double pour_spacing = 1.15;  // lattice spacing, largest diameters
 inline constexpr double pour_jitter = 0.05;   // lattice offsets, largest diameters
+// The loosest interior volume fraction a bed of the paper's mix holds with
+// friction up to loose_limit_friction and no rolling resistance: deposited at
+// 0.60 (friction 0.5), hertz_mindlin at mu = 0.1 collapses to 0.620 and holds
+// it; the paper law creeps past it (docs/physics.md, measured).
+inline constexpr double loose_limit_friction = 0.1;
+inline constexpr double loose_limit_phi = 0.620;
 
 // The gait (paper eq. 1) at the paper's optimum.
 inline constexpr double a_over_lambda = 0.22;

@@ -143,6 +143,37 @@ TEST(Resume, BedInPourAndInRelax) {
   check_resume("bed", s, {settle / 2 + 3, settle + (total - settle) / 2});
 }
 
+// A bed brought to a target packing: interrupted in the pour, in the anneal
+// (the friction lowered step by step) and in the rest.
+TEST(Resume, BedInPourAnnealAndRest) {
+  const auto s = scene::scene_from_text(R"(
+kind: bed
+time: {impact_speed: 0.5, steps_per_contact: 25}
+container: {size: [0.04, 0.04, 0.03]}
+pour: {diameters: [4.0e-3, 4.5e-3], settle_speed: 0.05, settle_quantile: 0.99,
+       preparation_friction: 0.5, target_volume_fraction: 0.64, target_tolerance: 0.05,
+       anneal_rate: 20, relax_time: 0.1}
+output: {thermo_interval: 0.01, observables_interval: 0.001}
+)",
+                                        "bed_target");
+  const std::string probe = kOut + "/bed_target_probe";
+  fs::remove_all(probe);
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = probe;
+  const json sum = run::run_scene(s, opt).summary;
+  const double dt = sum["time"]["dt_s"].get<double>();
+  const auto settle = static_cast<std::uint64_t>(sum["bed"]["settle_time_s"].get<double>() / dt);
+  const auto annealed =
+      static_cast<std::uint64_t>(sum["bed"]["anneal_end_time_s"].get<double>() / dt);
+  const auto total = sum["time"]["steps"].get<std::uint64_t>();
+  ASSERT_GT(annealed, settle + 20);
+  ASSERT_GT(total, annealed + 20);
+  check_resume(
+      "bed_target", s,
+      {settle / 2 + 3, settle + (annealed - settle) / 2 + 1, annealed + (total - annealed) / 2});
+}
+
 TEST(Resume, Vacuum) {
   const auto s = scene::load_scene(kSrc + "/scenes/vacuum_tapered.yaml", {"time.duration=0.1"});
   check_resume("vacuum", s, {437});

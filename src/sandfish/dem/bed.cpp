@@ -85,11 +85,8 @@ FillFractions fill_fractions(const Grains& g, const std::array<double, 3>& box) 
   return f;
 }
 
-BedStats measure_bed(Engine& engine, double bin) {
-  BedStats st;
-  engine.compute_forces();
-  const Grains& g = engine.grains();
-  const auto& P = engine.params();
+InteriorFill interior_fill(const Grains& g, const std::array<double, 3>& box, double bin) {
+  InteriorFill st;
   const size_t n = g.size();
   if (n == 0) return st;
   double dmean = 0, ztop = 0;
@@ -98,19 +95,19 @@ BedStats measure_bed(Engine& engine, double bin) {
     ztop = std::max(ztop, g.z[i] + g.r[i]);
   }
   dmean /= n;
-  // Volume fraction profile over the interior columns (centres > 2 d from side walls).
   const double m = 2 * dmean;
-  const double area = (P.box[0] - 2 * m) * (P.box[1] - 2 * m);
+  const double area = (box[0] - 2 * m) * (box[1] - 2 * m);
   const int nb = std::max(1, static_cast<int>(std::ceil(ztop / bin)));
   std::vector<double> vol(nb, 0.0);
   for (size_t i = 0; i < n; ++i) {
-    if (g.x[i] < m || g.x[i] > P.box[0] - m || g.y[i] < m || g.y[i] > P.box[1] - m) continue;
+    if (g.x[i] < m || g.x[i] > box[0] - m || g.y[i] < m || g.y[i] > box[1] - m) continue;
     const int b0 = std::max(0, static_cast<int>((g.z[i] - g.r[i]) / bin));
     const int b1 = std::min(nb - 1, static_cast<int>((g.z[i] + g.r[i]) / bin));
     for (int b = b0; b <= b1; ++b)
       vol[b] += sphere_slab_volume(g.z[i], g.r[i], b * bin, (b + 1) * bin);
   }
-  std::vector<double> phi(nb);
+  std::vector<double>& phi = st.profile;
+  phi.resize(nb);
   for (int b = 0; b < nb; ++b) phi[b] = vol[b] / (area * bin);
   // Bulk value: median of the profile's lower half; surface where phi < bulk / 2.
   std::vector<double> lower(phi.begin(), phi.begin() + std::max(1, nb / 2));
@@ -130,15 +127,33 @@ BedStats measure_bed(Engine& engine, double bin) {
   }
   // Interior volume fraction: exact sphere volume between 2 d above the floor and 2 d below the
   // surface.
-  {
-    const double z0 = m, z1 = st.surface_height - m;
-    double v = 0;
-    for (size_t i = 0; i < n; ++i) {
-      if (g.x[i] < m || g.x[i] > P.box[0] - m || g.y[i] < m || g.y[i] > P.box[1] - m) continue;
-      v += sphere_slab_volume(g.z[i], g.r[i], z0, z1);
-    }
-    st.volume_fraction = z1 > z0 ? v / (area * (z1 - z0)) : 0;
+  const double z0 = m, z1 = st.surface_height - m;
+  double v = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (g.x[i] < m || g.x[i] > box[0] - m || g.y[i] < m || g.y[i] > box[1] - m) continue;
+    v += sphere_slab_volume(g.z[i], g.r[i], z0, z1);
   }
+  st.volume_fraction = z1 > z0 ? v / (area * (z1 - z0)) : 0;
+  return st;
+}
+
+BedStats measure_bed(Engine& engine, double bin) {
+  BedStats st;
+  engine.compute_forces();
+  const Grains& g = engine.grains();
+  const auto& P = engine.params();
+  const size_t n = g.size();
+  if (n == 0) return st;
+  double dmean = 0;
+  for (size_t i = 0; i < n; ++i) dmean += 2 * g.r[i];
+  dmean /= n;
+  const double m = 2 * dmean;
+  const double area = (P.box[0] - 2 * m) * (P.box[1] - 2 * m);
+  const InteriorFill in = interior_fill(g, P.box, bin);
+  st.surface_height = in.surface_height;
+  st.volume_fraction = in.volume_fraction;
+  const std::vector<double>& phi = in.profile;
+  const int nb = static_cast<int>(phi.size());
   st.fill = fill_fractions(g, P.box);
   // Coordination: grain-grain contacts per grain (walls not counted).
   {
@@ -175,6 +190,33 @@ BedStats measure_bed(Engine& engine, double bin) {
         szz[b] += f[2] * l[2];
         str[b] += f[0] * l[0] + f[1] * l[1] + f[2] * l[2];
       });
+  // Normal force distribution of the interior contacts (midpoint > 2 d from the side walls
+  // and the floor, above 2 d below the surface).
+  {
+    std::vector<double> fn;
+    engine.for_each_contact(
+        [&](std::uint32_t i, std::uint32_t j, const double f[3], const double l[3]) {
+          const double mx = 0.5 * (g.x[i] + g.x[j]), my = 0.5 * (g.y[i] + g.y[j]),
+                       mz = 0.5 * (g.z[i] + g.z[j]);
+          if (mx < m || mx > P.box[0] - m || my < m || my > P.box[1] - m) return;
+          if (mz < m || mz > st.surface_height - m) return;
+          const double ll = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+          if (ll > 0) fn.push_back(std::max(0.0, (f[0] * l[0] + f[1] * l[1] + f[2] * l[2]) / ll));
+        });
+    double mean = 0;
+    for (const double x : fn) mean += x;
+    if (!fn.empty() && mean > 0) {
+      mean /= static_cast<double>(fn.size());
+      st.mean_normal_force = mean;
+      const int nf = 60;  // f / <f> from 0 to 6
+      st.force_pdf.assign(nf, 0.0);
+      for (const double x : fn) {
+        const int b = static_cast<int>(x / mean / st.force_bin);
+        if (b < nf) st.force_pdf[b] += 1;
+      }
+      for (double& p : st.force_pdf) p /= static_cast<double>(fn.size()) * st.force_bin;
+    }
+  }
   for (int b = 0; b < nd; ++b) {
     const double v = area * bin;
     st.depth.push_back((b + 0.5) * bin);

@@ -43,6 +43,18 @@ struct FillFractions {
 };
 FillFractions fill_fractions(const Grains& g, const std::array<double, 3>& box);
 
+// The interior's volume fraction without a force pass (cheap enough to watch
+// during preparation): the profile over the interior columns (centres > 2
+// mean diameters from the side walls) in bins of `bin`, the surface where it
+// falls below half its bulk value, and the exact sphere volume between 2 mean
+// diameters above the floor and 2 below the surface.
+struct InteriorFill {
+  double surface_height = 0;    // m
+  double volume_fraction = 0;   // interior
+  std::vector<double> profile;  // per bin from the floor up
+};
+InteriorFill interior_fill(const Grains& g, const std::array<double, 3>& box, double bin);
+
 struct BedStats {
   double surface_height = 0;   // m, where the volume fraction falls below half its bulk value
   double volume_fraction = 0;  // interior: > 2 mean diameters from walls, floor and surface
@@ -53,6 +65,11 @@ struct BedStats {
   std::vector<double> pressure;        // Pa, mean normal stress -tr(sigma)/3 in each depth bin
   std::vector<double> sigma_zz;        // Pa, vertical normal stress in each depth bin
   std::vector<double> phi_profile;     // volume fraction in each bin
+  // Normal force distribution of the interior grain-grain contacts: P(f/<f>)
+  // as a probability density in bins of width force_bin from 0.
+  double mean_normal_force = 0;  // N
+  double force_bin = 0.1;
+  std::vector<double> force_pdf;
 };
 
 // Measure a bed from the engine's current state (runs one force pass).

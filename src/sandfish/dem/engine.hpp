@@ -155,6 +155,12 @@ class Engine {
     return g_;
   }
   const EngineParams& params() const { return p_; }
+  // Grain-grain and grain-wall friction from the next force pass on (bed
+  // preparation deposits and anneals at other frictions than the working law's).
+  void set_friction(double mu_pp, double mu_pw) {
+    p_.mu_pp = mu_pp;
+    p_.mu_pw = mu_pw;
+  }
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
   void set_clock(double time, std::uint64_t steps) {

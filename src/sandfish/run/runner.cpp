@@ -81,9 +81,16 @@ class FolderLock {
 };
 
 // The files a run writes into its folder (log.txt is kept by --resume).
-constexpr const char* kOutputs[] = {
-    "summary.json",   "run.h5",        "run.h5.partial",        "run.xmf", "bed.h5",
-    "bed.h5.partial", "checkpoint.h5", "checkpoint.h5.partial", "log.txt"};
+constexpr const char* kOutputs[] = {"summary.json",
+                                    "run.h5",
+                                    "run.h5.partial",
+                                    "run.xmf",
+                                    "bed.h5",
+                                    "bed.h5.partial",
+                                    "bed-off-target.h5",
+                                    "checkpoint.h5",
+                                    "checkpoint.h5.partial",
+                                    "log.txt"};
 
 // A fresh run into a folder holding results: refused without --overwrite
 // (nothing is lost by a slip of -o), and with it the old files go first (no

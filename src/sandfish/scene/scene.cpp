@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "sandfish/defaults.hpp"
 #include "sandfish/scene/schema.hpp"
 
 namespace sandfish::scene {
@@ -130,6 +131,10 @@ Scene build_scene(const Value& merged, const std::string& source) {
     c.jitter = num(*p, "jitter");
     c.drop_speed = num(*p, "drop_speed");
     c.target_height = auto_or(need(*p, "target_height"));
+    c.preparation_friction = auto_or(need(*p, "preparation_friction"));
+    c.target_volume_fraction = auto_or(need(*p, "target_volume_fraction"));
+    c.target_tolerance = num(*p, "target_tolerance");
+    c.anneal_rate = num(*p, "anneal_rate");
     c.settle_speed = num(*p, "settle_speed");
     c.settle_quantile = num(*p, "settle_quantile");
     c.settle_time_max = num(*p, "settle_time_max");
@@ -145,6 +150,22 @@ Scene build_scene(const Value& merged, const std::string& source) {
                        fmt::format("fractions must sum to 1, they sum to {:g}", sum));
     for (double d : c.diameters)
       if (!(d > 0)) throw SceneError(need(*p, "diameters").mark, "pour.diameters", "must be > 0");
+    // Below random loose packing for the working friction no bed holds still
+    // (docs/physics.md, 'Preparing a bed at a chosen packing', measured).
+    if (c.target_volume_fraction && m.mu_pp <= defaults::loose_limit_friction &&
+        m.rolling_friction == 0 && *c.target_volume_fraction < defaults::loose_limit_phi)
+      throw SceneError(
+          need(*p, "target_volume_fraction").mark, "pour.target_volume_fraction",
+          fmt::format(
+              "an interior volume fraction of {:g} is looser than any bed with mu_pp = {:g} and "
+              "no rolling resistance holds: beds deposited at 0.60 collapse to {:g} "
+              "(hertz_mindlin) or creep to 0.62-0.63 (the paper law) within 0.3 s of taking the "
+              "working law (docs/physics.md, 'Preparing a bed at a chosen packing'). Choose a "
+              "target from {:g} (hertz_mindlin; the paper law holds from its natural pour, "
+              "about 0.628) up to about 0.64; the paper's own 0.60 is the container measure "
+              "(pour.volume_fraction), which the natural pour meets",
+              *c.target_volume_fraction, m.mu_pp, defaults::loose_limit_phi,
+              defaults::loose_limit_phi));
     s.pour = c;
   }
   if (const Value* b = r.find("bed")) {

@@ -43,6 +43,9 @@ struct PourCfg {
   std::int64_t count{};
   double volume_fraction{}, spacing{}, jitter{}, drop_speed{};
   std::optional<double> target_height;
+  std::optional<double> preparation_friction;    // auto: the working law's (or 0.5 with a target)
+  std::optional<double> target_volume_fraction;  // interior phi; auto: whatever the pour gives
+  double target_tolerance{}, anneal_rate{};
   double settle_speed{}, settle_quantile{}, settle_time_max{}, relax_time{};
 };
 

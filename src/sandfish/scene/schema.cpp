@@ -241,6 +241,33 @@ Field build_schema() {
                   "`auto` keeps them all.")
                   .range(0, 10, true)
                   .because("a height within the container's 10 m limit"),
+              val("preparation_friction", Type::FloatOrAuto, "auto", "",
+                  "Grain-grain and grain-wall friction during the pour (deposition); the "
+                  "working law (`material.mu_pp`, `mu_pw`) takes over afterwards. A higher "
+                  "friction deposits a looser bed (0.5: interior 0.60 with the paper's mix). "
+                  "`auto`: the working friction. See docs/physics.md, 'Preparing a bed at a "
+                  "chosen packing'.")
+                  .range(0, 10),
+              val("target_volume_fraction", Type::FloatOrAuto, "auto", "",
+                  "Interior volume fraction to prepare (the bed summary's "
+                  "volume_fraction_interior), reached within `target_tolerance`: the bed is "
+                  "deposited at `preparation_friction`, then the friction is lowered step by "
+                  "step (`anneal_rate`) until the interior reaches the target, then the working "
+                  "law "
+                  "rests it for `relax_time`. `auto`: whatever the pour gives. A target outside "
+                  "the range the working law holds is refused, naming the range.")
+                  .range(0.5, 0.66)
+                  .because("random packings of spheres lie between loose (0.55) and close "
+                           "(0.64) packing"),
+              num("target_tolerance", "0.003", "",
+                  "How close the rested bed's interior volume fraction must come to "
+                  "`target_volume_fraction`.")
+                  .range(0, 0.05, true),
+              num("anneal_rate", "1.0", "1/s",
+                  "With `target_volume_fraction`: how fast the friction is lowered, per second, "
+                  "while the bed is still (its interior compacting slower than 0.02 per "
+                  "second); while it compacts the friction holds.")
+                  .range(0, 1000, true),
               num("settle_speed", "0.01", "m/s",
                   "The bed counts as settled when the fastest grain is slower than this.")
                   .range(0, 10, true),
@@ -254,7 +281,8 @@ Field build_schema() {
                   .range(0, 1e3, true)
                   .because("a bed settles in seconds"),
               num("relax_time", "0.05", "s",
-                  "Simulated time to settle again after trimming to `target_height`.")
+                  "Simulated time the working law rests the bed after the pour (after trimming to "
+                  "`target_height`, after reaching `target_volume_fraction`).")
                   .range(0, 1e3)
                   .because("a bed settles in seconds"),
           }),
