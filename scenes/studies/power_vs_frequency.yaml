@@ -9,7 +9,7 @@ seeds: [1]
 threads: 2
 stages:
   - name: beds
-    scene: ../bed_paper.yaml
+    scene: ../bed_paper_fast.yaml  # docs/physics.md, 'A fast bed'
   - name: swims
     scene: ../swim_uniform.yaml
     inputs: {bed.file: beds/bed.h5}

@@ -12,7 +12,7 @@ stages:
     per_seed: false
     grid: {swimmer.a_over_lambda: [0.05, 0.1, 0.16, 0.22, 0.3, 0.4]}
   - name: beds
-    scene: ../bed_paper.yaml
+    scene: ../bed_paper_fast.yaml  # docs/physics.md, 'A fast bed'
   - name: swims
     scene: ../swim_uniform.yaml
     inputs: {bed.file: beds/bed.h5}
