@@ -2,7 +2,8 @@
 """pour.target_volume_fraction end to end (docs/physics.md, 'Preparing a bed
 at a chosen packing'), on tests/bed/target.yaml:
 
-- two seeds x two targets above the natural pour: the rested bed's interior
+- two seeds x two targets above the natural pour (0.630, 0.634; the pour
+  lands at 0.621-0.624): the rested bed's interior
   volume fraction is within pour.target_tolerance (0.003) of the target, and
   so is every sample of the 0.15 s rest (the working law holds it);
 - the deposit before annealing is looser than the target, the anneal ends at
@@ -44,7 +45,7 @@ def start(name, *sets):
 
 
 # Two runs at a time on two cores (each on one thread).
-cases = [(seed, target) for seed in (1, 2) for target in (0.633, 0.637)]
+cases = [(seed, target) for seed in (1, 2) for target in (0.630, 0.634)]
 results = {}
 for k in range(0, len(cases), 2):
     procs = {c: start(f"seed{c[0]}_phi{c[1]}", f"seed={c[0]}",
