@@ -1,6 +1,6 @@
 # Which packings does the working law hold still? The 6 x 6 x 4 cm bed of
 # tests/bed/target.yaml (5,000 grains of the paper's mix) deposited at the
-# paper's friction (0.1) and at 0.5 (interior about 0.60), then rested for
+# paper's friction (0.1) and at 0.5 (interior 0.58-0.59), then rested for
 # 1 s under mu_pp = 0.1: with the paper law at three regularisations
 # (slip_kappa 0.1, 0.3, 1) and with hertz_mindlin (tangential springs:
 # true static friction). The rest's log of the interior volume fraction
