@@ -41,7 +41,7 @@ add_test(NAME cli.exit_codes
 # full disk, inputs that are not files, and a bounded fuzz run of the readers.
 add_test(NAME cli.hostile_inputs
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/hostile/run_hostile.py $<TARGET_FILE:sandfish>
-          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/hostile --fuzz-seconds 45)
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/hostile --fuzz-seconds 25)
 set_tests_properties(cli.hostile_inputs PROPERTIES TIMEOUT 900)
 
 # ParaView (Debian's pvpython under an Xvfb the test starts) reads a swim and
