@@ -102,6 +102,21 @@ pour: {diameters: [4.0e-3, 4.5e-3], settle_speed: 0.05, relax_time: 0.005, targe
 output: {thermo_interval: 0.01, observables_interval: 0.001}
 )";
 
+// A whole run of `s` into <kOut>/<name>, to find where its phases are.
+json probe_run(const std::string& name, const scene::Scene& s) {
+  fs::remove_all(kOut + "/" + name);
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = kOut + "/" + name;
+  return run::run_scene(s, opt).summary;
+}
+
+// The step at which a bed phase ended (summary bed.<key>, a time in s).
+std::uint64_t step_at(const json& sum, const char* key) {
+  return static_cast<std::uint64_t>(sum["bed"][key].get<double>() /
+                                    sum["time"]["dt_s"].get<double>());
+}
+
 // The golden regression bed, made once per test process.
 std::string golden_bed() {
   const std::string out = kOut + "/golden_bed";
@@ -130,14 +145,8 @@ output: {observables_interval: 0.001, thermo_interval: 0.01, snapshot_interval: 
 TEST(Resume, BedInPourAndInRelax) {
   const auto s = scene::scene_from_text(kBed, "bed");
   // Measure where the phases are: the whole run's settle time.
-  const std::string probe = kOut + "/bed_probe";
-  fs::remove_all(probe);
-  run::RunOptions opt;
-  opt.quiet = true;
-  opt.out_dir = probe;
-  const json sum = run::run_scene(s, opt).summary;
-  const double dt = sum["time"]["dt_s"].get<double>();
-  const auto settle = static_cast<std::uint64_t>(sum["bed"]["settle_time_s"].get<double>() / dt);
+  const json sum = probe_run("bed_probe", s);
+  const auto settle = step_at(sum, "settle_time_s");
   const auto total = sum["time"]["steps"].get<std::uint64_t>();
   ASSERT_GT(total, settle + 10);
   check_resume("bed", s, {settle / 2 + 3, settle + (total - settle) / 2});
@@ -156,16 +165,9 @@ pour: {diameters: [4.0e-3, 4.5e-3], settle_speed: 0.05, settle_quantile: 0.99,
 output: {thermo_interval: 0.01, observables_interval: 0.001}
 )",
                                         "bed_target");
-  const std::string probe = kOut + "/bed_target_probe";
-  fs::remove_all(probe);
-  run::RunOptions opt;
-  opt.quiet = true;
-  opt.out_dir = probe;
-  const json sum = run::run_scene(s, opt).summary;
-  const double dt = sum["time"]["dt_s"].get<double>();
-  const auto settle = static_cast<std::uint64_t>(sum["bed"]["settle_time_s"].get<double>() / dt);
-  const auto annealed =
-      static_cast<std::uint64_t>(sum["bed"]["anneal_end_time_s"].get<double>() / dt);
+  const json sum = probe_run("bed_target_probe", s);
+  const auto settle = step_at(sum, "settle_time_s");
+  const auto annealed = step_at(sum, "anneal_end_time_s");
   const auto total = sum["time"]["steps"].get<std::uint64_t>();
   ASSERT_GT(annealed, settle + 20);
   ASSERT_GT(total, annealed + 20);

@@ -97,6 +97,8 @@ InteriorFill interior_fill(const Grains& g, const std::array<double, 3>& box, do
   dmean /= n;
   const double m = 2 * dmean;
   const double area = (box[0] - 2 * m) * (box[1] - 2 * m);
+  st.margin = m;
+  st.area = area;
   const int nb = std::max(1, static_cast<int>(std::ceil(ztop / bin)));
   std::vector<double> vol(nb, 0.0);
   for (size_t i = 0; i < n; ++i) {
@@ -144,12 +146,8 @@ BedStats measure_bed(Engine& engine, double bin) {
   const auto& P = engine.params();
   const size_t n = g.size();
   if (n == 0) return st;
-  double dmean = 0;
-  for (size_t i = 0; i < n; ++i) dmean += 2 * g.r[i];
-  dmean /= n;
-  const double m = 2 * dmean;
-  const double area = (P.box[0] - 2 * m) * (P.box[1] - 2 * m);
   const InteriorFill in = interior_fill(g, P.box, bin);
+  const double m = in.margin, area = in.area;
   st.surface_height = in.surface_height;
   st.volume_fraction = in.volume_fraction;
   const std::vector<double>& phi = in.profile;

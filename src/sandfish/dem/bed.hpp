@@ -51,6 +51,8 @@ FillFractions fill_fractions(const Grains& g, const std::array<double, 3>& box);
 struct InteriorFill {
   double surface_height = 0;    // m
   double volume_fraction = 0;   // interior
+  double margin = 0;            // m, 2 mean diameters: the interior's distance from the walls
+  double area = 0;              // m^2, the interior columns' footprint
   std::vector<double> profile;  // per bin from the floor up
 };
 InteriorFill interior_fill(const Grains& g, const std::array<double, 3>& box, double bin);
