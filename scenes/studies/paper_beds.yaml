@@ -15,13 +15,13 @@ threads: 2
 stages:
   - name: beds_natural
     scene: ../bed_paper_fast.yaml
-  - name: beds_dense
-    scene: ../bed_paper_fast.yaml
-    set: {pour.target_volume_fraction: 0.636}
   - name: drags_natural
     scene: ../drag_rod.yaml
     inputs: {bed.file: beds_natural/bed.h5}
     grid: {drag.angle_deg: [90, 0]}
+  - name: beds_dense
+    scene: ../bed_paper_fast.yaml
+    set: {pour.target_volume_fraction: 0.636}
   - name: drags_dense
     scene: ../drag_rod.yaml
     inputs: {bed.file: beds_dense/bed.h5}
