@@ -5,7 +5,7 @@ refactoring changed no bit of them.
 Runs a fixed list of cases (the small shipped scenes, the regression bed and
 swim, a swim with coupling substeps and an active region, rod drag at a
 constant speed and oscillating, RFT along a swim's kinematics) with one
-thread, then hashes for each case:
+thread (--threads N: N; the hashes must be the same), then hashes each case:
   - every dataset of run.h5 and bed.h5 outside /h5md, /parameters and a bed
     file's /scene (those hold the version, the command line and the scene
     text, which lists every key, new ones included), byte for byte;
@@ -15,7 +15,7 @@ Prints one line per case and a combined hash; --check FILE compares with a
 list written earlier by --write FILE and exits 1 on any difference, naming
 the case and the first dataset or summary key that differs.
 
-    /usr/bin/python3 scripts/hash_outputs.py [--sandfish build/sandfish] [--work DIR]
+    /usr/bin/python3 scripts/hash_outputs.py [--sandfish build/sandfish] [--work DIR] [--threads N]
                                              [--write FILE | --check FILE] [--only NAME ...]
 """
 import argparse
@@ -116,6 +116,8 @@ def main():
     ap.add_argument("--write")
     ap.add_argument("--check")
     ap.add_argument("--only", nargs="*")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="threads per run (the hashes must not depend on it)")
     a = ap.parse_args()
     work = os.path.abspath(a.work)
     result = {}
@@ -131,7 +133,7 @@ def main():
             continue
         out = f"{work}/{name}"
         shutil.rmtree(out, ignore_errors=True)
-        r = sf.run(scene, out, sets=sets, threads=1, sandfish=a.sandfish)
+        r = sf.run(scene, out, sets=sets, threads=a.threads, sandfish=a.sandfish)
         result[name] = case_hashes(out, work)
         print(f"{name:22s} " + " ".join(f"{k}:{v}" for k, v in result[name].items()),
               f"({r.wall:.1f} s)", flush=True)

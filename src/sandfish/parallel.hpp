@@ -25,4 +25,14 @@ inline int max_threads() {
 #endif
 }
 
+// The calling thread's number within its parallel region (0 outside one and
+// without OpenMP).
+inline int thread_num() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
 }  // namespace sandfish

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <random>
 
@@ -13,6 +14,7 @@
 #include "sandfish/body/mesh.hpp"
 #include "sandfish/contact/body_layer.hpp"
 #include "sandfish/dem/bed.hpp"
+#include "sandfish/parallel.hpp"
 
 using namespace sandfish;
 using contact::V3;
@@ -146,4 +148,66 @@ TEST(BodyLayer, GrainDroppedOnRestingSegmentReboundsLikeTheReference) {
   }
   const auto ref = test::reference_impact(m, 2e6, 15, v);  // the segment as a wall: m* = m
   EXPECT_NEAR(e.grains().vz[0] / v / ref.restitution, 1.0, 0.005);
+}
+
+// The layer runs its segments on all threads and applies their contacts in
+// segment order: the grains' wrenches, the segments' loads and the energy
+// sums must be the same bits on 1 and 2 threads, for the law without memory
+// and the one with (whose contact history carries from step to step). A
+// straight 60-segment body lies through a lattice of 4,000 grains and moves
+// and turns for four steps; most grains it touches touch two segments.
+namespace {
+std::vector<double> layer_bits(int threads, contact::LawKind law) {
+  sandfish::set_threads(threads);
+  const auto b = uniform();
+  dem::EngineParams prm = test::free_space(2e-6);
+  prm.law = law;
+  dem::PourSpec spec;
+  spec.count = 4000;
+  spec.seed = 3;
+  dem::Engine e(prm, dem::pour_lattice(spec, {b.length + 0.02, 0.04, 0.03}));
+  contact::BodyContactLayer layer(b, e.params().material(0.27));
+  std::vector<contact::SegmentPose> poses(b.segments.size());
+  const double seg = b.length / b.segments.size();
+  std::vector<contact::SegmentLoad> loads;
+  contact::BodyContactStats st;
+  for (int step = 0; step < 4; ++step) {
+    for (size_t k = 0; k < poses.size(); ++k) {
+      const double yaw = 0.02 * step;
+      poses[k].pos = {0.01 + (k + 0.5) * seg * std::cos(yaw),
+                      0.02 + (k + 0.5) * seg * std::sin(yaw), 0.012};
+      poses[k].R = {V3{std::cos(yaw), std::sin(yaw), 0}, V3{-std::sin(yaw), std::cos(yaw), 0},
+                    V3{0, 0, 1}};
+      poses[k].vel = {0.05, 0.3, -0.1};
+      poses[k].omega = {0, 0, 2.0};
+    }
+    e.begin_step();
+    e.compute_forces();
+    st = layer.apply(e, poses, loads);
+    if (step < 3) e.finish_step();
+  }
+  sandfish::set_threads(2);
+  EXPECT_GT(st.contacts, 300);
+  std::vector<double> out{static_cast<double>(st.contacts), st.max_overlap, st.power_in,
+                          st.dissipation, st.elastic};
+  for (const auto& L : loads) {
+    out.insert(out.end(), L.force.begin(), L.force.end());
+    out.insert(out.end(), L.torque.begin(), L.torque.end());
+    for (const auto& f : L.by_face) out.insert(out.end(), f.begin(), f.end());
+  }
+  for (std::uint32_t i = 0; i < e.grains().size(); ++i) {
+    const auto& w = e.wrench_on(i);
+    out.insert(out.end(), {w.f[0], w.f[1], w.f[2], w.t[0], w.t[1], w.t[2]});
+  }
+  return out;
+}
+}  // namespace
+
+TEST(BodyLayer, BitIdenticalAcrossThreadCounts) {
+  for (const auto law : {contact::LawKind::Paper, contact::LawKind::HertzMindlin}) {
+    const auto one = layer_bits(1, law), two = layer_bits(2, law);
+    ASSERT_EQ(one.size(), two.size());
+    EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)), 0)
+        << "law " << static_cast<int>(law);
+  }
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sandfish/linalg.hpp"
+#include "sandfish/parallel.hpp"
 
 namespace sandfish::contact {
 
@@ -60,22 +61,35 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
                                               std::vector<SegmentLoad>& loads) {
   constexpr bool kHistory = Law::kHistory;
   BodyContactStats st;
-  loads.assign(prisms_.size(), SegmentLoad{});
-  auto& g = e.grains_mutable();
+  const int ns = static_cast<int>(prisms_.size());
+  loads.assign(ns, SegmentLoad{});
+  hits_.resize(ns);
+  seg_overlap_.assign(ns, 0.0);
+  // grains_mutable() applies a deferred half-kick: here, not in the threads.
+  const dem::Grains& g = e.grains_mutable();
   if constexpr (kHistory) {
     const double step = static_cast<double>(e.steps());
     if (step != next_step_) committed_.swap(next_);
     next_.clear();
     next_step_ = step;
   }
+  // The threads only read the grains, the grid and committed_; each segment
+  // writes its own load and contact list. With an out-of-date grid the first
+  // broad-phase query rebuilds it, so that pass runs on one thread.
+  const int nt = e.grid_current() ? max_threads() : 1;
+  if (static_cast<int>(thread_candidates_.size()) < nt) thread_candidates_.resize(nt);
   const History none;
-  // Segments in order, candidates in index order: deterministic sums.
-  for (size_t s = 0; s < prisms_.size(); ++s) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
+  for (int s = 0; s < ns; ++s) {
     const SegmentPose& p = poses[s];
+    std::vector<Hit>& hits = hits_[s];
+    hits.clear();
+    SegmentLoad& L = loads[s];
+    std::vector<std::uint32_t>& candidates = thread_candidates_[thread_num()];
     std::array<double, 3> lo, hi;
     bounds(prisms_[s], p, e.max_radius(), lo, hi);
-    e.grains_in_box(lo, hi, candidates_);
-    for (const std::uint32_t i : candidates_) {
+    e.grains_in_box(lo, hi, candidates);
+    for (const std::uint32_t i : candidates) {
       const double r = g.r[i];
       const Closest c = closest(prisms_[s], to_local(p, {g.x[i], g.y[i], g.z[i]}));
       const double delta = r - c.distance;
@@ -90,17 +104,17 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
       const double v[3] = {g.vx[i] + wg_r[0] - p.vel[0] - ws_r[0],
                            g.vy[i] + wg_r[1] - p.vel[1] - ws_r[1],
                            g.vz[i] + wg_r[2] - p.vel[2] - ws_r[2]};
+      Hit& h = hits.emplace_back();
+      h.i = i;
       double f[3], cpl[3], energy, power;
       const History* old = &none;
-      History* nu = nullptr;
       if constexpr (kHistory) {
-        const std::uint64_t key = static_cast<std::uint64_t>(s) << 32 | g.id[i];
-        const auto it = committed_.find(key);
+        h.key = static_cast<std::uint64_t>(s) << 32 | g.id[i];
+        const auto it = committed_.find(h.key);
         if (it != committed_.end()) old = &it->second;
-        nu = &next_[key];
       }
       law.force(delta, n[0], n[1], n[2], v[0], v[1], v[2], w_g[0] - p.omega[0], w_g[1] - p.omega[1],
-                w_g[2] - p.omega[2], e.grain_mass(i), 0.0, r, old, nu, f[0], f[1], f[2], cpl[0],
+                w_g[2] - p.omega[2], e.grain_mass(i), 0.0, r, old, &h.nu, f[0], f[1], f[2], cpl[0],
                 cpl[1], cpl[2], energy, power);
       const V3 F{f[0], f[1], f[2]};
       // On the grain: F at lever rg; on the segment: -F at lever rs.
@@ -111,24 +125,41 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
           tg[d] += cpl[d];
           ts[d] += cpl[d];
         }
-      e.add_wrench(i, F.data(), tg.data());
       for (int d = 0; d < 3; ++d) {
-        loads[s].force[d] -= F[d];
-        loads[s].torque[d] -= ts[d];
-        loads[s].by_face[static_cast<int>(c.kind)][d] -= F[d];
+        h.f[d] = F[d];
+        h.t[d] = tg[d];
+        L.force[d] -= F[d];
+        L.torque[d] -= ts[d];
+        L.by_face[static_cast<int>(c.kind)][d] -= F[d];
       }
-      ++loads[s].contacts;
-      ++st.contacts;
-      st.max_overlap = std::max(st.max_overlap, delta / (2 * r));
+      ++L.contacts;
+      seg_overlap_[s] = std::max(seg_overlap_[s], delta / (2 * r));
       // Energy: v is the grain's contact point relative to the segment's, F
       // the force on the grain.
-      st.power_in +=
+      h.power_in =
           F[0] * (p.vel[0] + ws_r[0]) + F[1] * (p.vel[1] + ws_r[1]) + F[2] * (p.vel[2] + ws_r[2]);
-      if constexpr (kHistory)  // the couple's power through the segment's spin
-        st.power_in += cpl[0] * p.omega[0] + cpl[1] * p.omega[1] + cpl[2] * p.omega[2];
-      st.dissipation += power;
-      st.elastic += energy;
+      // The couple's power through the segment's spin.
+      h.couple_power =
+          kHistory ? cpl[0] * p.omega[0] + cpl[1] * p.omega[1] + cpl[2] * p.omega[2] : 0.0;
+      h.dissipation = power;
+      h.elastic = energy;
     }
+  }
+  // Serial, in segment and candidate order: a grain touching two segments
+  // gets both forces in the same order whatever the thread count.
+  for (int s = 0; s < ns; ++s) {
+    for (const Hit& h : hits_[s]) {
+      e.add_wrench(h.i, h.f, h.t);
+      st.power_in += h.power_in;
+      if constexpr (kHistory) {
+        st.power_in += h.couple_power;
+        next_[h.key] = h.nu;
+      }
+      st.dissipation += h.dissipation;
+      st.elastic += h.elastic;
+    }
+    st.contacts += loads[s].contacts;
+    st.max_overlap = std::max(st.max_overlap, seg_overlap_[s]);
   }
   if constexpr (kHistory) {
     // Contacts that opened release what their springs stored.

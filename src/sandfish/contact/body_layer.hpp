@@ -72,9 +72,25 @@ class BodyContactLayer {
   BodyContactStats apply_with(const Law& law, dem::Engine& engine,
                               const std::vector<SegmentPose>& poses,
                               std::vector<SegmentLoad>& loads);
+  // One grain-segment contact of a force pass: what apply() adds to the
+  // grain and to the sums once all segments are done.
+  struct Hit {
+    History nu;  // the contact's new history (laws with memory)
+    std::uint64_t key = 0;
+    std::uint32_t i = 0;  // the grain
+    double f[3], t[3];    // force and torque on the grain
+    double power_in, couple_power, dissipation, elastic;
+  };
   std::vector<Prism> prisms_;
   Material material_;
   std::vector<std::uint32_t> candidates_;
+  // Per segment, its contacts in candidate order; per thread, a broad-phase
+  // list. The segments run in parallel, each into its own list; the lists
+  // are then applied in segment order, so the sums are the same for any
+  // thread count.
+  std::vector<std::vector<Hit>> hits_;
+  std::vector<double> seg_overlap_;
+  std::vector<std::vector<std::uint32_t>> thread_candidates_;
   // History by (segment << 32 | grain id): committed at the start of the
   // first apply() of a new engine step (so apply() may be repeated within a
   // step), and as the last apply() left it.

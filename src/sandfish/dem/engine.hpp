@@ -69,9 +69,15 @@ struct EngineParams {
 };
 
 // Wall-clock seconds spent in each phase of the step loop.
+// Wall time by phase (s). The engine times its own four; the layers a body
+// brings time theirs: the body-grain contacts, the multibody step (with the
+// coupling's pose updates), the run's measurements, and output (the loop).
 struct PhaseTimes {
-  double neighbor = 0, pair = 0, wall = 0, integrate = 0, external = 0, output = 0;
-  double total() const { return neighbor + pair + wall + integrate + external + output; }
+  double neighbor = 0, pair = 0, wall = 0, integrate = 0;
+  double body = 0, multibody = 0, measure = 0, output = 0;
+  double total() const {
+    return neighbor + pair + wall + integrate + body + multibody + measure + output;
+  }
 };
 
 // Whole-bed quantities, computed on demand (not every step).
@@ -186,8 +192,13 @@ class Engine {
   }
   // Indices of the grains whose centre lies in the box [lo, hi] (broad phase
   // for other contact layers, through the neighbour grid; no O(N) scan).
+  // Rebuilds the grid first when it is out of date; while grid_current(),
+  // it only reads, and several threads may call it at once.
   void grains_in_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                      std::vector<std::uint32_t>& out);
+  // The neighbour grid matches the grains (true after compute_forces() until
+  // the grains are invalidated).
+  bool grid_current() const { return !dirty_; }
   double max_radius() const { return r_max_; }
   // Grains changed from outside (added, removed, moved): rebuild before next force pass.
   void invalidate();

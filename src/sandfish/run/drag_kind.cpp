@@ -125,11 +125,13 @@ void DragRod::step(dem::Engine* engine) {
   // The force pass is at the new time: the rod's pose there.
   set_pose(e.time() + e.params().dt);
   const auto st = layer_->apply(e, poses_, loads_);
-  e.times_mutable().external += wall_seconds() - t1;
+  e.times_mutable().body += wall_seconds() - t1;
   contacts_ = st.contacts;
   max_overlap_ = std::max(max_overlap_, st.max_overlap);
   e.finish_step();
+  const double t2 = wall_seconds();
   if (e.time() > c_.start_time) samples_.emplace_back(e.time(), parts());
+  e.times_mutable().measure += wall_seconds() - t2;
 }
 
 DragRod::Parts DragRod::parts() const {

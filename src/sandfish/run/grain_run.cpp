@@ -85,8 +85,9 @@ std::unique_ptr<Body> make_body(RunContext& ctx, dem::Engine& e, const StateMap*
 }
 
 json phase_json(const dem::PhaseTimes& t) {
-  return {{"neighbor", t.neighbor},   {"pair", t.pair},         {"wall", t.wall},
-          {"integrate", t.integrate}, {"external", t.external}, {"output", t.output}};
+  return {{"neighbor", t.neighbor},   {"pair", t.pair},    {"wall", t.wall},
+          {"integrate", t.integrate}, {"body", t.body},    {"multibody", t.multibody},
+          {"measure", t.measure},     {"output", t.output}};
 }
 
 void closing_lines(Console& con, const dem::Engine& e, double loop, int threads,
@@ -114,7 +115,11 @@ void closing_lines(Console& con, const dem::Engine& e, double loop, int threads,
   row("Pair", t.pair);
   row("Wall", t.wall);
   row("Integrate", t.integrate);
-  row("External", t.external);
+  if (t.body > 0 || t.multibody > 0) {
+    row("Body", t.body);
+    row("Multibody", t.multibody);
+  }
+  row("Measure", t.measure);
   row("Output", t.output);
 }
 

@@ -259,11 +259,11 @@ void SwimCoupling::step(dem::Engine* engine) {
   }
   count_ = (count_ + 1) % substeps_;
   auto& times = e.times_mutable();
-  times.external += wall_seconds() - t0;
+  times.multibody += wall_seconds() - t0;
   e.compute_forces();
   const double t1 = wall_seconds();
   const auto st = layer_->apply(e, poses_, loads_);
-  times.external += wall_seconds() - t1;
+  times.body += wall_seconds() - t1;
   contacts_ = st.contacts;
   max_overlap_ = std::max(max_overlap_, st.max_overlap);
   for (size_t k = 0; k < loads_.size(); ++k)
@@ -273,7 +273,9 @@ void SwimCoupling::step(dem::Engine* engine) {
     }
   e.finish_step();
   ++steps_;
+  const double t2 = wall_seconds();
   measure(e, stepped);
+  times.measure += wall_seconds() - t2;
 }
 
 // Power and forces of the current step (DESIGN.md section 4).
