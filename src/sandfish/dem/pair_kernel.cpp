@@ -42,6 +42,20 @@ inline void transpose8(const __m512d r[8], __m512d w[8]) {
 }
 #endif
 
+#if defined(__AVX__) && !defined(__AVX512F__)
+// The four rows a..d become the four columns: a = (a0, b0, c0, d0), ...
+inline void transpose4(__m256d& a, __m256d& b, __m256d& c, __m256d& d) {
+  const __m256d t0 = _mm256_unpacklo_pd(a, b);  // a0 b0 a2 b2
+  const __m256d t1 = _mm256_unpackhi_pd(a, b);  // a1 b1 a3 b3
+  const __m256d t2 = _mm256_unpacklo_pd(c, d);  // c0 d0 c2 d2
+  const __m256d t3 = _mm256_unpackhi_pd(c, d);  // c1 d1 c3 d3
+  a = _mm256_permute2f128_pd(t0, t2, 0x20);
+  b = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c = _mm256_permute2f128_pd(t0, t2, 0x31);
+  d = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+#endif
+
 // col[k][q] = rec[idx[q] * kStride + k] for the first kFields fields of the
 // records of grains idx[0..n): the packed records of eight grains are loaded
 // whole and transposed (faster than gathering field by field: docs/benchmark.md).
@@ -63,6 +77,20 @@ inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
     }
     transpose8(r, w);
     for (int k = 0; k < kFields; ++k) _mm512_store_pd(&col[k][q], w[k]);
+  }
+#elif defined(__AVX__)
+  // Four records at a time, each 4-double half transposed on its own.
+  for (; q + 4 <= n; q += 4) {
+    const double* p[4];
+    for (int l = 0; l < 4; ++l) p[l] = rec + static_cast<std::size_t>(idx[q + l]) * kStride;
+    for (int h = 0; h < kStride; h += 4) {
+      if (h >= kFields) break;
+      __m256d a = _mm256_load_pd(p[0] + h), b = _mm256_load_pd(p[1] + h),
+              c = _mm256_load_pd(p[2] + h), d = _mm256_load_pd(p[3] + h);
+      transpose4(a, b, c, d);
+      const __m256d w[4] = {a, b, c, d};
+      for (int k = 0; k < 4 && h + k < kFields; ++k) _mm256_store_pd(&col[h + k][q], w[k]);
+    }
   }
 #endif
   for (; q < n; ++q)
@@ -262,6 +290,47 @@ void Engine::pair_forces_with(const Law& law) {
           _mm512_store_pd(wi, _mm512_fnmadd_pd(Ai, R, _mm512_load_pd(wi)));
           double* wj = W[nc[q]].f;
           _mm512_store_pd(wj, _mm512_fnmadd_pd(Aj, R, _mm512_load_pd(wj)));
+          elastic += be[q];
+          dissipation += bp[q];
+          overlap = std::max(overlap, bo[q]);
+        }
+      } else
+#elif defined(__AVX__) && defined(__FMA__)
+      if constexpr (!kHistory) {
+        // As the AVX-512 path, in two 256-bit halves: the record's (f, n x f_x)
+        // and (n x f_y, n x f_z, a_i, a_j) against the wrench's (f, t_x) and
+        // (t_y, t_z, pad): W -= A * rec with A_i = (-1, -1, -1, a_i | a_i, a_i, 0, 0),
+        // A_j = (1, 1, 1, a_j | a_j, a_j, 0, 0); the scalar sums' roundings.
+        alignas(64) double rec[kChunk][8];
+        int q4 = 0;
+        for (; q4 + 4 <= m; q4 += 4)
+          for (int h = 0; h < 8; h += 4) {
+            __m256d a = _mm256_load_pd(&col[h][q4]), b = _mm256_load_pd(&col[h + 1][q4]),
+                    c = _mm256_load_pd(&col[h + 2][q4]), d = _mm256_load_pd(&col[h + 3][q4]);
+            transpose4(a, b, c, d);
+            _mm256_store_pd(rec[q4] + h, a);
+            _mm256_store_pd(rec[q4 + 1] + h, b);
+            _mm256_store_pd(rec[q4 + 2] + h, c);
+            _mm256_store_pd(rec[q4 + 3] + h, d);
+          }
+        for (; q4 < m; ++q4)
+          for (int l = 0; l < 8; ++l) rec[q4][l] = col[l][q4];
+        const __m256d minus = _mm256_set1_pd(-1.0), plus = _mm256_set1_pd(1.0),
+                      zero = _mm256_setzero_pd();
+        for (int t = 0; t < nt; ++t) {
+          const int q = touch[t];
+          const __m256d lo = _mm256_load_pd(rec[q]), hi = _mm256_load_pd(rec[q] + 4);
+          const __m256d ai = _mm256_set1_pd(rec[q][6]), aj = _mm256_set1_pd(rec[q][7]);
+          double* wi = W[oc[q]].f;
+          _mm256_store_pd(
+              wi, _mm256_fnmadd_pd(_mm256_blend_pd(minus, ai, 0x8), lo, _mm256_load_pd(wi)));
+          _mm256_store_pd(
+              wi + 4, _mm256_fnmadd_pd(_mm256_blend_pd(zero, ai, 0x3), hi, _mm256_load_pd(wi + 4)));
+          double* wj = W[nc[q]].f;
+          _mm256_store_pd(wj,
+                          _mm256_fnmadd_pd(_mm256_blend_pd(plus, aj, 0x8), lo, _mm256_load_pd(wj)));
+          _mm256_store_pd(
+              wj + 4, _mm256_fnmadd_pd(_mm256_blend_pd(zero, aj, 0x3), hi, _mm256_load_pd(wj + 4)));
           elastic += be[q];
           dissipation += bp[q];
           overlap = std::max(overlap, bo[q]);
