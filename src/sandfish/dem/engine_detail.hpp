@@ -17,7 +17,7 @@ constexpr std::int64_t kParallelMin = 2000;
 
 // Orders this thread's streaming stores (pack_one) before what follows.
 inline void store_fence() {
-#if defined(__AVX__)
+#if defined(__AVX512F__)
   _mm_sfence();
 #endif
 }

@@ -17,13 +17,6 @@ inline void Engine::pack_one(std::int64_t i) {
   _mm512_stream_pd(&mot_[i].vx,
                    _mm512_set_pd(0, g_.wz[i], g_.wy[i], g_.wx[i], m, g_.vz[i], g_.vy[i], g_.vx[i]));
   _mm512_stream_pd(wrench[i].f, _mm512_set_pd(0, 0, 0, 0, 0, m * gz, m * gy, m * gx));
-#elif defined(__AVX__)
-  // The same streaming stores, 256 bits at a time (records are 32- and 64-byte aligned).
-  _mm256_stream_pd(&sph_[i].x, _mm256_set_pd(g_.r[i], g_.z[i], g_.y[i], g_.x[i]));
-  _mm256_stream_pd(&mot_[i].vx, _mm256_set_pd(m, g_.vz[i], g_.vy[i], g_.vx[i]));
-  _mm256_stream_pd(&mot_[i].vx + 4, _mm256_set_pd(0, g_.wz[i], g_.wy[i], g_.wx[i]));
-  _mm256_stream_pd(wrench[i].f, _mm256_set_pd(0, m * gz, m * gy, m * gx));
-  _mm256_stream_pd(wrench[i].f + 4, _mm256_setzero_pd());
 #else
   sph_[i] = {g_.x[i], g_.y[i], g_.z[i], g_.r[i]};
   mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], m, g_.wx[i], g_.wy[i], g_.wz[i]};
