@@ -4,7 +4,7 @@
 # figures from their summary.json files. Usage: bash scripts/bench_multibody.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exe=build/sandfish
+exe=${SANDFISH:-build/sandfish}
 out=$(mktemp -d)
 printf "%-8s %-20s %14s %20s\n" body solver "us/step" "max tracking (rad)"
 for body in uniform tapered; do

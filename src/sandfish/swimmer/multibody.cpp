@@ -177,6 +177,7 @@ void Swimmer::step() {
     impl_->motors[j - 1]->setVelocityTarget(0.0, 1.0);
   }
   impl_->world->stepSimulation(cfg_.dt, 0, cfg_.dt);
+  links_.clear();
   time_ = t_next;
   stepped_ = true;
   tau_.assign(n_ - 1, 0.0);
@@ -185,6 +186,7 @@ void Swimmer::step() {
 }
 
 std::vector<LinkState> Swimmer::links_state() const {
+  if (!links_.empty()) return links_;
   const btMultiBody& mb = *impl_->mb;
   btAlignedObjectArray<btVector3> w, v;
   w.resize(n_ + 1);
@@ -201,6 +203,7 @@ std::vector<LinkState> Swimmer::links_state() const {
     s.vel = arr(R * v[b + 1]);
     s.omega = dot(arr(R * w[b + 1]), normal_);
   }
+  links_ = out;
   return out;
 }
 
@@ -243,6 +246,7 @@ void Swimmer::save_state(StateMap& s, const std::string& prefix) const {
 }
 
 void Swimmer::restore_state(const StateMap& s, const std::string& prefix) {
+  links_.clear();
   btMultiBody& mb = *impl_->mb;
   std::size_t nq = 0, nd = 0;
   for (int b = 0; b < mb.getNumLinks(); ++b) {

@@ -123,6 +123,10 @@ class Swimmer {
   std::vector<double> tau_;  // joint torques of the last step, N m
   V3 normal_{}, ex_{}, ey_{};
   std::vector<V3> oop_force_;
+  // links_state() of the current state: each link's world frame walks the
+  // chain to the root (O(n^2) for all links), and a coupled step asks for it
+  // more than once; cleared by step() and restore_state().
+  mutable std::vector<LinkState> links_;
 };
 
 }  // namespace sandfish::swimmer
