@@ -4,10 +4,12 @@
 
     build/sandfish study scenes/studies/bed_creep.yaml
     build/sandfish study scenes/studies/bed_fast_small.yaml
-    /usr/bin/python3 scripts/bed_figures.py [--creep DIR] [--fast DIR] [--img DIR]
+    build/sandfish study scenes/studies/paper_beds.yaml
+    /usr/bin/python3 scripts/bed_figures.py [--creep DIR] [--fast DIR] [--paper DIR] [--img DIR]
 
 DIR defaults to each study's output folder (runs/studies/<name>). Prints the
-Markdown tables and writes bed_creep.png and bed_fast_vs_slow.png (and PDFs).
+Markdown tables and writes bed_creep.png, bed_fast_vs_slow.png and
+paper_beds.png (and PDFs).
 """
 import argparse
 import glob
@@ -140,10 +142,113 @@ def fast(folder, img):
     print(f"\nwrote {img}/bed_fast_vs_slow.png")
 
 
+# Table 2 at the rod's two extremes (docs/drag.md): broadside the long faces
+# take C_S sin(atan(gamma)) = 5.57 sin(atan 1.93); along the axis the faces rub
+# with C_F + C_L and the caps push with 19.52 sin(atan 0.14).
+TABLE2 = {"broadside_faces": 5.57 * np.sin(np.arctan(1.93)), "axial_faces": 2.30 - 1.74,
+          "axial_caps": 19.52 * np.sin(np.arctan(0.14))}
+
+
+def paper(folder, img):
+    """The four paper beds at both packings (scenes/studies/paper_beds.yaml)."""
+    packs = [("natural", "natural pour (0.628)"), ("dense", "annealed to 0.636")]
+    print("| bed | seed | steps | wall (min, 2 threads) | deposited φ | interior φ | container φ "
+          "| global φ | Z | Z without rattlers | p at 3.5 cm (Pa) | p at 7.6 cm (Pa) "
+          "| P(f > 2⟨f⟩) | anneal ends at μ | surface creep (mm/s) |")
+    print("|---|---:|" + "---:|" * 13)
+    fig, axs = plt.subplots(1, 3, figsize=(10, 3.6))
+    agg = {}
+    for key, label in packs:
+        rs = runs(os.path.join(folder, f"beds_{key}", "base"))
+        if not rs:
+            continue
+        seeds = [os.path.basename(os.path.dirname(f))[4:] for f in
+                 sorted(glob.glob(os.path.join(folder, f"beds_{key}", "base", "seed*/summary.json")))]
+        b = [r["bed"] for r in rs]
+        depth = np.array(b[0]["depth_m"])
+        n = min(len(x["pressure_pa"]) for x in b)
+        P = np.array([x["pressure_pa"][:n] for x in b])
+        phi = np.array([x["volume_fraction_profile"][:n] for x in b])
+        k35 = int(np.argmin(abs(depth[:n] - 0.035)))
+        k76 = int(np.argmin(abs(depth[:n] - 0.076)))
+        pdf = np.array([x["force_pdf"] for x in b])
+        fb = b[0]["force_pdf_bin"]
+        tail = pdf[:, int(round(2 / fb)):].sum(1) * fb
+        wall = [r["performance"]["wall_s"] / 60 for r in rs]
+        for i, (r, x) in enumerate(zip(rs, b)):
+            mu = x.get("anneal_end_friction")
+            print(f"| {label} | {seeds[i]} | {r['time']['steps']:,} | {wall[i]:.1f} | "
+                  f"{x['volume_fraction_deposited']:.4f} | {x['volume_fraction_interior']:.4f} | "
+                  f"{x['volume_fraction_container']:.4f} | {x['volume_fraction_global']:.4f} | "
+                  f"{x['coordination']:.3f} | {x['coordination_nonrattler']:.3f} | "
+                  f"{P[i, k35]:.0f} | {P[i, k76]:.0f} | {tail[i]:.4f} | "
+                  f"{'—' if mu is None else f'{mu:.3f}'} | {1e3 * x['surface_creep_m_s']:.1f} |")
+        agg[key] = (label, len(rs), wall, b, P[:, k35], P[:, k76], tail)
+        d = depth[:n] * 100
+        inside = phi.mean(0) > 0.5
+        axs[0].plot(phi.mean(0)[inside], d[inside], label=label)
+        axs[1].errorbar(P.mean(0), d, xerr=P.std(0, ddof=1), label=label, capsize=1.5)
+        f = (np.arange(len(pdf[0])) + 0.5) * fb
+        axs[2].semilogy(f, pdf.mean(0), marker=".", label=label)
+    if not agg:
+        return
+    print("\nMean ± 95 % interval over the seeds:\n")
+    print("| bed | n | wall (min) | interior φ | container φ | global φ | Z | Z without rattlers "
+          "| p at 3.5 cm (Pa) | p at 7.6 cm (Pa) | P(f > 2⟨f⟩) |")
+    print("|---|---:|" + "---:|" * 9)
+    for label, nb, wall, b, p35, p76, tail in agg.values():
+        print(f"| {label} | {nb} | {fmt(wall, 1)} | {fmt([x['volume_fraction_interior'] for x in b])} | "
+              f"{fmt([x['volume_fraction_container'] for x in b])} | "
+              f"{fmt([x['volume_fraction_global'] for x in b])} | "
+              f"{fmt([x['coordination'] for x in b], 3)} | "
+              f"{fmt([x['coordination_nonrattler'] for x in b], 3)} | {fmt(p35, 0)} | "
+              f"{fmt(p76, 0)} | {fmt(tail)} |")
+    print("\nRod drag (square rod, 4 cm, axis 7.6 cm deep, 0.1 m/s; mean over the second "
+          "centimetre), mean ± 95 % interval over the beds, beside Table 2:\n")
+    print("| bed | n | broadside drag (N) | broadside long faces F⊥ (N) | axial drag (N) "
+          "| axial long faces F∥ (N) | axial caps (N) | wall per drag (min) |")
+    print("|---|---:|" + "---:|" * 6)
+    for key, label in packs:
+        side = runs(os.path.join(folder, f"drags_{key}", "angle_deg=90"))
+        axial = runs(os.path.join(folder, f"drags_{key}", "angle_deg=0"))
+        if not side and not axial:
+            continue
+        col = lambda rs, f: fmt([f(r["drag"]) for r in rs], 3) if rs else "—"  # noqa: E731
+        wall = [r["performance"]["wall_s"] / 60 for r in side + axial]
+        print(f"| {label} | {len(side)} / {len(axial)} | {col(side, lambda d: d['drag_n'])} | "
+              f"{col(side, lambda d: d['long_faces']['F_perp_n'])} | "
+              f"{col(axial, lambda d: d['drag_n'])} | "
+              f"{col(axial, lambda d: d['long_faces']['F_par_n'])} | "
+              f"{col(axial, lambda d: d['end_caps']['F_par_n'])} | {np.mean(wall):.1f} |")
+    t2 = TABLE2
+    print(f"| Table 2 (eq. 3 at ψ = 90° and 0°) | — | {t2['broadside_faces']:.2f} (faces only) | "
+          f"{t2['broadside_faces']:.2f} | {t2['axial_faces'] + t2['axial_caps']:.2f} | "
+          f"{t2['axial_faces']:.2f} | {t2['axial_caps']:.2f} | — |")
+    axs[0].set_xlim(0.55, 0.66)
+    axs[0].set_xlabel("volume fraction φ")
+    axs[1].set_xlabel("pressure −tr σ / 3 (Pa)")
+    for a in axs[:2]:
+        a.set_ylabel("depth (cm)")
+        a.invert_yaxis()
+    axs[2].set_xlabel("f / ⟨f⟩ (interior contacts)")
+    axs[2].set_ylabel("P(f / ⟨f⟩)")
+    axs[2].set_xlim(0, 5)
+    for a, letter in zip(axs, "ABC"):
+        a.text(-0.16, 1.02, letter, transform=a.transAxes, fontweight="bold")
+    axs[2].legend(fontsize=6.5, loc="upper right")
+    fig.suptitle("Paper bed (35 × 15 × 10 cm, 181,469 grains), four seeds at each packing",
+                 fontsize=10)
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(img, f"paper_beds.{ext}"), dpi=200)
+    print(f"\nwrote {img}/paper_beds.png")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--creep", default=os.path.join(ROOT, "runs/studies/bed_creep"))
     ap.add_argument("--fast", default=os.path.join(ROOT, "runs/studies/bed_fast_small"))
+    ap.add_argument("--paper", default=os.path.join(ROOT, "runs/studies/paper_beds"))
     ap.add_argument("--img", default=os.path.join(ROOT, "docs/img"))
     a = ap.parse_args()
     os.makedirs(a.img, exist_ok=True)
@@ -151,6 +256,8 @@ def main():
         creep(a.creep, a.img)
     if os.path.isdir(a.fast):
         fast(a.fast, a.img)
+    if os.path.isdir(a.paper):
+        paper(a.paper, a.img)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,161 @@
+#!/usr/bin/python3
+"""Cost as the bed grows: ns per grain-step and bytes of memory per grain.
+
+From one settled bed (the paper bed: 35 x 15 x 10 cm, 181,469 grains) it
+makes beds of each size N: the N lowest grains where N is smaller, and where
+N is larger, copies of the bed side by side (3 x 3 copies: a 1.05 x 0.45 m
+floor, about the 1 x 0.5 m of the performance issue) and stacked in layers as
+deep as N needs, then the N lowest grains of that. Copies meet where the
+bed's walls were (a loose wall layer on each side of every seam) and each
+layer rests on the one below from 1 mm above it, so a tiled bed is a dense,
+resting bed like the paper's, not a settled one: good for the cost of a step,
+not for physics. Each bed is stepped --steps steps (`kind: grains`, no output
+but the summary) on each thread count, in --rounds rounds (the fastest run
+counts). Prints, per N and thread count: ns per grain-step (and by phase),
+the peak resident memory of the run and bytes per grain; then the growth:
+the log-log slope of the time per step against N, and the memory's linear
+fit (bytes per grain and fixed cost).
+
+usage: /usr/bin/python3 scripts/bench_scaling.py BED.h5 [--sizes 20000,181469,1000000,4000000]
+       [--threads 1,2] [--steps 200] [--rounds 1] [--work bench/work/scaling]
+       [--sandfish build/sandfish] [--markdown] [--plot docs/img/scaling.png]
+
+e.g.  /usr/bin/python3 scripts/bench_scaling.py runs/bed_paper_fast/bed.h5
+(the bed: build/sandfish run scenes/bed_paper_fast.yaml).
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import bench_dem  # noqa: E402
+import sandfish_tools as sf  # noqa: E402
+
+
+def tiled(bed, n, nx=3, ny=3):
+    """The n lowest grains of bed, or of nx x ny copies of it stacked in layers."""
+    m = len(bed["r"])
+    if n <= m:
+        return bench_dem.trim(bed, n)
+    L = bed["container"]
+    layers = math.ceil(n / (nx * ny * m))
+    height = float((bed["pos"][:, 2] + bed["r"]).max()) + 1e-3
+    shifts = [(i * L[0], j * L[1], k * height)
+              for k in range(layers) for i in range(nx) for j in range(ny)]
+    big = {key: np.concatenate([bed[key]] * len(shifts)) for key in ("vel", "omega", "r")}
+    big["pos"] = np.concatenate([bed["pos"] + np.array(s) for s in shifts])
+    big["container"] = np.array([nx * L[0], ny * L[1], max(L[2], layers * height)])
+    big["density"] = bed["density"]
+    return bench_dem.trim(big, n)
+
+
+def run(exe, bed_path, dt, steps, threads, work):
+    """One run: (its summary, peak resident memory in bytes)."""
+    scene = os.path.join(work, f"scaling_t{threads}.yaml")
+    with open(scene, "w") as f:
+        f.write(f"kind: grains\nthreads: {threads}\n"
+                f"time: {{duration: {steps * dt:.12g}, dt: {dt:.12g}}}\n"
+                f"bed: {{file: {os.path.abspath(bed_path)}}}\n"
+                "output: {thermo_interval: 1000, observables_interval: 1000, "
+                "checkpoint_interval: 0}\n")
+    out = os.path.join(work, f"run_t{threads}")
+    cmd = sf.command(scene, out, sandfish=exe)
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
+    text = p.stdout.read().decode(errors="replace")
+    _, status, usage = os.wait4(p.pid, 0)
+    if status != 0:
+        sys.exit(f"sandfish failed ({' '.join(cmd)}):\n{text[-3000:]}")
+    return json.load(open(os.path.join(out, "summary.json"))), usage.ru_maxrss * 1024
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("bed")
+    ap.add_argument("--sizes", default="20000,181469,1000000,4000000")
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument("--work", default=os.path.join(ROOT, "bench", "work", "scaling"))
+    ap.add_argument("--sandfish", default=os.path.join(ROOT, "build", "sandfish"))
+    ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--plot", default="")
+    a = ap.parse_args()
+    sizes = [int(x) for x in a.sizes.split(",")]
+    threads = [int(x) for x in a.threads.split(",")]
+    bed = bench_dem.load_bed(a.bed)
+    dt = bench_dem.contact_time(float(bed["r"].min())) / 50  # bench_dem.py's step
+    rows = []
+    for n in sizes:
+        work = os.path.join(a.work, f"n{n}")
+        os.makedirs(work, exist_ok=True)
+        path = os.path.join(work, "bed.h5")
+        b = tiled(bed, n)
+        if not os.path.exists(path):
+            bench_dem.write_sandfish_bed(b, path)
+        for t in threads:
+            best = None
+            for _ in range(a.rounds):
+                s, rss = run(a.sandfish, path, dt, a.steps, t, work)
+                perf = s["performance"]
+                ns = perf["ns_per_grain_step"]
+                if best is None or ns < best["ns"]:
+                    scale = 1e9 / (s["grains"] * s["time"]["steps"])
+                    best = dict(n=s["grains"], threads=t, ns=ns, rss=rss,
+                                phases={q: v * scale for q, v in perf["phases_s"].items() if v > 0},
+                                floor=b["container"][:2].tolist())
+            rows.append(best)
+            print(f"N {best['n']:>9,}  {t} thread(s)  {best['ns']:7.1f} ns/grain-step  "
+                  f"peak memory {best['rss'] / 2**20:8.1f} MiB = {best['rss'] / best['n']:6.0f} B/grain  "
+                  + "  ".join(f"{q} {v:.1f}" for q, v in best["phases"].items()), flush=True)
+    print(f"\n{a.steps} steps at dt = {dt:.4g} s; floor of the tiled beds "
+          f"{rows[-1]['floor'][0]:.2f} x {rows[-1]['floor'][1]:.2f} m")
+    if a.markdown:
+        print("\n| grains | threads | ns per grain-step | pair | integrate | wall | neighbour "
+              "| peak memory (MiB) | bytes per grain |")
+        print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for r in rows:
+            p = r["phases"]
+            print(f"| {r['n']:,} | {r['threads']} | {r['ns']:.1f} | {p.get('pair', 0):.1f} | "
+                  f"{p.get('integrate', 0):.1f} | {p.get('wall', 0):.1f} | "
+                  f"{p.get('neighbor', 0):.1f} | {r['rss'] / 2**20:.0f} | {r['rss'] / r['n']:.0f} |")
+    print()
+    for t in threads:
+        rs = [r for r in rows if r["threads"] == t]
+        if len(rs) < 2:
+            continue
+        n = np.array([r["n"] for r in rs], float)
+        step = np.array([r["ns"] for r in rs]) * n  # ns per step
+        slope = np.polyfit(np.log(n), np.log(step), 1)[0]
+        mem = np.polyfit(n, [r["rss"] for r in rs], 1)
+        print(f"{t} thread(s): time per step grows as N^{slope:.3f} over {int(n[0]):,}-{int(n[-1]):,} "
+              f"grains; memory {mem[0]:.0f} B per grain + {mem[1] / 2**20:.0f} MiB fixed")
+    if a.plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, axs = plt.subplots(1, 2, figsize=(9, 3.6))
+        for t in threads:
+            rs = [r for r in rows if r["threads"] == t]
+            n = [r["n"] for r in rs]
+            axs[0].semilogx(n, [r["ns"] for r in rs], "o-", label=f"{t} thread(s)")
+            axs[1].semilogx(n, [r["rss"] / r["n"] for r in rs], "o-", label=f"{t} thread(s)")
+        axs[0].set_ylabel("ns per grain-step")
+        axs[1].set_ylabel("peak memory per grain (bytes)")
+        for ax in axs:
+            ax.set_xlabel("grains")
+            ax.set_ylim(bottom=0)
+            ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(a.plot, dpi=200)
+        print(f"wrote {a.plot}")
+
+
+if __name__ == "__main__":
+    main()
