@@ -1,8 +1,9 @@
 // The body-grain contact layer: the broad phase finds exactly the grains a
 // brute-force scan finds; a grain pressed on a segment face feels the Hertz
 // force, equal and opposite on the segment, with torques that conserve
-// angular momentum; friction is mu_bp F_n; and a grain dropped on a resting
-// segment rebounds like the reference head-on impact.
+// angular momentum; friction is mu_bp F_n; a grain dropped on a resting
+// segment rebounds like the reference head-on impact; and the layer's
+// threads change no bit of its results.
 #include <gtest/gtest.h>
 
 #include <cmath>
