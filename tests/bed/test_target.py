@@ -20,6 +20,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 
 exe, src, out = sys.argv[1], sys.argv[2], sys.argv[3]
 shutil.rmtree(out, ignore_errors=True)
@@ -44,15 +45,31 @@ def start(name, *sets):
                             env=env)
 
 
-# Two runs at a time on two cores (each on one thread).
+# Two runs at a time on two cores (each on one thread), the next one started
+# as soon as one ends: the four beds, and the pour of the refusal after the
+# pour (below; in a 4 x 4 x 3 cm box, since only its deposit matters).
 cases = [(seed, target) for seed in (1, 2) for target in (0.630, 0.634)]
-results = {}
-for k in range(0, len(cases), 2):
-    procs = {c: start(f"seed{c[0]}_phi{c[1]}", f"seed={c[0]}",
-                      f"pour.target_volume_fraction={c[1]}") for c in cases[k:k + 2]}
-    for c, p in procs.items():
-        _, err = p.communicate()
-        results[c] = (p.returncode, err)
+jobs = [(c, (f"seed{c[0]}_phi{c[1]}", f"seed={c[0]}", f"pour.target_volume_fraction={c[1]}"))
+        for c in cases]
+jobs.append(("dense", ("dense", "pour.target_volume_fraction=0.622",
+                       "pour.preparation_friction=0", "container.size=[0.04,0.04,0.03]")))
+results, running = {}, {}
+while jobs or running:
+    while jobs and len(running) < 2:
+        key, args = jobs.pop(0)
+        running[key] = start(*args)
+    done = None
+    while done is None:
+        for key, p in running.items():
+            if p.poll() is not None:
+                done = key
+                break
+        else:
+            time.sleep(0.2)
+    p = running.pop(done)
+    _, err = p.communicate()
+    results[done] = (p.returncode, err)
+dense = results.pop("dense")
 
 for (seed, target), (rc, err) in results.items():
     tag = f"seed {seed}, target {target}"
@@ -79,13 +96,11 @@ expect(p.returncode == 65 and "pour.target_volume_fraction" in p.stderr and "0.6
 expect(not os.path.exists(os.path.join(out, "loose", "checkpoint.h5")),
        "the refused target took no step")
 
-# Refused after the pour: the deposit is already denser than the target.
-p = subprocess.run([exe, "run", scene, "-q", "-o", os.path.join(out, "dense"), "--set",
-                    "pour.target_volume_fraction=0.622", "--set",
-                    "pour.preparation_friction=0"], capture_output=True, text=True)
-expect(p.returncode == 65 and "pour.preparation_friction" in p.stderr,
-       f"a target below the deposit is refused naming preparation_friction ({p.returncode}: "
-       f"{p.stderr})")
+# Refused after the pour: the deposit (at friction 0) is already denser than
+# the target.
+rc, err = dense
+expect(rc == 65 and "pour.preparation_friction" in err,
+       f"a target below the deposit is refused naming preparation_friction ({rc}: {err})")
 expect(not os.path.exists(os.path.join(out, "dense", "bed.h5")), "and leaves no bed.h5")
 
 if failures:

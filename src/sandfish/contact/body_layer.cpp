@@ -74,9 +74,14 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
     next_step_ = step;
   }
   // The threads only read the grains, the grid and committed_; each segment
-  // writes its own load and contact list. With an out-of-date grid the first
-  // broad-phase query rebuilds it, so that pass runs on one thread.
-  const int nt = e.grid_current() ? max_threads() : 1;
+  // writes its own load and contact list. An out-of-date grid (grains
+  // invalidated since the force pass) is rebuilt first, here: a query would
+  // rebuild it, and its checks may throw, which must not happen in a thread.
+  if (!e.grid_current()) {
+    const std::array<double, 3> none_lo{1, 1, 1}, none_hi{0, 0, 0};
+    e.grains_in_box(none_lo, none_hi, candidates_);
+  }
+  const int nt = max_threads();
   if (static_cast<int>(thread_candidates_.size()) < nt) thread_candidates_.resize(nt);
   const History none;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1)
