@@ -44,6 +44,49 @@ def fmt(v, digits=4):
     return f"{m:.{digits}f} ± {h:.{digits}f}" if np.isfinite(h) else f"{m:.{digits}f}"
 
 
+def profiles(beds):
+    """The seeds' depth bins (m), pressure and φ profiles (seeds x bins, cut to
+    the shortest), force distributions, their bin, and P(f > 2<f>) per seed."""
+    n = min(len(x["pressure_pa"]) for x in beds)
+    depth = np.array(beds[0]["depth_m"])[:n]
+    P = np.array([x["pressure_pa"][:n] for x in beds])
+    phi = np.array([x["volume_fraction_profile"][:n] for x in beds])
+    pdf = np.array([x["force_pdf"] for x in beds])
+    fb = beds[0]["force_pdf_bin"]
+    return depth, P, phi, pdf, fb, pdf[:, int(round(2 / fb)):].sum(1) * fb
+
+
+def plot_profiles(axs, label, depth, P, phi, pdf, fb):
+    """One bed protocol's mean profiles into the three panels."""
+    d = depth * 100
+    inside = phi.mean(0) > 0.5  # the profile within the bed (bins cut by the surface left out)
+    axs[0].plot(phi.mean(0)[inside], d[inside], label=label)
+    axs[1].errorbar(P.mean(0), d, xerr=P.std(0, ddof=1), label=label, capsize=1.5)
+    f = (np.arange(len(pdf[0])) + 0.5) * fb
+    axs[2].semilogy(f, pdf.mean(0), marker=".", label=label)
+
+
+def finish_bed_figure(fig, axs, title, img, name):
+    """Axes, panel letters and title of the three-panel bed figure; writes PNG and PDF."""
+    axs[0].set_xlim(0.55, 0.66)
+    axs[0].set_xlabel("volume fraction φ")
+    axs[1].set_xlabel("pressure −tr σ / 3 (Pa)")
+    for a in axs[:2]:
+        a.set_ylabel("depth (cm)")
+        a.invert_yaxis()
+    axs[2].set_xlabel("f / ⟨f⟩ (interior contacts)")
+    axs[2].set_ylabel("P(f / ⟨f⟩)")
+    axs[2].set_xlim(0, 5)
+    for a, letter in zip(axs, "ABC"):
+        a.text(-0.16, 1.02, letter, transform=a.transAxes, fontweight="bold")
+    axs[2].legend(fontsize=6.5, loc="upper right")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(img, f"{name}.{ext}"), dpi=200)
+    print(f"\nwrote {img}/{name}.png")
+
+
 def creep(folder, img):
     pts = sorted(glob.glob(os.path.join(folder, "beds", "*")))
     print("| law | slip_kappa | deposited at friction | deposited φ | φ after 0.1 s | φ after 1 s "
@@ -98,14 +141,8 @@ def fast(folder, img):
         if not rs:
             continue
         b = [r["bed"] for r in rs]
-        depth = np.array(b[0]["depth_m"])
-        n = min(len(x["pressure_pa"]) for x in b)
-        P = np.array([x["pressure_pa"][:n] for x in b])
-        phi = np.array([x["volume_fraction_profile"][:n] for x in b])
-        k35 = int(np.argmin(abs(depth[:n] - 0.035)))
-        pdf = np.array([x["force_pdf"] for x in b])
-        fb = b[0]["force_pdf_bin"]
-        tail = pdf[:, int(round(2 / fb)):].sum(1) * fb
+        depth, P, phi, pdf, fb, tail = profiles(b)
+        k35 = int(np.argmin(abs(depth - 0.035)))
         drag = "—"
         if st in drags:
             d = [r["drag"]["drag_n"] for r in runs(os.path.join(folder, drags[st], "base"))]
@@ -117,29 +154,9 @@ def fast(folder, img):
               f"{np.mean([r['performance']['wall_s'] for r in rs]):.0f} |")
         if st not in ("beds_default", "beds_fast", "beds_fast_thrown_annealed"):
             continue  # in the table only
-        d = depth[:n] * 100
-        inside = phi.mean(0) > 0.5  # the profile within the bed (bins cut by the surface left out)
-        axs[0].plot(phi.mean(0)[inside], d[inside], label=label)
-        axs[1].errorbar(P.mean(0), d, xerr=P.std(0, ddof=1), label=label, capsize=1.5)
-        f = (np.arange(len(pdf[0])) + 0.5) * fb
-        axs[2].semilogy(f, pdf.mean(0), marker=".", label=label)
-    axs[0].set_xlim(0.55, 0.66)
-    axs[0].set_xlabel("volume fraction φ")
-    axs[1].set_xlabel("pressure −tr σ / 3 (Pa)")
-    for a in axs[:2]:
-        a.set_ylabel("depth (cm)")
-        a.invert_yaxis()
-    axs[2].set_xlabel("f / ⟨f⟩ (interior contacts)")
-    axs[2].set_ylabel("P(f / ⟨f⟩)")
-    axs[2].set_xlim(0, 5)
-    for a, letter in zip(axs, "ABC"):
-        a.text(-0.16, 1.02, letter, transform=a.transAxes, fontweight="bold")
-    axs[2].legend(fontsize=6.5, loc="upper right")
-    fig.suptitle("Small bed (18 × 7 × 5 cm), four seeds each way", fontsize=10)
-    fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(img, f"bed_fast_vs_slow.{ext}"), dpi=200)
-    print(f"\nwrote {img}/bed_fast_vs_slow.png")
+        plot_profiles(axs, label, depth, P, phi, pdf, fb)
+    finish_bed_figure(fig, axs, "Small bed (18 × 7 × 5 cm), four seeds each way", img,
+                      "bed_fast_vs_slow")
 
 
 # Table 2 at the rod's two extremes (docs/drag.md): broadside the long faces
@@ -152,7 +169,7 @@ TABLE2 = {"broadside_faces": 5.57 * np.sin(np.arctan(1.93)), "axial_faces": 2.30
 def paper(folder, img):
     """The four paper beds at both packings (scenes/studies/paper_beds.yaml)."""
     packs = [("natural", "natural pour (0.628)"), ("dense", "annealed to 0.636")]
-    print("| bed | seed | steps | wall (min, 2 threads) | deposited φ | interior φ | container φ "
+    print("| bed | seed | steps | loop (min, 2 threads; a resumed run's pieces summed) | deposited φ | interior φ | container φ "
           "| global φ | Z | Z without rattlers | p at 3.5 cm (Pa) | p at 7.6 cm (Pa) "
           "| P(f > 2⟨f⟩) | anneal ends at μ | surface creep (mm/s) |")
     print("|---|---:|" + "---:|" * 13)
@@ -165,16 +182,10 @@ def paper(folder, img):
         seeds = [os.path.basename(os.path.dirname(f))[4:] for f in
                  sorted(glob.glob(os.path.join(folder, f"beds_{key}", "base", "seed*/summary.json")))]
         b = [r["bed"] for r in rs]
-        depth = np.array(b[0]["depth_m"])
-        n = min(len(x["pressure_pa"]) for x in b)
-        P = np.array([x["pressure_pa"][:n] for x in b])
-        phi = np.array([x["volume_fraction_profile"][:n] for x in b])
-        k35 = int(np.argmin(abs(depth[:n] - 0.035)))
-        k76 = int(np.argmin(abs(depth[:n] - 0.076)))
-        pdf = np.array([x["force_pdf"] for x in b])
-        fb = b[0]["force_pdf_bin"]
-        tail = pdf[:, int(round(2 / fb)):].sum(1) * fb
-        wall = [r["performance"]["wall_s"] / 60 for r in rs]
+        depth, P, phi, pdf, fb, tail = profiles(b)
+        k35 = int(np.argmin(abs(depth - 0.035)))
+        k76 = int(np.argmin(abs(depth - 0.076)))
+        wall = [r["performance"]["loop_s"] / 60 for r in rs]
         for i, (r, x) in enumerate(zip(rs, b)):
             mu = x.get("anneal_end_friction")
             print(f"| {label} | {seeds[i]} | {r['time']['steps']:,} | {wall[i]:.1f} | "
@@ -184,16 +195,11 @@ def paper(folder, img):
                   f"{P[i, k35]:.0f} | {P[i, k76]:.0f} | {tail[i]:.4f} | "
                   f"{'—' if mu is None else f'{mu:.3f}'} | {1e3 * x['surface_creep_m_s']:.1f} |")
         agg[key] = (label, len(rs), wall, b, P[:, k35], P[:, k76], tail)
-        d = depth[:n] * 100
-        inside = phi.mean(0) > 0.5
-        axs[0].plot(phi.mean(0)[inside], d[inside], label=label)
-        axs[1].errorbar(P.mean(0), d, xerr=P.std(0, ddof=1), label=label, capsize=1.5)
-        f = (np.arange(len(pdf[0])) + 0.5) * fb
-        axs[2].semilogy(f, pdf.mean(0), marker=".", label=label)
+        plot_profiles(axs, label, depth, P, phi, pdf, fb)
     if not agg:
         return
     print("\nMean ± 95 % interval over the seeds:\n")
-    print("| bed | n | wall (min) | interior φ | container φ | global φ | Z | Z without rattlers "
+    print("| bed | n | loop (min) | interior φ | container φ | global φ | Z | Z without rattlers "
           "| p at 3.5 cm (Pa) | p at 7.6 cm (Pa) | P(f > 2⟨f⟩) |")
     print("|---|---:|" + "---:|" * 9)
     for label, nb, wall, b, p35, p76, tail in agg.values():
@@ -206,7 +212,7 @@ def paper(folder, img):
     print("\nRod drag (square rod, 4 cm, axis 7.6 cm deep, 0.1 m/s; mean over the second "
           "centimetre), mean ± 95 % interval over the beds, beside Table 2:\n")
     print("| bed | n | broadside drag (N) | broadside long faces F⊥ (N) | axial drag (N) "
-          "| axial long faces F∥ (N) | axial caps (N) | wall per drag (min) |")
+          "| axial long faces F∥ (N) | axial caps (N) | loop per drag (min) |")
     print("|---|---:|" + "---:|" * 6)
     for key, label in packs:
         side = runs(os.path.join(folder, f"drags_{key}", "angle_deg=90"))
@@ -214,7 +220,7 @@ def paper(folder, img):
         if not side and not axial:
             continue
         col = lambda rs, f: fmt([f(r["drag"]) for r in rs], 3) if rs else "—"  # noqa: E731
-        wall = [r["performance"]["wall_s"] / 60 for r in side + axial]
+        wall = [r["performance"]["loop_s"] / 60 for r in side + axial]
         print(f"| {label} | {len(side)} / {len(axial)} | {col(side, lambda d: d['drag_n'])} | "
               f"{col(side, lambda d: d['long_faces']['F_perp_n'])} | "
               f"{col(axial, lambda d: d['drag_n'])} | "
@@ -224,24 +230,8 @@ def paper(folder, img):
     print(f"| Table 2 (eq. 3 at ψ = 90° and 0°) | — | {t2['broadside_faces']:.2f} (faces only) | "
           f"{t2['broadside_faces']:.2f} | {t2['axial_faces'] + t2['axial_caps']:.2f} | "
           f"{t2['axial_faces']:.2f} | {t2['axial_caps']:.2f} | — |")
-    axs[0].set_xlim(0.55, 0.66)
-    axs[0].set_xlabel("volume fraction φ")
-    axs[1].set_xlabel("pressure −tr σ / 3 (Pa)")
-    for a in axs[:2]:
-        a.set_ylabel("depth (cm)")
-        a.invert_yaxis()
-    axs[2].set_xlabel("f / ⟨f⟩ (interior contacts)")
-    axs[2].set_ylabel("P(f / ⟨f⟩)")
-    axs[2].set_xlim(0, 5)
-    for a, letter in zip(axs, "ABC"):
-        a.text(-0.16, 1.02, letter, transform=a.transAxes, fontweight="bold")
-    axs[2].legend(fontsize=6.5, loc="upper right")
-    fig.suptitle("Paper bed (35 × 15 × 10 cm, 181,469 grains), four seeds at each packing",
-                 fontsize=10)
-    fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(img, f"paper_beds.{ext}"), dpi=200)
-    print(f"\nwrote {img}/paper_beds.png")
+    finish_bed_figure(fig, axs, "Paper bed (35 × 15 × 10 cm, 181,469 grains), four seeds at "
+                      "each packing", img, "paper_beds")
 
 
 def main():
