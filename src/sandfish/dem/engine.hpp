@@ -68,10 +68,10 @@ struct EngineParams {
   }
 };
 
-// Wall-clock seconds spent in each phase of the step loop.
-// Wall time by phase (s). The engine times its own four; the layers a body
-// brings time theirs: the body-grain contacts, the multibody step (with the
-// coupling's pose updates), the run's measurements, and output (the loop).
+// Wall-clock seconds spent in each phase of the step loop. The engine times
+// its own four; a body's layers time theirs (the body-grain contacts, the
+// multibody step with the coupling's pose updates, the run's measurements),
+// and the loop times output.
 struct PhaseTimes {
   double neighbor = 0, pair = 0, wall = 0, integrate = 0;
   double body = 0, multibody = 0, measure = 0, output = 0;

@@ -119,7 +119,7 @@ void closing_lines(Console& con, const dem::Engine& e, double loop, int threads,
     row("Body", t.body);
     row("Multibody", t.multibody);
   }
-  row("Measure", t.measure);
+  if (t.measure > 0) row("Measure", t.measure);
   row("Output", t.output);
 }
 
