@@ -97,8 +97,7 @@ def main():
         os.makedirs(work, exist_ok=True)
         path = os.path.join(work, "bed.h5")
         b = tiled(bed, n)
-        if not os.path.exists(path):
-            bench_dem.write_sandfish_bed(b, path)
+        bench_dem.write_sandfish_bed(b, path)  # always: the work folder may hold another bed's
         for t in threads:
             best = None
             for _ in range(a.rounds):
