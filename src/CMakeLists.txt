@@ -57,7 +57,11 @@ else()
   target_compile_options(sandfish_lib PRIVATE -fopenmp-simd -Wno-unknown-pragmas)
 endif()
 # sqrt without errno lets the contact kernels vectorise; results are unchanged.
-target_compile_options(sandfish_lib PRIVATE -Wall -Wextra -fno-math-errno)
+# -fno-trapping-math (no program here enables floating-point traps) lets GCC
+# if-convert the friction law's division under a condition: without it, and
+# without AVX-512's masked division, the pair loop stays scalar (AVX2 hosts:
+# docs/benchmark.md, 'Another host'). Results are unchanged.
+target_compile_options(sandfish_lib PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math)
 if(SANDFISH_NATIVE)
   target_compile_options(sandfish_lib PUBLIC -march=native)
 endif()
