@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <random>
+#include <stdexcept>
 
 #include "../support.hpp"
 #include "sandfish/dem/bed.hpp"
@@ -328,6 +329,83 @@ TEST(Determinism, DeferredHalfKickIsInvisible) {
   }
   EXPECT_GT(kinetic, 0);
   EXPECT_EQ(state_hash(e.grains()), reference);
+}
+
+namespace {
+
+// 4,096 grains on a cubic lattice 2 % closer than their diameter, with random
+// velocities: every grain in contact from the first step, then spreading
+// (rebuilds) and falling.
+dem::Engine squeezed_engine() {
+  const double r = 1.5e-3, a = 0.98 * 2 * r;
+  dem::EngineParams p;
+  p.box = {0.06, 0.06, 0.06};
+  p.dt = 2e-6;
+  dem::Grains g;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 16; ++j)
+      for (int k = 0; k < 16; ++k) {
+        g.add(0.005 + i * a, 0.005 + j * a, r + k * a, r);
+        g.vx.back() = u(rng), g.vy.back() = u(rng), g.vz.back() = u(rng);
+      }
+  return dem::Engine(p, g);
+}
+
+// The squeezed lattice stepped n times on `threads` threads, with
+// compute_forces() (runs == nullptr) or with a task alongside that counts
+// its runs.
+std::uint64_t squeezed_hash(int threads, int n, int* runs) {
+  sandfish::set_threads(threads);
+  dem::Engine e = squeezed_engine();
+  double work = 0;
+  for (int s = 0; s < n; ++s) {
+    e.begin_step();
+    if (!runs) {
+      e.compute_forces();
+    } else {
+      e.compute_forces([&] {
+        ++*runs;
+        for (int k = 1; k <= 20000; ++k) work += 1.0 / k;  // long enough to overlap
+      });
+    }
+    e.finish_step();
+  }
+  EXPECT_GT(e.thermo().contacts, 1000u);
+  EXPECT_GE(work, 0);
+  sandfish::set_threads(2);
+  return state_hash(e.grains());
+}
+
+}  // namespace
+
+// compute_forces(alongside), the pass the swim overlaps with the multibody:
+// the task runs once per pass on one of the team's threads while the others
+// take the grain pairs, and the grains come out bit for bit as with the plain
+// pass, at 1 and 2 threads. A task that throws has its exception rethrown
+// after the pass, with the pass's forces all computed.
+TEST(Determinism, ForcePassWithATaskAlongsideIsBitIdentical) {
+  const auto reference = squeezed_hash(2, 400, nullptr);
+  for (int threads : {1, 2}) {
+    int runs = 0;
+    EXPECT_EQ(squeezed_hash(threads, 400, &runs), reference) << threads << " threads";
+    EXPECT_EQ(runs, 400) << threads;
+  }
+  for (int threads : {1, 2}) {
+    sandfish::set_threads(threads);
+    dem::Engine f = squeezed_engine(), h = squeezed_engine();
+    f.begin_step();
+    h.begin_step();
+    EXPECT_THROW(f.compute_forces([] { throw std::runtime_error("from the task"); }),
+                 std::runtime_error);
+    h.compute_forces();
+    sandfish::set_threads(2);
+    for (std::uint32_t i = 0; i < h.grains().size(); ++i)
+      ASSERT_EQ(std::memcmp(&f.wrench_on(i), &h.wrench_on(i), 6 * sizeof(double)), 0)
+          << "grain " << i << ", " << threads << " threads";  // f and t; not the padding
+    EXPECT_GT(h.thermo().contacts, 1000u);
+  }
 }
 
 // An active region that holds every grain changes nothing, bit for bit, while

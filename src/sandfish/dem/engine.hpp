@@ -146,6 +146,12 @@ class Engine {
   void begin_step();
   // Grain-grain, grain-wall and gravity forces into `wrench` (overwrites).
   void compute_forces();
+  // The same, with `alongside` run by one thread of the pair kernel's team
+  // while the others start on the grain pairs (it joins them when done). The
+  // task must not touch the engine; what it throws is rethrown after the
+  // force pass. Its wall time is returned, and the pair phase's time is the
+  // pass's less the task's, so that the phases still add up to the loop.
+  double compute_forces(const std::function<void()>& alongside);
   // Second half-kick (deferred to the next begin_step() or the next read of
   // the grains); advances time.
   void finish_step();
@@ -273,10 +279,12 @@ class Engine {
   // listed pairs and of the active grains' wall contacts, at the current
   // positions (serial; at active-region rebuilds).
   double tracked_energy() const;
-  void pair_forces();
+  // The grain pairs, with `alongside` (or null) run by one thread of the
+  // team; it must not throw (compute_forces(alongside) wraps it).
+  void pair_forces(const std::function<void()>* alongside);
   void wall_forces();
   template <typename Law>
-  void pair_forces_with(const Law& law);
+  void pair_forces_with(const Law& law, const std::function<void()>* alongside);
   template <typename Law>
   void wall_forces_with(const Law& law);
   // Contact history (laws with memory, contact/laws.hpp): per list entry and

@@ -1,5 +1,7 @@
 // Velocity Verlet: the packed copies the force kernels read, the half-kicks
 // (the second deferred into the next sweep) and the drift.
+#include <exception>
+
 #include "sandfish/dem/engine_detail.hpp"
 #include "sandfish/wall_clock.hpp"
 
@@ -114,18 +116,34 @@ void Engine::begin_step() {
   }
 }
 
-void Engine::compute_forces() {
+void Engine::compute_forces() { compute_forces(std::function<void()>{}); }
+
+double Engine::compute_forces(const std::function<void()>& alongside) {
   if (dirty_) rebuild();
+  // What the task throws is kept, and rethrown once the pass is complete.
+  std::exception_ptr failed;
+  double task_s = 0;
+  const std::function<void()> task = [&] {
+    const double t0 = wall_seconds();
+    try {
+      alongside();
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    task_s = wall_seconds() - t0;
+  };
   const double t0 = wall_seconds();
   pack();  // also sets the wrenches to the weight
-  pair_forces();
+  pair_forces(alongside ? &task : nullptr);
   const double t1 = wall_seconds();
-  times_.pair += t1 - t0;
+  times_.pair += t1 - t0 - task_s;
   wall_elastic_ = wall_dissipation_ = 0;
   if (p_.walls) wall_forces();
   ext_power_ = ext_dissipation_ = ext_elastic_ = 0;
   times_.wall += wall_seconds() - t1;
   forces_valid_ = true;
+  if (failed) std::rethrow_exception(failed);
+  return task_s;
 }
 
 void Engine::apply_pending_kick() const {

@@ -1,9 +1,11 @@
 // The grain-grain pair kernel: the contact law over the half list, slab by
 // slab in two colours (engine.hpp), vectorised in chunks.
+#include <atomic>
 #include <functional>
 
 #include "sandfish/contact/laws.hpp"
 #include "sandfish/dem/engine_detail.hpp"
+#include "sandfish/parallel.hpp"
 
 namespace sandfish::dem {
 using detail::kParallelMin;
@@ -160,12 +162,13 @@ void Engine::for_each_contact_impl(
   compute_forces();  // restore the force pass of the current state
 }
 
-void Engine::pair_forces() {
-  contact::with_law(p_.material(p_.mu_pp), [&](const auto& law) { pair_forces_with(law); });
+void Engine::pair_forces(const std::function<void()>* alongside) {
+  contact::with_law(p_.material(p_.mu_pp),
+                    [&](const auto& law) { pair_forces_with(law, alongside); });
 }
 
 template <typename Law>
-void Engine::pair_forces_with(const Law& law) {
+void Engine::pair_forces_with(const Law& law, const std::function<void()>* alongside) {
   constexpr bool kHistory = Law::kHistory;
   const Sphere* sph = sph_.data();
   const Motion* mot = mot_.data();
@@ -365,10 +368,29 @@ void Engine::pair_forces_with(const Law& law) {
     slab_overlap_[s] = overlap / (1 + overlap);  // x / (1 + x) increases with x
     slab_contacts_[s] = contacts;
   };
-  for (int colour = 0; colour < 2; ++colour) {
-#pragma omp parallel for schedule(dynamic, \
-                                  1) if (static_cast <std::int64_t>(g_.size()) >= kParallelMin)
-    for (int s = colour; s < nslab; s += 2) slab(s);
+  // Slabs of one colour share no grain, so any thread may take any of them:
+  // each takes the next one left, in colour 0, then (after all of colour 0)
+  // in colour 1. The thread that runs the task joins late.
+  std::atomic<int> next[2] = {0, 0};
+  auto colour = [&](int c) {
+    for (int k = next[c]++; c + 2 * k < nslab; k = next[c]++) slab(c + 2 * k);
+  };
+  const bool threads = static_cast<std::int64_t>(g_.size()) >= kParallelMin && max_threads() > 1;
+  if (threads) {
+#pragma omp parallel
+    {
+      if (alongside) {
+#pragma omp single nowait
+        (*alongside)();
+      }
+      colour(0);
+#pragma omp barrier
+      colour(1);
+    }
+  } else {
+    if (alongside) (*alongside)();
+    colour(0);
+    colour(1);
   }
 }
 

@@ -232,35 +232,40 @@ void SwimCoupling::step(dem::Engine* engine) {
   const double dt = e.params().dt;
   update_region(e);
   e.begin_step();
-  const double t0 = wall_seconds();
   const bool stepped = count_ == 0;
+  auto& times = e.times_mutable();
   if (stepped) {
-    // The multibody takes one step with the loads averaged over the last substeps.
-    for (int k = 0; k < sw_->links(); ++k) {
-      const double inv = 1.0 / substeps_;
-      const auto& a = acc_[k];
-      sw_->add_external(k, {a.force[0] * inv, a.force[1] * inv, a.force[2] * inv},
-                        {a.torque[0] * inv, a.torque[1] * inv, a.torque[2] * inv});
-    }
-    sw_->step();
-    acc_.assign(sw_->links(), contact::SegmentLoad{});
-    refresh_poses();
-    // Torques and rates change only when the multibody steps.
-    const auto tau = sw_->joint_torques(), rate = sw_->joint_rates();
-    act_power_ = 0;
-    for (size_t j = 0; j < tau.size(); ++j) act_power_ += tau[j] * rate[j];
-    const auto tr = sw_->tracking();
-    max_track_ = std::max(max_track_, tr.error);
-    if (const auto why = sw_->tracking_failure(tr, s_.swimmer->max_tracking_error, e.steps());
-        !why.empty())
-      throw InstabilityError(why);
+    // The multibody takes one step with the loads averaged over the last
+    // substeps. It needs neither the grains nor their forces, so it runs on
+    // one thread of the grain-pair pass while the others compute the pairs
+    // (Engine::compute_forces(alongside)); the body layer below needs both.
+    times.multibody += e.compute_forces([&] {
+      for (int k = 0; k < sw_->links(); ++k) {
+        const double inv = 1.0 / substeps_;
+        const auto& a = acc_[k];
+        sw_->add_external(k, {a.force[0] * inv, a.force[1] * inv, a.force[2] * inv},
+                          {a.torque[0] * inv, a.torque[1] * inv, a.torque[2] * inv});
+      }
+      sw_->step();
+      acc_.assign(sw_->links(), contact::SegmentLoad{});
+      refresh_poses();
+      // Torques and rates change only when the multibody steps.
+      const auto tau = sw_->joint_torques(), rate = sw_->joint_rates();
+      act_power_ = 0;
+      for (size_t j = 0; j < tau.size(); ++j) act_power_ += tau[j] * rate[j];
+      const auto tr = sw_->tracking();
+      max_track_ = std::max(max_track_, tr.error);
+      if (const auto why = sw_->tracking_failure(tr, s_.swimmer->max_tracking_error, e.steps());
+          !why.empty())
+        throw InstabilityError(why);
+    });
   } else {
+    const double t0 = wall_seconds();
     extrapolate(dt);
+    times.multibody += wall_seconds() - t0;
+    e.compute_forces();
   }
   count_ = (count_ + 1) % substeps_;
-  auto& times = e.times_mutable();
-  times.multibody += wall_seconds() - t0;
-  e.compute_forces();
   const double t1 = wall_seconds();
   const auto st = layer_->apply(e, poses_, loads_);
   times.body += wall_seconds() - t1;
