@@ -85,6 +85,31 @@ TEST(StudyPlan, PointsSeedsFoldersAndInputs) {
   }
 }
 
+// A stage may run some of the study's seeds (one bed per point of a costly
+// sweep): its runs read the beds of those seeds; a seed the study does not
+// pour is refused at its line, naming the seeds there are.
+TEST(StudyPlan, StageSeedsAreASubsetOfTheStudys) {
+  const std::string out = out_dir("stage_seeds");
+  const Plan p = plan_study(study_from_text(two_stage_text(out, "    seeds: [5]\n"), "s.yaml"));
+  ASSERT_EQ(p.runs.size(), 2u + 8u);  // both beds, the 8 swim points in seed 5's bed only
+  for (const auto& r : p.runs) {
+    if (r.stage != 1) continue;
+    EXPECT_EQ(*r.seed, 5u);
+    EXPECT_EQ(r.id.substr(r.id.size() - 6), "/seed5");
+    ASSERT_EQ(r.needs.size(), 1u);
+    EXPECT_EQ(p.runs[r.needs[0]].id, "beds/base/seed5");
+  }
+  const std::string bad =
+      error_of([&] { study_from_text(two_stage_text(out, "    seeds: [3, 4]\n"), "s.yaml"); });
+  EXPECT_NE(
+      bad.find("s.yaml:12:16: stages[1].seeds: seed 4 is not one of the study's seeds (3, 5)"),
+      std::string::npos)
+      << bad;
+  const std::string twice =
+      error_of([&] { study_from_text(two_stage_text(out, "    seeds: [3, 3]\n"), "s.yaml"); });
+  EXPECT_NE(twice.find("seed 3 is listed twice"), std::string::npos) << twice;
+}
+
 TEST(StudyPlan, ErrorsNameLineAndKey) {
   const std::string out = out_dir("errors");
   auto err = [&](const std::string& extra) {

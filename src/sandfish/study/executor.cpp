@@ -123,9 +123,11 @@ void print_plan(const Plan& plan, int jobs, int cores) {
         "  stage %-12s %-5s %zu point(s) x %s = %zu runs (%d finished, %d partial, %d to run); "
         "~%.3g grains, ~%.3g steps each; %s of runs left (%s)\n",
         sg.name.c_str(), kind.c_str(), sg.points.size(),
-        sg.per_seed ? fmt::format("{} seeds", st.seeds.size()).c_str() : "1", runs.size(),
-        by[RunState::Finished], by[RunState::Partial], by[RunState::New], grains, steps,
-        hms(cost).c_str(), measured ? "scaled by its finished runs" : "rough model");
+        sg.per_seed
+            ? fmt::format("{} seeds", (sg.seeds.empty() ? st.seeds : sg.seeds).size()).c_str()
+            : "1",
+        runs.size(), by[RunState::Finished], by[RunState::Partial], by[RunState::New], grains,
+        steps, hms(cost).c_str(), measured ? "scaled by its finished runs" : "rough model");
     for (size_t pi = 0; pi < sg.points.size() && pi < 12; ++pi)
       std::printf("      %s\n", sg.points[pi].describe().c_str());
     if (sg.points.size() > 12) std::printf("      ... %zu more\n", sg.points.size() - 12);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -63,6 +64,9 @@ Field build_study_schema() {
       key("per_seed", Type::Bool, "true",
           "One run per seed of `seeds` (the scene's `seed` key); false: one run per point with "
           "the scene's own seed."),
+      key("seeds", Type::FloatList, "[]",
+          "The seeds of this stage, some of the study's `seeds` (empty: all of them): a costly "
+          "sweep in one bed per point beside four-bed ensembles of the same study."),
       key("threads", Type::Int, "0", "Threads per run of this stage (0: the study's `threads`)."),
   };
   stage.fields.back().range(0, 1024);
@@ -373,6 +377,28 @@ Study build_study(const Value& raw, const std::string& file) {
     st.scene = v.find("scene")->scalar;
     st.per_seed = v.find("per_seed")->scalar == "true";
     st.threads = std::stoi(v.find("threads")->scalar);
+    if (const Value* ss = v.find("seeds")) {
+      std::set<std::uint64_t> own;
+      for (const auto& e : ss->seq) {
+        const double x = std::stod(e.scalar);
+        const auto k = static_cast<std::uint64_t>(std::max(0.0, x));
+        if (x < 0 || x != std::floor(x) ||
+            std::find(s.seeds.begin(), s.seeds.end(), k) == s.seeds.end()) {
+          std::string all;
+          for (auto q : s.seeds) all += (all.empty() ? "" : ", ") + std::to_string(q);
+          throw SceneError(e.mark, where + ".seeds",
+                           "seed " + e.scalar + " is not one of the study's seeds (" + all +
+                               "); a stage runs some of them, so that its inputs find their "
+                               "beds");
+        }
+        if (!own.insert(k).second)
+          throw SceneError(e.mark, where + ".seeds", "seed " + e.scalar + " is listed twice");
+        st.seeds.push_back(k);
+      }
+      if (!st.seeds.empty() && !st.per_seed)
+        throw SceneError(ss->mark, where + ".seeds",
+                         "a stage with per_seed: false runs once per point; give it no seeds");
+    }
     Value empty;
     empty.kind = Value::Kind::Map;
     const Value* set = v.find("set");
@@ -542,7 +568,7 @@ Plan plan_study(const Study& st) {
     const Stage& stage = st.stages[si];
     std::vector<std::optional<std::uint64_t>> seeds;
     if (stage.per_seed)
-      for (auto k : st.seeds) seeds.emplace_back(k);
+      for (auto k : stage.seeds.empty() ? st.seeds : stage.seeds) seeds.emplace_back(k);
     else
       seeds.emplace_back(std::nullopt);
     const Value base = scene::load_scene_tree(stage.scene);

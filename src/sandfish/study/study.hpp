@@ -39,7 +39,8 @@ struct Stage {
   scene::Value set;   // scene key -> value, applied to every run
   std::vector<Input> inputs;
   bool per_seed = true;
-  int threads = 0;  // 0: the study's
+  std::vector<std::uint64_t> seeds;  // some of the study's; empty: all of them
+  int threads = 0;                   // 0: the study's
   std::vector<Point> points;
   SourceMark mark;
 };
