@@ -381,9 +381,9 @@ Study build_study(const Value& raw, const std::string& file) {
       std::set<std::uint64_t> own;
       for (const auto& e : ss->seq) {
         const double x = std::stod(e.scalar);
-        const auto k = static_cast<std::uint64_t>(std::max(0.0, x));
-        if (x < 0 || x != std::floor(x) ||
-            std::find(s.seeds.begin(), s.seeds.end(), k) == s.seeds.end()) {
+        const bool whole = x >= 0 && x == std::floor(x) && x <= 9.007e15;
+        const auto k = whole ? static_cast<std::uint64_t>(x) : 0;
+        if (!whole || std::find(s.seeds.begin(), s.seeds.end(), k) == s.seeds.end()) {
           std::string all;
           for (auto q : s.seeds) all += (all.empty() ? "" : ", ") + std::to_string(q);
           throw SceneError(e.mark, where + ".seeds",
