@@ -117,9 +117,13 @@ std::uint64_t step_at(const json& sum, const char* key) {
                                     sum["time"]["dt_s"].get<double>());
 }
 
-// The golden regression bed, made once per test process.
+// The golden regression bed, made in a folder of the calling test's own:
+// ctest runs each test as its own process, two at a time in the serial pass
+// (scripts/test-serial.sh), and two processes making one shared bed met at
+// its run lock.
 std::string golden_bed() {
-  const std::string out = kOut + "/golden_bed";
+  const std::string out =
+      kOut + "/golden_bed_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
   if (!fs::exists(out + "/bed.h5")) {
     run::RunOptions opt;
     opt.quiet = true;
