@@ -123,18 +123,20 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
   // What the task throws is kept, and rethrown once the pass is complete.
   std::exception_ptr failed;
   double task_s = 0;
-  const std::function<void()> task = [&] {
-    const double t0 = wall_seconds();
-    try {
-      alongside();
-    } catch (...) {
-      failed = std::current_exception();
-    }
-    task_s = wall_seconds() - t0;
-  };
+  std::function<void()> task;  // only when there is one: the plain pass builds nothing
+  if (alongside)
+    task = [&] {
+      const double t0 = wall_seconds();
+      try {
+        alongside();
+      } catch (...) {
+        failed = std::current_exception();
+      }
+      task_s = wall_seconds() - t0;
+    };
   const double t0 = wall_seconds();
   pack();  // also sets the wrenches to the weight
-  pair_forces(alongside ? &task : nullptr);
+  pair_forces(task ? &task : nullptr);
   const double t1 = wall_seconds();
   times_.pair += t1 - t0 - task_s;
   wall_elastic_ = wall_dissipation_ = 0;
