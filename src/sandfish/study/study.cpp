@@ -334,6 +334,22 @@ std::string study_reference_markdown() {
 
 namespace {
 
+// A list of bed seeds (the study's `seeds`, a stage's): whole numbers >= 0,
+// none twice; errors name `key` at the entry's line.
+std::vector<std::uint64_t> seed_list(const Value& list, const std::string& key) {
+  std::vector<std::uint64_t> seeds;
+  std::set<std::uint64_t> seen;
+  for (const auto& v : list.seq) {
+    const double x = std::stod(v.scalar);
+    if (x < 0 || x != std::floor(x) || x > 9.007e15)
+      throw SceneError(v.mark, key, "expected whole numbers >= 0, got '" + v.scalar + "'");
+    if (!seen.insert(static_cast<std::uint64_t>(x)).second)
+      throw SceneError(v.mark, key, "seed " + v.scalar + " is listed twice");
+    seeds.push_back(static_cast<std::uint64_t>(x));
+  }
+  return seeds;
+}
+
 Study build_study(const Value& raw, const std::string& file) {
   if (!raw.is_map()) throw SceneError(raw.mark, "", "a study file must be a map of keys");
   const Value r = scene::resolve(study_schema(), raw);
@@ -346,15 +362,7 @@ Study build_study(const Value& raw, const std::string& file) {
   s.output = fs::absolute(s.output).lexically_normal().string();
   s.threads = std::stoi(r.find("threads")->scalar);
   s.jobs = std::stoi(r.find("jobs")->scalar);
-  std::set<std::uint64_t> seen;
-  for (const auto& v : r.find("seeds")->seq) {
-    const double x = std::stod(v.scalar);
-    if (x < 0 || x != std::floor(x) || x > 9.007e15)
-      throw SceneError(v.mark, "seeds", "expected whole numbers >= 0, got '" + v.scalar + "'");
-    if (!seen.insert(static_cast<std::uint64_t>(x)).second)
-      throw SceneError(v.mark, "seeds", "seed " + v.scalar + " is listed twice");
-    s.seeds.push_back(static_cast<std::uint64_t>(x));
-  }
+  s.seeds = seed_list(*r.find("seeds"), "seeds");
   if (s.seeds.empty()) throw SceneError(r.mark, "seeds", "needs at least one seed");
   const Value* stages = r.find("stages");
   if (stages->seq.empty()) throw SceneError(stages->mark, "stages", "needs at least one stage");
@@ -378,23 +386,17 @@ Study build_study(const Value& raw, const std::string& file) {
     st.per_seed = v.find("per_seed")->scalar == "true";
     st.threads = std::stoi(v.find("threads")->scalar);
     if (const Value* ss = v.find("seeds")) {
-      std::set<std::uint64_t> own;
-      for (const auto& e : ss->seq) {
-        const double x = std::stod(e.scalar);
-        const bool whole = x >= 0 && x == std::floor(x) && x <= 9.007e15;
-        const auto k = whole ? static_cast<std::uint64_t>(x) : 0;
-        if (!whole || std::find(s.seeds.begin(), s.seeds.end(), k) == s.seeds.end()) {
+      st.seeds = seed_list(*ss, where + ".seeds");
+      for (size_t k = 0; k < st.seeds.size(); ++k)
+        if (std::find(s.seeds.begin(), s.seeds.end(), st.seeds[k]) == s.seeds.end()) {
           std::string all;
           for (auto q : s.seeds) all += (all.empty() ? "" : ", ") + std::to_string(q);
-          throw SceneError(e.mark, where + ".seeds",
-                           "seed " + e.scalar + " is not one of the study's seeds (" + all +
+          throw SceneError(ss->seq[k].mark, where + ".seeds",
+                           "seed " + ss->seq[k].scalar + " is not one of the study's seeds (" +
+                               all +
                                "); a stage runs some of them, so that its inputs find their "
                                "beds");
         }
-        if (!own.insert(k).second)
-          throw SceneError(e.mark, where + ".seeds", "seed " + e.scalar + " is listed twice");
-        st.seeds.push_back(k);
-      }
       if (!st.seeds.empty() && !st.per_seed)
         throw SceneError(ss->mark, where + ".seeds",
                          "a stage with per_seed: false runs once per point; give it no seeds");
