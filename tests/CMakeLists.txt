@@ -71,6 +71,12 @@ add_test(NAME cli.study
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/study-cli)
 set_tests_properties(cli.study PROPERTIES TIMEOUT 900)
 
+# scripts/paper_report.py (docs/paper.md) on a study folder of known numbers:
+# Table 2 refitted per bed, power / f, paired ratios, Welch intervals.
+add_test(NAME cli.paper_report
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_paper_report.py
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/paper-report)
+
 # pour.target_volume_fraction: two seeds x two targets reached and held, and
 # the targets the law cannot hold refused (tests/bed/target.yaml).
 add_test(NAME cli.bed_target

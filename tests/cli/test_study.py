@@ -107,6 +107,26 @@ with h5py.File(f"{out}/local/study.h5", "r") as f:
 pngs = glob.glob(f"{out}/local/figures/*.png")
 expect(len(pngs) >= 2, f"figures written ({len(pngs)} PNG)")
 
+# The paper report (scripts/paper_report.py) on these swims (both bodies at
+# A/lambda 0.22): its means are the study's, its profiles come from run.h5.
+p = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts/paper_report.py"),
+                    f"{out}/local", "--out", f"{out}/paper/paper.md", "--figures",
+                    f"{out}/paper/img"], capture_output=True, text=True)
+expect(p.returncode == 0, f"paper_report.py on the study (exit {p.returncode}: "
+       f"{p.stderr[-1500:]})")
+if p.returncode == 0:
+    rows = json.load(open(f"{out}/paper/paper.json"))["rows"]
+    with h5py.File(f"{out}/local/study.h5", "r") as f:
+        g = f["stages/swims/scalars/swim.wave_efficiency"]
+        for i, lab in enumerate(labels):
+            r = rows["eta_U22" if "uniform" in lab else "eta_T22"]
+            expect(np.isclose(r["mean"], g["mean"][i], rtol=1e-12) and
+                   np.isclose(2 * r["half_95"], g["ci95_high"][i] - g["ci95_low"][i], rtol=1e-9),
+                   f"paper report's eta at {lab} = the study's ({r['ours']})")
+    expect(rows["ymin0_U22"]["n"] == 2 and rows["tau_max_T22"]["n"] == 2,
+           "profile rows from both beds' run.h5")
+    expect(len(glob.glob(f"{out}/paper/img/*.png")) >= 5, "paper figures written")
+
 # 2. Again: nothing runs, nothing changes.
 mt = {f: os.path.getmtime(f) for f in glob.glob(f"{out}/local/*/*/seed*/summary.json")}
 p = sandfish("study", study, "-o", f"{out}/local", "--no-plots")

@@ -1,0 +1,32 @@
+# The causes we see for rows of docs/paper.md outside the paper's value,
+# keyed by the row's id (scripts/paper_report.py prints a row's cause only
+# while the row is outside). What we think, and the run that would test it;
+# docs/swimming.md has the single-bed discussion these come from.
+p2p_U22: >-
+  The forward speed swings between about 0.06 and 0.32 m/s in one bed
+  (docs/swimming.md, Fig. 4), twice the paper's relative swing, at the
+  paper's 2 f. Two candidates: the head drag, which the speed follows in
+  antiphase, swings harder in our bed (interior 0.628; the paper's 0.60 is
+  most likely the container's fill, which ours matches); and the paper's
+  curve may be smoothed (an average, or its sampling) where ours is a
+  Fourier series to 10 f of one bed. Test: the same swim in the dense bed
+  (runs/studies/paper_beds/beds_dense) against the natural one; a looser
+  bed cannot be held by the paper's law (docs/physics.md).
+p2p_T22: >-
+  As for the uniform body (p2p_U22).
+speed_taper: >-
+  The tapered head drags 31 % less, but the thin tail third (0.2 to 1.6 cm)
+  thrusts less by about as much (docs/swimming.md); the paper's Working
+  Model 2D body has stepped cuboid segments where ours are slices of the
+  mesh with inclined side faces (docs/swimmer.md).
+power_taper: >-
+  The lower head drag and the thin tail both cut the tapered body's power
+  more than in the paper (docs/swimming.md); the same cause as speed_taper.
+slope_tapered: >-
+  The 4 Hz point alone puts the tapered work per cycle 21 % below the
+  paper's 0.32 J in one bed (docs/swimming.md); the cause is that of
+  power_taper.
+head_share_T22: >-
+  For the tapered body the "head" is the last sixth of the segments
+  (DESIGN.md), which also does lateral work; the paper's tapered head is
+  the tapered segments at the snout.
