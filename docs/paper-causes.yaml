@@ -9,9 +9,10 @@ p2p_U22: >-
   antiphase, swings harder in our bed (interior 0.628; the paper's 0.60 is
   most likely the container's fill, which ours matches); and the paper's
   curve may be smoothed (an average, or its sampling) where ours is a
-  Fourier series to 10 f of one bed. Test: the same swim in the dense bed
-  (runs/studies/paper_beds/beds_dense) against the natural one; a looser
-  bed cannot be held by the paper's law (docs/physics.md).
+  Fourier series to 10 f of one bed. Test: the study's swims_dense, the
+  same swim in denser beds (interior 0.636), rows dense_* under Fig. 4: if
+  the oscillation grows with phi, a looser bed would swing less, but the
+  paper's law holds none looser than 0.628 (docs/physics.md).
 p2p_T22: >-
   As for the uniform body (p2p_U22).
 speed_taper: >-

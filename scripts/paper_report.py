@@ -405,6 +405,21 @@ class Report:
                      "RMS difference of the forward speed / the later cycles' own",
                      "steady within 1/4 cycle (≤ 1)", e, judge_sign(Est.of(1 - e.mean, e.half, e.n))
                      if e.n else "not run", "{:.2f}")
+        # The cause test: the uniform swim in the denser beds, bed by bed.
+        dense = self.S.select("swims_dense")
+        self.count(it, dense)
+        for key, name in (("speed_oscillation_p2p_over_mean", "forward-speed oscillation"),
+                          ("mean_forward_speed_m_s", "mean forward speed"),
+                          ("mean_head_drag_n", "mean head drag")):
+            d = self.S.values(dense, "swim." + key)
+            n = self.swim("U22", "swim." + key)
+            r = Est(paired(d, n, lambda a, b: a / b - 1))
+            s = judge_sign(r)
+            self.row(it, f"dense_{key.split('_')[0]}_{key.split('_')[1]}",
+                     f"cause test: {name} in the denser beds (interior 0.636) relative to the "
+                     "natural (0.628), uniform 0.22", "— (not in the paper)", r,
+                     {"within": "denser: larger", "outside": "denser: smaller",
+                      "unresolved": "no change resolved"}.get(s, s), "{:+.0f} %", 100)
         if traces["U22"] or traces["T22"]:
             fig, ax = plt.subplots(1, 3, figsize=(11, 3))
             for k, c in (("U22", "C0"), ("T22", "C3")):
@@ -867,7 +882,8 @@ def power_sd(r):
     return float(P[w].std()) if w.any() else 0.0
 
 
-VERDICTS = ["within", "outside", "unresolved", "one bed", "not run", "—"]
+VERDICTS = ["within", "outside", "unresolved", "one bed", "not run", "—", "denser: larger",
+            "denser: smaller", "no change resolved"]
 ITEMS = ["Fig. 3", "Fig. 4", "Fig. 5", "Figs. 6–7", "Fig. 8", "Fig. 9", "Figs. 10–11",
          "Fig. 12 / Table 3", "Table 2 / Fig. 2", "Speed vs A/λ"]
 
@@ -881,12 +897,26 @@ def load_causes(path):
 
 
 def cost_line(study):
-    walls = [dig(r["summary"], "performance.wall_s") for r in study.runs if r["summary"]]
-    est = sum(r.get("estimated_s", 0) for r in study.runs if r["summary"] is None)
-    done = len([w for w in walls if w])
-    return (f"{done} of {len(study.runs)} runs finished, {sum(w for w in walls if w) / 3600:.1f} h "
-            f"of run time on {study.plan['runs'][0].get('threads', '?')} threads; the rest "
-            f"≈ {est / 3600:.1f} h by the study's estimate")
+    """Run time so far, the rest by the plan's estimate, and the longest chain of
+    runs (what a cluster with a node per run, `--executor slurm`, waits for)."""
+    def cost(r):
+        return dig(r["summary"], "performance.wall_s") or 0.0 if r["summary"] else \
+            r.get("estimated_s", 0.0)
+    walls = [cost(r) for r in study.runs if r["summary"]]
+    est = sum(cost(r) for r in study.runs if r["summary"] is None)
+    by_id = {r["id"]: r for r in study.runs}
+    chain = {}
+
+    def longest(r):
+        if r["id"] not in chain:
+            chain[r["id"]] = cost(r) + max([longest(by_id[q]) for q in r.get("needs", [])
+                                            if q in by_id] or [0.0])
+        return chain[r["id"]]
+    crit = max([longest(r) for r in study.runs] or [0.0])
+    return (f"{len(walls)} of {len(study.runs)} runs finished, {sum(walls) / 3600:.1f} h of run "
+            f"time on {study.plan['runs'][0].get('threads', '?')} threads; the rest "
+            f"≈ {est / 3600:.1f} h by the study's estimate (scaled by each stage's finished runs); "
+            f"on Slurm with a node per run the longest chain of runs is ≈ {crit / 3600:.1f} h")
 
 
 def markdown(rep, study, causes, out):

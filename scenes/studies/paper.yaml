@@ -6,9 +6,13 @@
 # Fig. 12, error bars from the fluctuations within a run). Plan it first, run
 # it in pieces (it resumes), or submit it to Slurm:
 #   build/sandfish study scenes/studies/paper.yaml --dry-run
-# The figure-by-figure comparison (docs/paper.md) is not written yet: today
-# the study's report.md gives every summary number as a mean with its 95 %
-# interval over the beds.
+# Then the figure-by-figure comparison, docs/paper.md (the paper's value,
+# ours as mean and 95 % interval over the beds, a verdict, the figures), at
+# any point of the study (items not yet run say so):
+#   /usr/bin/python3 scripts/paper_report.py runs/studies/paper
+# The beds are those of paper_beds.yaml (same scene and seeds): a copy of its
+# finished run folders (cp -al .../paper_beds/beds_natural/base/seedN
+# runs/studies/paper/beds/base/) is taken as finished (docs/studies.md).
 name: paper
 seeds: [1, 2, 3, 4]
 threads: 2
@@ -76,6 +80,16 @@ stages:
       drag.frequency: [4, 1, 4]
       drag.amplitude: [0.0159, 0.0159, 0.002]
       time.duration: [0.52, 2.02, 0.52]
+  # A cause test (docs/paper.md, Fig. 4): the uniform swim at the paper's
+  # gait in denser beds (annealed to interior 0.636, as paper_beds.yaml's
+  # beds_dense), paired bed by bed with the natural beds' swims, to see how
+  # the forward-speed oscillation, the speed and the head drag follow phi.
+  - name: beds_dense
+    scene: ../bed_paper_fast.yaml
+    set: {pour.target_volume_fraction: 0.636}
+  - name: swims_dense
+    scene: ../swim_uniform.yaml
+    inputs: {bed.file: beds_dense/bed.h5}
 compare:
   - {stage: swims, key: swimmer.body, a: tapered, b: uniform, paired: true}
   - {stage: swims, key: swimmer.a_over_lambda, a: 0.05, b: 0.22, paired: true}

@@ -13,7 +13,8 @@ numbers made from closed forms, so what the report must find is known:
   tapered one is outside (0.32 +/- 10 %) and its cause from --causes is
   printed; a cost of transport flat in f gives a slope whose interval holds 0;
 - Fig. 9: tapered speeds 1.19, 1.20, 1.21 x the uniform, bed by bed: the
-  paired ratio and its t interval;
+  paired ratio and its t interval; the same for the cause test's denser
+  beds (the oscillation 0.79-0.81 x the natural bed's);
 - Fig. 8: rise fractions of three cases: the Welch interval of their
   difference, computed here independently;
 - speed against A/lambda from a parabola with its top at 0.21: the
@@ -109,10 +110,14 @@ def swim(body, a, f, speed, power, cot, seed, extra=None, stage="swims", finishe
 u_speed = {1: 0.10, 2: 0.11, 3: 0.12}
 ratio = {1: 1.19, 2: 1.20, 3: 1.21}
 cot_noise = {0.5: 1.0, 1: -1.0, 2: 0.5, 3: -0.5, 4: 0.0}
+dense = {1: 0.79, 2: 0.80, 3: 0.81}
 for seed in (1, 2, 3, 4):
     done = seed != 4
     swim("uniform", 0.22, 4, u_speed.get(seed, 0.1), 0.39 * 4, 300 + cot_noise[4], seed,
-         finished=done)
+         extra={"speed_oscillation_p2p_over_mean": 1 + 0.1 * seed}, finished=done)
+    if done:  # the cause test's denser beds: the oscillation 0.79-0.81 x the natural bed's
+        swim("uniform", 0.22, 4, 0.1, 1.0, 300, seed, stage="swims_dense",
+             extra={"speed_oscillation_p2p_over_mean": (1 + 0.1 * seed) * dense[seed]})
     swim("tapered", 0.22, 4, u_speed.get(seed, 0.1) * ratio.get(seed, 1), 0.25 * 4,
          400 + cot_noise[4], seed, finished=done)
 for f in (0.5, 1, 2, 3):
@@ -192,6 +197,12 @@ r = rows["speed_taper"]
 expect(close(r["mean"], x.mean()) and close(r["half_95"], t95(x)) and r["n"] == 3 and
        r["verdict"] == "within", f"tapered speed / uniform - 1 = {r['mean']:.4f} +/- "
        f"{r['half_95']:.4f} over {r['n']} beds (the fourth unfinished), within 20 +/- 2 %")
+# The cause test: paired by bed, 0.79-0.81 x the natural bed's oscillation.
+x = np.array(list(dense.values())) - 1
+r = rows["dense_speed_oscillation"]
+expect(close(r["mean"], x.mean()) and close(r["half_95"], t95(x)) and
+       r["verdict"] == "denser: smaller", f"denser beds' oscillation {r['ours']}, "
+       f"{r['verdict']}")
 # Fig. 8: Welch's interval of a difference, here by hand.
 a, b = np.array(rise[(4, 0.002)]), np.array(rise[(4, 0.0159)])
 va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
