@@ -528,32 +528,66 @@ class Report:
             self.row(it, f"rft_head_{k}", f"head drag, empirical relations relative to the DEM, "
                      f"{LABEL[k]}", "'quantitatively agreed' (read as 0 ± 10 %)", hd,
                      judge_range(hd, -ABOUT, ABOUT), "{:+.0f} %", 100)
-        curves = {}
+        curves, emp = {}, {}
         for k in ("U22", "U05"):
             curves[k] = [a for a in (self.S.analysed(r) for r in
                                      Study.done(self.S.select("swims", **SWIMS[k]))) if a]
+            emp[k] = [e for e in (along_series(r) for r in
+                                  Study.done(self.S.select("rft_along", **SWIMS[k]))) if e]
         if any(curves.values()):
             fig, ax = plt.subplots(1, 2, figsize=(10, 3.2))
-            for k, c in (("U22", "k"), ("U05", "C0")):
+            for k, c, ce in (("U22", "k", "C2"), ("U05", "C0", "C9")):
                 for j, name in enumerate(("drag", "netx")):
                     cs = [phase_average(a, a[name]) for a in curves[k]]
-                    if not cs:
-                        continue
-                    ph, m, lo, hi = band(cs)
-                    ax[j].plot(ph, m, c, label=f"DEM {LABEL[k]} (n = {len(cs)})")
-                    ax[j].fill_between(ph, lo, hi, color=c, alpha=0.2, lw=0)
-                    if name == "drag" and along.get(k):
-                        ax[j].axhline(np.mean([v["mean_head_drag_n"]["rft"]
-                                               for v in along[k].values()]), color=c, ls="--",
-                                      lw=0.8, label="empirical relations, mean")
+                    if cs:
+                        ph, m, lo, hi = band(cs)
+                        ax[j].plot(ph, m, c, label=f"DEM {LABEL[k]} (n = {len(cs)})")
+                        ax[j].fill_between(ph, lo, hi, color=c, alpha=0.2, lw=0)
+                    es = [phase_average(e, e[name]) for e in emp[k]]
+                    if es:
+                        ph, m, lo, hi = band(es)
+                        ax[j].plot(ph, m, color=ce, ls="--",
+                                   label=f"empirical relations, {LABEL[k]} (n = {len(es)})")
+                        ax[j].fill_between(ph, lo, hi, color=ce, alpha=0.15, lw=0)
             ax[0].set_ylabel("head drag (N)")
             ax[1].set_ylabel("net forward force (N)")
             for a_ in ax:
                 a_.set_xlabel("phase of the cycle")
-                a_.legend(fontsize=7)
-            fig.suptitle("Fig. 7: head drag and net forward force over a cycle; band: 95 % "
-                         "over beds", fontsize=9)
+                a_.legend(fontsize=6)
+            fig.suptitle("Fig. 7: head drag and net forward force over a cycle, the DEM and the "
+                         "empirical relations along its kinematics; band: 95 % over beds",
+                         fontsize=9)
             self.save(it, fig, "fig7_forces")
+        # Fig. 6: segment forces at four instants of the last cycle, one bed.
+        shown = [(k, e) for k in ("U05", "U22") for e in emp[k][:1]]
+        if shown:
+            fig, ax = plt.subplots(len(shown), 4, figsize=(12, 2.4 * len(shown)), squeeze=False)
+            for row, (k, e) in enumerate(shown):
+                # 1.5 cm for the 95th percentile of the forces of either kind.
+                ref = max(np.percentile(np.linalg.norm(e["dem"], axis=2), 95),
+                          np.percentile(np.linalg.norm(e["rft"][:, :60], axis=2), 95))
+                last = max(0.0, np.floor((e["t"] * e["freq"]).max() + 1e-6) - 1)
+                for col in range(4):
+                    x = ax[row, col]
+                    q = int(np.argmin(np.abs(e["t"] * e["freq"] - (last + col / 4))))
+                    P = e["links"][q][:, :2] * 100
+                    x.plot(P[:, 0], P[:, 1], "-", color="0.6", lw=4, solid_capstyle="round")
+                    sc = 1.5 / max(ref, 1e-12)  # cm per N
+                    for F, c, lab in ((e["dem"][q], "k", "DEM"), (e["rft"][q][:60], "C3",
+                                                                   "empirical")):
+                        x.quiver(P[::3, 0], P[::3, 1], F[::3, 0] * sc, F[::3, 1] * sc,
+                                 angles="xy", scale_units="xy", scale=1, color=c, width=0.004,
+                                 label=lab)
+                    x.set_aspect("equal")
+                    x.set_title(f"{LABEL[k]}, phase {col / 4:.2f}", fontsize=7)
+                    x.tick_params(labelsize=6)
+                ax[row, 0].legend(fontsize=6, loc="lower left")
+            fig.suptitle("Fig. 6: force on every third segment (arrows: 1.5 cm = the 95th "
+                         "percentile of the forces), the DEM and the empirical relations, one "
+                         "bed; x, y in cm",
+                         fontsize=9)
+            fig.tight_layout()
+            self.save(it, fig, "fig6_segment_forces")
 
     # -- Fig. 8: the oscillating rod
     def fig8(self):
@@ -865,6 +899,43 @@ def first_cycle_deviation(a, bins=20):
         return np.sqrt(np.nanmean((prof[k, late] - others[late]) ** 2))
     ref = np.mean([dev(k) for k in range(1, n)]) if n >= 3 else np.nan
     return float(dev(0) / ref) if ref > 0 else None
+
+
+def along_series(r):
+    """The empirical relations' head drag and net forward force along a swim's
+    kinematics (an rft_along run's run.h5), with the swim's segment positions
+    and the DEM's segment forces at the same samples; None without run.h5."""
+    p = os.path.join(r["dir"], "run.h5")
+    if r["summary"] is None or not os.path.exists(p):
+        return None
+    kin = r["summary"]["rft_along"]["kinematics"]
+    swim_dir = os.path.dirname(kin)
+    if not os.path.exists(os.path.join(swim_dir, "summary.json")) or not os.path.exists(kin):
+        return None
+    sw = json.load(open(os.path.join(swim_dir, "summary.json")))
+    ta = float(sw["scene"]["swimmer"]["actuation_start"])
+    freq = float(sw["scene"]["swimmer"]["frequency"])
+    with h5py.File(p, "r") as f:
+        t = f["observables/rft_along/segment_force/time"][:]
+        rft = f["observables/rft_along/segment_force/value"][:]
+        dem = f["observables/rft_along/dem_segment_force/value"][:]
+    with h5py.File(kin, "r") as f:
+        tl = f["observables/swimmer/link_position/time"][:]
+        links = f["observables/swimmer/link_position/value"][:]
+    idx = np.clip(np.searchsorted(tl, t - 1e-9), 0, len(tl) - 1)
+    P = links[idx][:, :, :2]
+    # As the rft_along run defines them (src/sandfish/run/rft_run.cpp): the
+    # forward axis from the mean segment position's displacement over the
+    # window, the head drag along the snout segment's axis, the body thrust
+    # the segments' forward force.
+    ex = P[-1].mean(axis=0) - P[0].mean(axis=0)
+    ex /= np.linalg.norm(ex)
+    snout = P[:, -1] - P[:, -2]
+    snout /= np.linalg.norm(snout, axis=1)[:, None]
+    drag = -(rft[:, -1, :] * snout).sum(axis=1)
+    thrust = rft[:, :-1].sum(axis=1) @ ex
+    return {"t": t - ta, "freq": freq, "drag": drag, "thrust": thrust, "netx": thrust - drag,
+            "rft": rft, "dem": dem, "links": links[idx]}
 
 
 def power_sd(r):
