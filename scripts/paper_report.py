@@ -173,6 +173,15 @@ def judge_sign(e, positive=True):
     return "unresolved"
 
 
+def judge_at_most(e, x):
+    """A claim that a quantity is not above x: outside only if the whole interval is."""
+    if e.n == 0:
+        return "not run"
+    if not np.isfinite(e.half):
+        return "one bed"
+    return "outside" if e.lo > x else "within"
+
+
 def judge_zero(e):
     """A claim of no significant difference: the interval holds 0."""
     if e.n == 0:
@@ -403,8 +412,7 @@ class Report:
             self.row(it, f"settle_{k}",
                      f"first cycle after 1/4 cycle against the later cycles' pattern, {LABEL[k]}: "
                      "RMS difference of the forward speed / the later cycles' own",
-                     "steady within 1/4 cycle (≤ 1)", e, judge_sign(Est.of(1 - e.mean, e.half, e.n))
-                     if e.n else "not run", "{:.2f}")
+                     "steady within 1/4 cycle (not above 1)", e, judge_at_most(e, 1.0), "{:.2f}")
         # The cause test: the uniform swim in the denser beds, bed by bed.
         dense = self.S.select("swims_dense")
         self.count(it, dense)
