@@ -31,3 +31,17 @@ head_share_T22: >-
   For the tapered body the "head" is the last sixth of the segments
   (DESIGN.md), which also does lateral work; the paper's tapered head is
   the tapered segments at the snout.
+rod_broadside_natural: >-
+  2.5 % above the paper's 4.95 N, just outside. Table 2 holds the paper's
+  fitted laws, not its raw data, so a few per cent around them is as close
+  as the comparison reads. The friction regularisation moves both face
+  forces up (slip_kappa 1: broadside faces +4 %, axial faces +23 %;
+  docs/physics.md, 'Friction regularisation'), so no kappa matches both
+  faces; kappa = 0.1 stays the default.
+rod_axial_faces_natural: >-
+  11 % below the paper's 0.56 N, just outside; see rod_broadside_natural
+  (slip_kappa 1 would put it about 10 % above instead).
+rod_broadside_dense: >-
+  See rod_broadside_natural; the denser bed is not the paper's packing.
+rod_axial_faces_dense: >-
+  See rod_axial_faces_natural; the denser bed is not the paper's packing.

@@ -811,6 +811,40 @@ class Report:
             fig.tight_layout()
             self.save(it, fig, "fig2_rod_laws")
 
+    # -- The rod at both packings (scenes/studies/paper_beds.yaml)
+    def table2_phi(self, beds):
+        it = "Table 2 / Fig. 2"
+        B, H = drag.TABLE2["body"], drag.TABLE2["head"]
+
+        def law_range(f, *cs):
+            """eq. 3 over Table 2's constants +/- 0.005 (their last digit)."""
+            import itertools
+            vals = [f(*[c + d for c, d in zip(cs, ds)])
+                    for ds in itertools.product((-0.005, 0.005), repeat=len(cs))]
+            return min(vals), max(vals)
+        cases = [("broadside", 90, "long_faces.F_perp_n", "long faces F⊥ at ψ = 90°",
+                  law_range(lambda C, g: drag.f_perp(np.pi / 2, C, g), B[0], B[3])),
+                 ("axial_caps", 0, "end_caps.F_par_n", "end caps at ψ = 0° (the head law)",
+                  law_range(lambda C, g: drag.f_perp(np.pi / 2, C, g), H[0], H[3])),
+                 ("axial_faces", 0, "long_faces.F_par_n", "long faces F∥ at ψ = 0°",
+                  law_range(lambda F, L: drag.f_par(0.0, F, L), B[1], B[2]))]
+        got = {}
+        for name, psi, key, what, (lo, hi) in cases:
+            for pack, label in (("natural", "natural pour (interior 0.628, container 0.60)"),
+                                ("dense", "annealed to interior 0.636")):
+                runs = beds.select(f"drags_{pack}", drag__angle_deg=psi) if beds else []
+                v = beds.values(runs, "drag." + key) if beds else {}
+                got[(name, pack)] = v
+                e = Est(v.values())
+                self.row(it, f"rod_{name}_{pack}", f"square rod, 7.6 cm, {what} (N), {label}; "
+                         "scenes/studies/paper_beds.yaml", f"{0.5 * (lo + hi):.3g} (eq. 3, "
+                         "Table 2)", e, judge_range(e, lo, hi), "{:.3g}")
+            r = Est(paired(got[(name, "dense")], got[(name, "natural")], lambda a, b: a / b - 1))
+            s = judge_sign(r)
+            self.row(it, f"rod_{name}_phi", "the same, dense relative to natural", "—", r,
+                     {"within": "denser: larger", "outside": "denser: smaller",
+                      "unresolved": "no change resolved"}.get(s, s), "{:+.1f} %", 100)
+
     # -- Speed against A/lambda, DEM and RFT
     def amplitude(self):
         it = "Speed vs A/λ"
@@ -1044,12 +1078,17 @@ def main():
     ap.add_argument("--out", default="docs/paper.md")
     ap.add_argument("--figures", default="docs/img/paper")
     ap.add_argument("--causes", default="docs/paper-causes.yaml")
+    ap.add_argument("--beds", default="runs/studies/paper_beds",
+                    help="the study of scenes/studies/paper_beds.yaml (the rod at both packings); "
+                         "skipped where absent")
     a = ap.parse_args()
     study = Study(a.study)
     rep = Report(study, a.figures)
     for step in (rep.fig3, rep.fig4, rep.fig5, rep.fig7, rep.fig8, rep.fig9, rep.fig10, rep.fig12,
                  rep.table2, rep.amplitude):
         step()
+    has_beds = os.path.exists(os.path.join(a.beds, "plan.json"))
+    rep.table2_phi(Study(a.beds) if has_beds else None)
     text = markdown(rep, study, load_causes(a.causes), a.out)
     with open(a.out + ".partial", "w") as f:
         f.write(text)

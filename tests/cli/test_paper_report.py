@@ -19,6 +19,8 @@ numbers made from closed forms, so what the report must find is known:
   difference, computed here independently;
 - speed against A/lambda from a parabola with its top at 0.21: the
   optimum is found there;
+- the rod at both packings from a second study (paper_beds.yaml's):
+  against eq. 3 at 90 degrees, and dense against natural bed by bed;
 - a stage the study lacks (rft_along), swims without run.h5 (the
   profiles) and a seed not yet finished: "not run", and "n" counts only
   the finished beds.
@@ -62,15 +64,17 @@ def f_par(psi, C_F, C_L):
 runs = []
 
 
-def add(stage, params, seed, summary, finished=True):
-    rid = f"{stage}/{len(runs)}" + (f"/seed{seed}" if seed else "")
-    d = os.path.join(study, rid)
+def add(stage, params, seed, summary, finished=True, into=None):
+    """A run of the study (or of the study folder `into`, with its own run list)."""
+    folder, runs_ = into or (study, runs)
+    rid = f"{stage}/{len(runs_)}" + (f"/seed{seed}" if seed else "")
+    d = os.path.join(folder, rid)
     os.makedirs(d)
-    r = {"id": rid, "stage": stage, "point": str(len(runs)), "parameters": params, "dir": d,
+    r = {"id": rid, "stage": stage, "point": str(len(runs_)), "parameters": params, "dir": d,
          "threads": 2, "needs": [], "estimated_s": 60.0}
     if seed:
         r["seed"] = seed
-    runs.append(r)
+    runs_.append(r)
     summary.setdefault("performance", {"wall_s": 30.0})
     if finished:
         with open(os.path.join(d, "summary.json"), "w") as f:
@@ -146,10 +150,25 @@ with open(os.path.join(study, "plan.json"), "w") as f:
 with open(os.path.join(out, "causes.yaml"), "w") as f:
     f.write("slope_tapered: the tapered power is made 0.25 f by this test.\n")
 
+# The rod at both packings (a paper_beds study): broadside faces 4.94, 4.95,
+# 4.96 N in the natural beds (eq. 3 with Table 2: 4.945 N), 5 % more in the dense.
+beds, bed_runs = os.path.join(out, "beds"), []
+broad = {1: 4.94, 2: 4.95, 3: 4.96}
+for pack, k in (("natural", 1.0), ("dense", 1.05)):
+    for seed, F in broad.items():
+        for psi in (90, 0):
+            add(f"drags_{pack}", {"drag.angle_deg": str(psi)}, seed, {"kind": "drag", "drag": {
+                "long_faces": {"F_perp_n": F * k, "F_par_n": 0.5},
+                "end_caps": {"F_perp_n": 0.0, "F_par_n": 2.7}}}, into=(beds, bed_runs))
+with open(os.path.join(beds, "plan.json"), "w") as f:
+    json.dump({"name": "paper_beds", "study": "paper_beds.yaml", "seeds": [1, 2, 3],
+               "runs": bed_runs}, f)
+
 md = os.path.join(out, "paper.md")
 p = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts/paper_report.py"), study,
                     "--out", md, "--figures", os.path.join(out, "img"), "--causes",
-                    os.path.join(out, "causes.yaml")], capture_output=True, text=True)
+                    os.path.join(out, "causes.yaml"), "--beds", beds],
+                   capture_output=True, text=True)
 expect(p.returncode == 0, f"the report is written (exit {p.returncode}: {p.stderr[-2000:]})")
 if p.returncode:
     sys.exit(1)
@@ -203,6 +222,16 @@ r = rows["dense_speed_oscillation"]
 expect(close(r["mean"], x.mean()) and close(r["half_95"], t95(x)) and
        r["verdict"] == "denser: smaller", f"denser beds' oscillation {r['ours']}, "
        f"{r['verdict']}")
+# The rod at both packings: eq. 3 at 90 degrees over Table 2's constants +/- 0.005.
+lo = min(f_perp(math.pi / 2, 5.57 + a, 1.93 + b) for a in (-0.005, 0.005) for b in (-0.005, 0.005))
+hi = max(f_perp(math.pi / 2, 5.57 + a, 1.93 + b) for a in (-0.005, 0.005) for b in (-0.005, 0.005))
+r = rows["rod_broadside_natural"]
+expect(close(r["mean"], 4.95) and r["mean"] - r["half_95"] <= hi and
+       r["mean"] + r["half_95"] >= lo and r["verdict"] == "within", f"broadside faces {r['ours']} against eq. 3's "
+       f"[{lo:.4f}, {hi:.4f}] N: {r['verdict']}")
+r = rows["rod_broadside_phi"]
+expect(close(r["mean"], 0.05) and r["half_95"] < 1e-9 and r["verdict"] == "denser: larger",
+       f"dense / natural broadside - 1 = {r['ours']}, {r['verdict']}")
 # Fig. 8: Welch's interval of a difference, here by hand.
 a, b = np.array(rise[(4, 0.002)]), np.array(rise[(4, 0.0159)])
 va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
