@@ -45,3 +45,14 @@ rod_broadside_dense: >-
   See rod_broadside_natural; the denser bed is not the paper's packing.
 rod_axial_faces_dense: >-
   See rod_axial_faces_natural; the denser bed is not the paper's packing.
+opt_rft_3dof: >-
+  The 3-DOF model lets the body recoil and yaw (14 degrees at A/lambda 0.22
+  against the DEM's about 9), which costs more speed at small amplitudes
+  and moves the optimum to about 0.24 (0.25 on docs/rft.md's grid). The
+  paper's RFT is the forward-only balance (its introduction: "only motion
+  in the forward direction was considered"), row opt_rft_forward.
+opt_rft_forward: >-
+  The top of a flat maximum: the forward balance's speed is within 0.7 %
+  from A/lambda 0.20 to 0.25 (docs/rft.md), and its vertex, 0.222, is a
+  hair above "about 0.2" read as 0.18-0.22; the paper's own typical animal
+  is A/lambda = 0.22.

@@ -341,7 +341,7 @@ class Report:
             body, model = r["parameters"]["swimmer.body"], r["parameters"]["rft.model"]
             k = "U22" if body == "uniform" else "T22"
             er = r["summary"]["rft"]["wave_efficiency"]
-            bars.append((f"RFT {model} {body[0]}", Est.of(er, 0, 1)))
+            bars.append((f"RFT {model} {body[0]}", Est.of(er, np.nan, 1)))
             e = eta[k]
             if e.n:
                 # er / eta - 1 over our interval of eta: the interval maps monotonically.
@@ -861,7 +861,7 @@ class Report:
             v = "within" if about(0.2)[0] <= x <= about(0.2)[1] else "outside"
             self.row(it, "opt_dem", f"A/λ of the fastest DEM swim, uniform ({len(dem)} amplitudes, "
                      "one bed; parabola through the top three)", "≈ 0.2", None,
-                     v + " (one bed, no interval)", ours=f"{x:.2f}")
+                     v + " (one bed, no interval)", ours=f"{x:.3f}")
         else:
             self.row(it, "opt_dem", "A/λ of the fastest DEM swim, uniform", "≈ 0.2", None,
                      "not run", ours=f"{len(dem)} of ≥ 3 amplitudes")
@@ -875,7 +875,7 @@ class Report:
             x = vertex(*zip(*pts)) if len(pts) >= 3 else float("nan")
             self.row(it, f"opt_rft_{model}", f"A/λ of the fastest RFT ({model}) swim, uniform",
                      "≈ 0.2", None, ("within" if about(0.2)[0] <= x <= about(0.2)[1] else
-                                     "outside") + " (deterministic)", ours=f"{x:.2f}")
+                                     "outside") + " (deterministic)", ours=f"{x:.3f}")
             d = dict(pts)
             both = [(a, d[a] / v - 1) for a, v in dem if a in d]
             if both:
@@ -1039,8 +1039,10 @@ def markdown(rep, study, causes, out):
          f"(folder `{os.path.relpath(study.folder)}`); do not edit by hand: edit the script or "
          "docs/paper-causes.yaml and run it again.", "",
          f"- Study: {cost_line(study)}.",
-         "- Every number in the paper beds at the natural pour (interior φ 0.628, container "
-         "fill 0.60; docs/physics.md, 'The four paper beds').",
+         "- Every number is from the paper beds at the natural pour (interior φ 0.628, "
+         "container fill 0.60: the paper's 0.60 in its own measure; docs/physics.md, 'The four "
+         "paper beds') unless its row names the denser beds (interior 0.636: the cause test "
+         "and the rod at both packings).",
          "- Ours: mean ± 95 % interval over the beds (Student t, n − 1 degrees of freedom; n = "
          "the beds finished). Paired rows (tapered against uniform, 0.05 against 0.22) take the "
          "ratio bed by bed. One-bed rows say so.",

@@ -46,7 +46,7 @@ stages:
     grid:
       swimmer.body: [uniform, tapered]
       rft.model: [forward, 3dof]
-      swimmer.a_over_lambda: [0.05, 0.1, 0.16, 0.22, 0.3, 0.4]
+      swimmer.a_over_lambda: [0.05, 0.1, 0.16, 0.2, 0.22, 0.25, 0.3, 0.4]
   # Speed against A/lambda in the DEM (the optimum near 0.2), in one bed;
   # 0.05 and 0.22 are in `swims`, in all four.
   - name: amplitude

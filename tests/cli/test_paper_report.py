@@ -248,7 +248,7 @@ expect(close(r["mean"], np.mean(rise[(4, 0.0159)])) and r["verdict"] == "within"
        f"rise fraction at 4 Hz {r['ours']}: within 1/5 +/- 10 %")
 # Speed against A/lambda: the parabola's top.
 r = rows["opt_dem"]
-expect(r["ours"] == "0.21" and r["verdict"].startswith("within"),
+expect(r["ours"] == "0.210" and r["verdict"].startswith("within"),
        f"the fastest amplitude {r['ours']} (parabola top 0.21), {r['verdict']}")
 # A stage the study lacks; profiles without run.h5.
 for rid in ("thrust_05", "rft_net_U22", "settle_U22"):
