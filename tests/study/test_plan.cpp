@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "sandfish/errors.hpp"
+#include "sandfish/io/grainfile.hpp"
 #include "sandfish/study/aggregate.hpp"
 #include "sandfish/study/study.hpp"
 
@@ -171,6 +172,46 @@ TEST(StudyPlan, ChangedStudyIsRefusedNamingTheKey) {
   check_unchanged(q, true);
   EXPECT_EQ(q.runs[0].state, RunState::New);
   EXPECT_FALSE(fs::exists(fs::path(p.runs[0].dir) / "summary.json"));
+}
+
+// A run folder taken from another study (docs/studies.md): its input is a
+// hard link of the file this study plans to read, so it is no change; a
+// copy of the same bytes is another file, and is refused naming the key.
+TEST(StudyPlan, AnInputHardLinkedIsTheSameInputACopyIsNot) {
+  const std::string out = out_dir("same_file");
+  const fs::path mine = fs::path(out) / "mine.h5", linked = fs::path(out) / "linked.h5",
+                 copied = fs::path(out) / "copied.h5";
+  io::GrainFile f;  // a small bed: planning reads its header
+  f.format = "sandfish-bed-1";
+  f.phase = "bed";
+  f.container = {0.35, 0.15, 0.10};
+  f.density = 2470;
+  for (int i = 0; i < 4; ++i) f.grains.add(0.01 + 0.004 * i, 0.01, 0.0016, 0.0015);
+  io::write_grain_file(mine.string(), f);
+  fs::create_hard_link(mine, linked);
+  fs::copy_file(mine, copied);
+  const std::string text = "name: s\noutput: " + out + "/study\nstages:\n  - name: swims\n" +
+                           "    scene: " + kGolden +
+                           "swim.yaml\n    set: {bed.file: " + mine.string() + "}\n";
+  Plan p = plan_study(study_from_text(text, "s.yaml"));
+  write_plan(p);
+  const fs::path scene = fs::path(p.runs[0].dir) / "scene.yaml";
+  std::stringstream ss;
+  ss << std::ifstream(scene).rdbuf();
+  const std::string planned = ss.str();
+  ASSERT_NE(planned.find(mine.string()), std::string::npos);
+  write(fs::path(p.runs[0].dir) / "summary.json", "{\"grains\": 1}");
+  auto holds = [&](const fs::path& bed) {
+    std::string t = planned;
+    t.replace(t.find(mine.string()), mine.string().size(), bed.string());
+    write(scene, t);
+    Plan q = plan_study(study_from_text(text, "s.yaml"));
+    EXPECT_EQ(q.runs[0].state, RunState::Finished);
+    return error_of([&] { check_unchanged(q, false); });
+  };
+  EXPECT_EQ(holds(linked), "(no error)");
+  const std::string e = holds(copied);
+  EXPECT_NE(e.find("bed.file = " + copied.string()), std::string::npos) << e;
 }
 
 // Aggregation of hand-written summaries: the mean, the interval with

@@ -517,8 +517,25 @@ const char* state_name(RunState s) {
   return "";
 }
 
+// Two scalars that name one existing file (a hard link of it, or one path
+// written two ways) are the same input: a run taken from another study whose
+// bed is a hard link of this study's bed read the very bytes this one would.
+// A copy is another file, and stays a change.
+bool same_file(const Value* a, const Value* b) {
+  if (!a || !b || !a->is_scalar() || !b->is_scalar() || a->scalar.empty() || b->scalar.empty())
+    return false;
+  std::error_code ec;
+  const fs::path pa(a->scalar), pb(b->scalar);
+  if (!fs::is_regular_file(pa, ec) || !fs::is_regular_file(pb, ec)) return false;
+  const bool same = fs::equivalent(pa, pb, ec);
+  return same && !ec;
+}
+
 std::string first_change(const Value& a, const Value& b, const std::string& path) {
-  return scene::first_difference(a, b, ignored_key, path);
+  return scene::first_difference(
+      a, b,
+      [&](const std::string& k) { return ignored_key(k) || same_file(a.at_path(k), b.at_path(k)); },
+      path);
 }
 
 namespace {

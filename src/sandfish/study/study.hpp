@@ -113,7 +113,9 @@ void check_unchanged(Plan& plan, bool replace);
 // Write plan.json and every run's scene.yaml (atomically).
 void write_plan(const Plan& plan);
 
-// The first dotted key at which two scene trees differ ("" when equal).
+// The first dotted key at which two scene trees differ ("" when equal): the
+// run's name, threads and output are not differences, nor two paths that
+// name one existing file (fs::equivalent: a hard link).
 std::string first_change(const scene::Value& a, const scene::Value& b,
                          const std::string& path = "");
 
