@@ -132,7 +132,7 @@ RunResult run_scene(const scene::Scene& s, const RunOptions& opt) {
 
   Console con(opt.quiet);
   con.open_log(dir + "/log.txt");
-  RunContext ctx{s, opt, con, dir, max_threads(), wall0};
+  RunContext ctx{s, opt, con, dir, max_threads(), wall0, std::nullopt};
   con.line(fmt::format("sandfish {} ({}), scene '{}' ({}), kind {}, {} threads", kVersion,
                        kGitVersion, s.name, s.source.empty() ? "inline" : s.source, s.kind,
                        ctx.threads));
