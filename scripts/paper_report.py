@@ -3,6 +3,7 @@
 
     /usr/bin/python3 scripts/paper_report.py [STUDY_FOLDER] [--out docs/paper.md]
         [--figures docs/img/paper] [--causes docs/paper-causes.yaml]
+        [--beds runs/studies/paper_beds]
 
 Writes --out, the same rows with their numbers beside it as JSON (docs/paper.json:
 id -> item, quantity, paper, ours, mean, half_95, n, verdict) and the figures.
@@ -23,6 +24,10 @@ Verdicts (docs/paper.md says the same):
                neither confirms nor rules out
   one bed      a single run without an interval: the number, not judged
   not run      none of the runs behind the row has finished
+Rows that test a cause rather than a paper value (the denser beds against
+the natural, paired by bed) say "denser: larger", "denser: smaller" or "no
+change resolved". --beds adds the square rod at both packings from the
+study of scenes/studies/paper_beds.yaml.
 A paper value given as "about x" (or read from a figure) is read as
 x +/- 10 %; a stated range is used as given; Table 2's fitted constants are
 read as x +/- 0.005 (their last digit).
