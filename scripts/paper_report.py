@@ -441,9 +441,7 @@ class Report:
                     curves = [phase_average(a, a[name]) for a in traces[k]]
                     if not curves:
                         continue
-                    ph, m, lo, hi = band(curves)
-                    ax[j].plot(ph, scale * m, c, label=f"{LABEL[k]} (n = {len(curves)})")
-                    ax[j].fill_between(ph, scale * lo, scale * hi, color=c, alpha=0.2, lw=0)
+                    draw_band(ax[j], curves, c, f"{LABEL[k]} (n = {len(curves)})", scale)
                     ax[j].set_ylabel(f"{name} ({unit})")
                     ax[j].set_xlabel("phase of the cycle")
             ax[0].legend(fontsize=7)
@@ -492,9 +490,8 @@ class Report:
                 if not prof[k]:
                     continue
                 s = np.array(prof[k][0]["prof"]["s_segment"])
-                _, m, lo, hi = band([(s, np.array(a["prof"]["y_rms_m"])) for a in prof[k]])
-                ax[0].plot(s, 100 * m, c, label=f"{LABEL[k]} (n = {len(prof[k])})")
-                ax[0].fill_between(s, 100 * lo, 100 * hi, color=c, alpha=0.2, lw=0)
+                draw_band(ax[0], [(s, np.array(a["prof"]["y_rms_m"])) for a in prof[k]], c,
+                          f"{LABEL[k]} (n = {len(prof[k])})", 100)
             for x in (0.2, 0.8):
                 ax[0].axvline(x, ls=":", color="k", lw=0.8)
             ax[0].set_xlabel("s / L (0 tail, 1 snout)")
@@ -503,9 +500,8 @@ class Report:
             for name, c in (("corr_y_com", "C0"), ("corr_y_yaw", "C3")):
                 if prof["U22"]:
                     s = np.array(prof["U22"][0]["prof"]["s_segment"])
-                    _, m, lo, hi = band([(s, np.array(a["prof"][name])) for a in prof["U22"]])
-                    ax[1].plot(s, m, c, label=name.replace("corr_", "⟨y ") + "⟩ / y_RMS²")
-                    ax[1].fill_between(s, lo, hi, color=c, alpha=0.2, lw=0)
+                    draw_band(ax[1], [(s, np.array(a["prof"][name])) for a in prof["U22"]], c,
+                              name.replace("corr_", "⟨y ") + "⟩ / y_RMS²")
             ax[1].axhline(0, color="k", lw=0.5)
             ax[1].set_xlabel("s / L")
             ax[1].legend(fontsize=7)
@@ -553,15 +549,11 @@ class Report:
                 for j, name in enumerate(("drag", "netx")):
                     cs = [phase_average(a, a[name]) for a in curves[k]]
                     if cs:
-                        ph, m, lo, hi = band(cs)
-                        ax[j].plot(ph, m, c, label=f"DEM {LABEL[k]} (n = {len(cs)})")
-                        ax[j].fill_between(ph, lo, hi, color=c, alpha=0.2, lw=0)
+                        draw_band(ax[j], cs, c, f"DEM {LABEL[k]} (n = {len(cs)})")
                     es = [phase_average(e, e[name]) for e in emp[k]]
                     if es:
-                        ph, m, lo, hi = band(es)
-                        ax[j].plot(ph, m, color=ce, ls="--",
-                                   label=f"empirical relations, {LABEL[k]} (n = {len(es)})")
-                        ax[j].fill_between(ph, lo, hi, color=ce, alpha=0.15, lw=0)
+                        draw_band(ax[j], es, ce, f"empirical relations, {LABEL[k]} (n = "
+                                  f"{len(es)})", ls="--")
             ax[0].set_ylabel("head drag (N)")
             ax[1].set_ylabel("net forward force (N)")
             for a_ in ax:
@@ -708,9 +700,8 @@ class Report:
                          ("joint_power_mean_w", "s_joint", 1e3, "actuator power (mW)"),
                          ("segment_power_mean_w", "s_segment", 1e3, "power to the medium (mW)"))):
                     s = np.array(prof[k][0]["prof"][sk])
-                    _, m, lo, hi = band([(s, np.array(a["prof"][name])) for a in prof[k]])
-                    ax[j].plot(s, scale * m, c, label=f"{LABEL[k]} (n = {len(prof[k])})")
-                    ax[j].fill_between(s, scale * lo, scale * hi, color=c, alpha=0.2, lw=0)
+                    draw_band(ax[j], [(s, np.array(a["prof"][name])) for a in prof[k]], c,
+                              f"{LABEL[k]} (n = {len(prof[k])})", scale)
                     ax[j].set_ylabel(unit)
                     ax[j].set_xlabel("s / L (0 tail, 1 snout)")
             ax[0].legend(fontsize=7)
@@ -920,6 +911,13 @@ def band(curves):
         return x, m, m, m
     h = stats.t.ppf(0.975, len(Y) - 1) * Y.std(axis=0, ddof=1) / np.sqrt(len(Y))
     return x, m, m - h, m + h
+
+
+def draw_band(ax, curves, color, label, scale=1.0, ls="-"):
+    """The mean of curves [(x, y)] on one x, with its 95 % band over them."""
+    x, m, lo, hi = band(curves)
+    ax.plot(x, scale * m, color=color, ls=ls, label=label)
+    ax.fill_between(x, scale * lo, scale * hi, color=color, alpha=0.2, lw=0)
 
 
 def first_cycle_deviation(a, bins=20):
