@@ -366,6 +366,8 @@ class Report:
         if any(b[1].n for b in bars):
             fig, ax = plt.subplots(figsize=(5, 3.2))
             for i, (lab, e) in enumerate(bars):
+                if e.n == 0:  # not run: an empty slot under its label
+                    continue
                 ax.bar(i, e.mean, yerr=e.half if np.isfinite(e.half) else 0, capsize=4,
                        color="0.6" if lab.startswith("RFT") else "C0", hatch=""
                        if lab.startswith("RFT") else "//")
