@@ -7,9 +7,10 @@
 # it in pieces (it resumes), or submit it to Slurm:
 #   build/sandfish study scenes/studies/paper.yaml --dry-run
 # (119 runs, about 18 hours on 2 cores of the AVX2 host of docs/benchmark.md,
-# 22 minutes a paper swim). Then the figure-by-figure comparison, docs/paper.md (the paper's value,
-# ours as mean and 95 % interval over the beds, a verdict, the figures), at
-# any point of the study (items not yet run say so):
+# 22 minutes a paper swim). Then the figure-by-figure comparison,
+# docs/paper.md (the paper's value, ours as mean and 95 % interval over the
+# beds, a verdict, the figures), at any point of the study (items not yet
+# run say so):
 #   /usr/bin/python3 scripts/paper_report.py runs/studies/paper
 # The beds are those of paper_beds.yaml (same scene and seeds): a copy of its
 # finished run folders (cp -al .../paper_beds/beds_natural/base/seedN
