@@ -522,8 +522,8 @@ const char* state_name(RunState s) {
 // bed is a hard link of this study's bed read the very bytes this one would.
 // A copy is another file, and stays a change.
 bool same_file(const Value* a, const Value* b) {
-  if (!a || !b || !a->is_scalar() || !b->is_scalar() || a->scalar.empty() || b->scalar.empty())
-    return false;
+  if (!a || !b || !a->is_scalar() || !b->is_scalar() || a->scalar.empty() || a->scalar == b->scalar)
+    return false;  // equal text needs no file system; first_difference compares it
   std::error_code ec;
   const fs::path pa(a->scalar), pb(b->scalar);
   if (!fs::is_regular_file(pa, ec) || !fs::is_regular_file(pb, ec)) return false;
@@ -532,9 +532,13 @@ bool same_file(const Value* a, const Value* b) {
 }
 
 std::string first_change(const Value& a, const Value& b, const std::string& path) {
+  // first_difference names keys from the top (path.k); a and b are the trees at path.
+  const auto at = [&](const Value& v, const std::string& k) -> const Value* {
+    if (path.empty()) return v.at_path(k);
+    return k.size() <= path.size() ? &v : v.at_path(k.substr(path.size() + 1));
+  };
   return scene::first_difference(
-      a, b,
-      [&](const std::string& k) { return ignored_key(k) || same_file(a.at_path(k), b.at_path(k)); },
+      a, b, [&](const std::string& k) { return ignored_key(k) || same_file(at(a, k), at(b, k)); },
       path);
 }
 
