@@ -47,6 +47,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import drag_experiments as drag  # noqa: E402
+import plot_study  # noqa: E402  (interval: the study figures' mean and t interval)
 import plot_swim  # noqa: E402
 
 ABOUT = 0.10  # "about x" is read as x (1 +/- ABOUT)
@@ -64,12 +65,11 @@ class Est:
         v = np.asarray([x for x in values if x is not None and np.isfinite(x)], float)
         self.values = v
         self.n = len(v)
-        self.mean = float(v.mean()) if self.n else float("nan")
-        if self.n >= 2:
-            self.sd = float(v.std(ddof=1))
-            self.half = float(stats.t.ppf(0.975, self.n - 1) * self.sd / np.sqrt(self.n))
-        else:
-            self.sd = self.half = float("nan")
+        self.mean = self.sd = self.half = float("nan")
+        if self.n:
+            m, sd, _, hi = plot_study.interval(v)
+            self.mean, self.sd = float(m), float(sd)
+            self.half = float(hi - m) if self.n >= 2 else float("nan")
 
     @property
     def lo(self):
@@ -176,6 +176,13 @@ def judge_sign(e, positive=True):
     if e.hi < 0:
         return "outside" if positive else "within"
     return "unresolved"
+
+
+def judge_denser(e):
+    """A cause test's dense / natural - 1: which way the denser beds move it."""
+    s = judge_sign(e)
+    return {"within": "denser: larger", "outside": "denser: smaller",
+            "unresolved": "no change resolved"}.get(s, s)
 
 
 def judge_at_most(e, x):
@@ -429,12 +436,10 @@ class Report:
             d = self.S.values(dense, "swim." + key)
             n = self.swim("U22", "swim." + key)
             r = Est(paired(d, n, lambda a, b: a / b - 1))
-            s = judge_sign(r)
             self.row(it, f"dense_{key.split('_')[0]}_{key.split('_')[1]}",
                      f"cause test: {name} in the denser beds (interior 0.636) relative to the "
                      "natural (0.628), uniform 0.22", "— (not in the paper)", r,
-                     {"within": "denser: larger", "outside": "denser: smaller",
-                      "unresolved": "no change resolved"}.get(s, s), "{:+.0f} %", 100)
+                     judge_denser(r), "{:+.0f} %", 100)
         if traces["U22"] or traces["T22"]:
             fig, ax = plt.subplots(1, 3, figsize=(11, 3))
             for k, c in (("U22", "C0"), ("T22", "C3")):
@@ -838,10 +843,8 @@ class Report:
                          "scenes/studies/paper_beds.yaml", f"{0.5 * (lo + hi):.3g} (eq. 3, "
                          "Table 2)", e, judge_range(e, lo, hi), "{:.3g}")
             r = Est(paired(got[(name, "dense")], got[(name, "natural")], lambda a, b: a / b - 1))
-            s = judge_sign(r)
             self.row(it, f"rod_{name}_phi", "the same, dense relative to natural", "—", r,
-                     {"within": "denser: larger", "outside": "denser: smaller",
-                      "unresolved": "no change resolved"}.get(s, s), "{:+.1f} %", 100)
+                     judge_denser(r), "{:+.1f} %", 100)
 
     # -- Speed against A/lambda, DEM and RFT
     def amplitude(self):
@@ -906,13 +909,8 @@ def phase_average(a, y, bins=20):
 
 def band(curves):
     """x, mean, 95 % low, high over curves [(x, y)] on one x."""
-    x = curves[0][0]
-    Y = np.array([c[1] for c in curves])
-    m = Y.mean(axis=0)
-    if len(Y) < 2:
-        return x, m, m, m
-    h = stats.t.ppf(0.975, len(Y) - 1) * Y.std(axis=0, ddof=1) / np.sqrt(len(Y))
-    return x, m, m - h, m + h
+    m, _, lo, hi = plot_study.interval([c[1] for c in curves])
+    return curves[0][0], m, lo, hi
 
 
 def draw_band(ax, curves, color, label, scale=1.0, ls="-"):
