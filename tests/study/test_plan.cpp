@@ -214,6 +214,33 @@ TEST(StudyPlan, AnInputHardLinkedIsTheSameInputACopyIsNot) {
   EXPECT_NE(e.find("bed.file = " + copied.string()), std::string::npos) << e;
 }
 
+// A key left out is the key at its schema default: a run another study wrote
+// with `time.steps_per_contact: 50` spelled out (or as 5e1) is this run; 25,
+// a key without a default, or a section's key set to anything else is not.
+TEST(StudyPlan, AKeyLeftOutIsTheKeyAtItsDefault) {
+  auto tree = [](const std::string& text) { return scene::parse_yaml(text, "scene.yaml"); };
+  const scene::Value bare = tree("kind: swim\nswimmer: {body: uniform}\n");
+  auto with_time = [&](const std::string& spc) {
+    return tree("kind: swim\nswimmer: {body: uniform}\ntime: {steps_per_contact: " + spc + "}\n");
+  };
+  auto with_incline = [&](const std::string& deg) {
+    return tree("kind: swim\nswimmer: {body: uniform, incline_deg: " + deg + "}\n");
+  };
+  EXPECT_EQ(first_change(bare, with_time("50")), "");
+  EXPECT_EQ(first_change(with_time("5e1"), bare), "");
+  EXPECT_EQ(first_change(bare, with_incline("0")), "");
+  // A section one tree lacks is named whole (the refusal prints it).
+  EXPECT_EQ(first_change(bare, with_time("25")), "time");
+  EXPECT_EQ(first_change(with_incline("22"), bare), "swimmer.incline_deg");
+  // A key without a default (bed.file), and a whole section one tree lacks.
+  EXPECT_EQ(first_change(tree("kind: swim\nbed: {}\n"), tree("kind: swim\nbed: {file: x.h5}\n")),
+            "bed.file");
+  EXPECT_EQ(first_change(bare, tree("kind: swim\nswimmer: {body: uniform}\nbed: {file: x}\n")),
+            "bed");
+  // Given on both sides, the default does not enter: 50 against 25 differs.
+  EXPECT_EQ(first_change(with_time("50"), with_time("25")), "time.steps_per_contact");
+}
+
 // Aggregation of hand-written summaries: the mean, the interval with
 // t_{0.975,3} = 3.1824463 (four seeds) and Welch's difference, computed here.
 TEST(StudyAggregate, MeansIntervalsAndDifferences) {

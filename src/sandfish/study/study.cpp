@@ -16,6 +16,7 @@
 #include "sandfish/io/atomic.hpp"
 #include "sandfish/run/setup.hpp"
 #include "sandfish/scene/scene.hpp"
+#include "sandfish/scene/schema.hpp"
 #include "sandfish/version.hpp"
 
 namespace sandfish::study {
@@ -531,6 +532,37 @@ bool same_file(const Value* a, const Value* b) {
   return same && !ec;
 }
 
+bool same_number_text(const std::string& a, const std::string& b) {
+  double x = 0, y = 0;
+  const auto ra = std::from_chars(a.data(), a.data() + a.size(), x);
+  const auto rb = std::from_chars(b.data(), b.data() + b.size(), y);
+  return ra.ec == std::errc{} && ra.ptr == a.data() + a.size() && rb.ec == std::errc{} &&
+         rb.ptr == b.data() + b.size() && x == y;
+}
+
+// Whether `v`, at dotted key `k`, is what the scene schema gives when the key
+// is left out: a scalar equal to its default, or a section that is built
+// when absent (time, material) whose every key is at its default. An
+// optional section (swimmer, bed) is never: leaving it out builds nothing.
+bool at_default(const Value& v, const std::string& k) {
+  const scene::Field* f = scene::field_at(scene::scene_schema(), k);
+  if (!f) return false;
+  if (v.is_scalar())
+    return !f->def.empty() && (f->def == v.scalar || same_number_text(f->def, v.scalar));
+  if (!v.is_map() || f->type != scene::Type::Map || f->section) return false;
+  for (const auto& [key, child] : v.map)
+    if (!at_default(child, k + "." + key)) return false;
+  return true;
+}
+
+// A key one scene leaves out and the other gives at its default is the same
+// setting: a run written with `time.steps_per_contact: 50` is the run another
+// study wrote without the key (the default as the current schema gives it).
+bool default_where_absent(const Value* a, const Value* b, const std::string& dotted) {
+  if ((a == nullptr) == (b == nullptr)) return false;
+  return at_default(a ? *a : *b, dotted);
+}
+
 std::string first_change(const Value& a, const Value& b, const std::string& path) {
   // first_difference names keys from the top (path.k); a and b are the trees at path.
   const auto at = [&](const Value& v, const std::string& k) -> const Value* {
@@ -538,7 +570,12 @@ std::string first_change(const Value& a, const Value& b, const std::string& path
     return k.size() <= path.size() ? &v : v.at_path(k.substr(path.size() + 1));
   };
   return scene::first_difference(
-      a, b, [&](const std::string& k) { return ignored_key(k) || same_file(at(a, k), at(b, k)); },
+      a, b,
+      [&](const std::string& k) {
+        const Value* va = at(a, k);
+        const Value* vb = at(b, k);
+        return ignored_key(k) || same_file(va, vb) || default_where_absent(va, vb, k);
+      },
       path);
 }
 

@@ -115,7 +115,8 @@ void write_plan(const Plan& plan);
 
 // The first dotted key at which two scene trees differ ("" when equal): the
 // run's name, threads and output are not differences, nor two paths that
-// name one existing file (fs::equivalent: a hard link).
+// name one existing file (fs::equivalent: a hard link), nor a key one tree
+// leaves out and the other gives at the scene schema's default.
 std::string first_change(const scene::Value& a, const scene::Value& b,
                          const std::string& path = "");
 
