@@ -17,6 +17,7 @@ inline constexpr double slip_kappa = 0.1;  // friction regularisation (contact/h
 inline constexpr const char* contact_law = "paper";  // or hertz_mindlin (contact/laws.hpp)
 inline constexpr double poisson_ratio = 0.22;        // glass; hertz_mindlin's tangential stiffness
 inline constexpr double rolling_friction = 0.0;      // hertz_mindlin's mu_r (0: none)
+inline constexpr double neighbour_skin = 3e-4;       // m, Verlet skin of the grain neighbour list
 inline constexpr std::array<double, 3> gravity{0, 0, -9.81};         // m/s^2
 inline constexpr std::array<double, 3> container{0.35, 0.15, 0.10};  // m, the paper's box
 inline constexpr const char* solver = "mlcp";                        // multibody motor solver

@@ -50,8 +50,8 @@ struct EngineParams {
   double dt = 2e-6;                                      // s
   std::array<double, 3> gravity = defaults::gravity;     // m/s^2
   std::array<double, 3> box = defaults::container;       // container inner size, m
-  bool walls = true;   // floor and side walls; false: free space (tests)
-  double skin = 3e-4;  // Verlet skin, m
+  bool walls = true;                       // floor and side walls; false: free space (tests)
+  double skin = defaults::neighbour_skin;  // Verlet skin, m
 
   // The contact law's material for contacts of friction mu (mu_pp, mu_pw, mu_bp).
   contact::Material material(double mu) const {

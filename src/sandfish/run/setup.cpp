@@ -146,6 +146,7 @@ dem::EngineParams engine_params(const scene::Scene& s, double dt) {
   p.poisson = s.material.poisson_ratio;
   p.rolling_friction = s.material.rolling_friction;
   p.dt = dt;
+  p.skin = s.time.neighbour_skin;
   p.gravity = s.gravity;
   p.box = s.container;
   return p;

@@ -77,6 +77,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
   s.time.steps_per_contact = num(r, "time.steps_per_contact");
   s.time.min_steps_per_contact = num(r, "time.min_steps_per_contact");
   s.time.impact_speed = num(r, "time.impact_speed");
+  s.time.neighbour_skin = num(r, "time.neighbour_skin");
 
   auto& m = s.material;
   m.density = num(r, "material.density");

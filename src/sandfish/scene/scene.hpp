@@ -22,8 +22,9 @@ struct TimeCfg {
   std::optional<double> dt;    // s; empty = auto
   double steps_per_contact{};  // used by dt: auto
   double min_steps_per_contact{};
-  double impact_speed{};  // m/s
-  SourceMark dt_mark;     // where dt was set (for refusals)
+  double impact_speed{};    // m/s
+  double neighbour_skin{};  // m: Verlet skin of the grain neighbour list
+  SourceMark dt_mark;       // where dt was set (for refusals)
 };
 
 struct MaterialCfg {

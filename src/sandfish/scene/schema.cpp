@@ -135,6 +135,13 @@ Field build_schema() {
                   "duration.")
                   .range(0, 100, true)
                   .because("glass beads shatter far below 100 m/s; the Hertz law does not hold"),
+              num("neighbour_skin", text(defaults::neighbour_skin), "m",
+                  "Verlet skin of the grain neighbour list: pairs closer than their radii plus "
+                  "the skin are listed, and the list is rebuilt once a grain has moved half a "
+                  "skin. Any skin gives the same physics (no contact is missed); it trades "
+                  "listed pairs that do not touch against rebuilds (docs/benchmark.md).")
+                  .range(0, 0.1, true)
+                  .because("a skin of many grain diameters lists hundreds of pairs per grain"),
           },
           false),
       sec("material", "Contact law (paper eq. 2, Table 1 'Simulation').",
