@@ -44,7 +44,7 @@ void plot_study(const std::string& folder, bool quiet) {
 
 int run_study(const std::string& path, const std::string& out, const std::string& executor,
               bool dry_run, bool status, bool aggregate_only, bool replace_changed, bool no_plots,
-              int jobs, int threads, bool quiet) {
+              int jobs, int threads, bool quiet, const std::vector<std::string>& take_from) {
   namespace st = sandfish::study;
   st::Study s = st::load_study(path);
   if (!out.empty()) s.output = std::filesystem::absolute(out).lexically_normal().string();
@@ -62,6 +62,13 @@ int run_study(const std::string& path, const std::string& out, const std::string
   if (!quiet || dry_run) st::print_plan(plan, local, cores);
   if (dry_run) return kOk;
   st::check_unchanged(plan, replace_changed);
+  if (!take_from.empty()) {
+    const auto taken = st::take_finished(plan, take_from);
+    if (!quiet)
+      for (const auto& t : taken) std::printf("  took %s\n", t.c_str());
+    std::printf("took %zu finished run(s) from %zu other study folder(s), as hard links\n",
+                taken.size(), take_from.size());
+  }
   st::write_plan(plan);
   int failed = 0;
   if (!aggregate_only) {
@@ -162,6 +169,7 @@ int main(int argc, char** argv) {
   bool dry_run = false, status = false, aggregate_only = false, replace_changed = false,
        no_plots = false;
   int jobs = 0;
+  std::vector<std::string> take_from;
   study->add_option("study", study_path, "Study file (YAML; docs/study-reference.md)")->required();
   study->add_option("-o,--output", out_dir, "The study folder (overrides the study's output)");
   study->add_option("--executor", executor, "local (this machine) or slurm (sbatch job arrays)")
@@ -175,6 +183,10 @@ int main(int argc, char** argv) {
                   "Discard the results of runs whose scene the study has changed, and run them "
                   "again");
   study->add_flag("--no-plots", no_plots, "Skip the figures (scripts/plot_study.py)");
+  study->add_option("--take-from", take_from,
+                    "Another study's folder: its finished runs that are runs of this study (the "
+                    "same scene but for name, threads and output) are taken as hard links, not "
+                    "run again (repeatable)");
   study->add_option("--jobs", jobs, "Runs at once on this machine (default: cores / threads)")
       ->check(CLI::Range(1, 1024));
   study->add_option("--threads", threads, "Threads per run (overrides the study's)")
@@ -255,7 +267,7 @@ int main(int argc, char** argv) {
     if (*study) {
       sandfish::run::install_signal_handlers();
       return run_study(study_path, out_dir, executor, dry_run, status, aggregate_only,
-                       replace_changed, no_plots, jobs, threads, quiet);
+                       replace_changed, no_plots, jobs, threads, quiet, take_from);
     }
     const sandfish::scene::Scene scene = sandfish::scene::load_scene(scene_path, sets);
     if (*check) {

@@ -12,9 +12,10 @@
 # beds, a verdict, the figures), at any point of the study (items not yet
 # run say so):
 #   /usr/bin/python3 scripts/paper_report.py runs/studies/paper
-# The beds are those of paper_beds.yaml (same scene and seeds): a copy of its
-# finished run folders (cp -al .../paper_beds/beds_natural/base/seedN
-# runs/studies/paper/beds/base/) is taken as finished (docs/studies.md).
+# The beds are those of paper_beds.yaml (same scene and seeds), and so are
+# its rods at 0 and 90 degrees: take them instead of running them again with
+#   build/sandfish study scenes/studies/paper.yaml --take-from runs/studies/paper_beds
+# (hard links; docs/studies.md).
 name: paper
 seeds: [1, 2, 3, 4]
 threads: 2

@@ -9,6 +9,9 @@
 # must stay within the seeds' interval for a cheaper setting to become the
 # default. Plan it first (many hours on 2 cores; it resumes, or use Slurm):
 #   build/sandfish study scenes/studies/swim_paper_settings.yaml --dry-run
+# Its beds and its swims at today's settings are the paper study's beds and
+# uniform swims (scenes/studies/paper.yaml): where those have run, take them
+#   build/sandfish study scenes/studies/swim_paper_settings.yaml --take-from runs/studies/paper
 name: swim_paper_settings
 seeds: [1, 2, 3, 4]
 threads: 2

@@ -241,6 +241,59 @@ TEST(StudyPlan, AKeyLeftOutIsTheKeyAtItsDefault) {
   EXPECT_EQ(first_change(with_time("50"), with_time("25")), "time.steps_per_contact");
 }
 
+// --take-from: another study's finished runs that are this study's runs are
+// taken as hard links, beds first, so the swims reading them then read the
+// same file; a run unfinished there, or of another scene, is not taken.
+TEST(StudyPlan, TakesAnotherStudysFinishedRunsAsHardLinks) {
+  const std::string root = out_dir("take_finished");
+  const std::string a_out = root + "/a", b_out = root + "/b", c_out = root + "/c";
+  Plan a = plan_study(study_from_text(two_stage_text(a_out), "a.yaml"));
+  write_plan(a);
+  io::GrainFile f;
+  f.format = "sandfish-bed-1";
+  f.phase = "bed";
+  f.container = {0.35, 0.15, 0.10};
+  f.density = 2470;
+  for (int i = 0; i < 4; ++i) f.grains.add(0.01 + 0.004 * i, 0.01, 0.0016, 0.0015);
+  int finished_swims = 0;
+  for (const auto& r : a.runs) {
+    if (r.kind == "bed") io::write_grain_file((fs::path(r.dir) / "bed.h5").string(), f);
+    // Every bed and the swims of seed 3 finished; seed 5's swims not run.
+    if (r.kind == "bed" || *r.seed == 3) {
+      write(fs::path(r.dir) / "summary.json", "{\"grains\": 4}");
+      if (r.kind != "bed") ++finished_swims;
+    }
+  }
+  ASSERT_EQ(finished_swims, 8);
+  // b spells out a default (the same runs); c sets another incline.
+  Plan b = plan_study(
+      study_from_text(two_stage_text(b_out, "    set: {swimmer.incline_deg: 0}\n"), "b.yaml"));
+  const auto taken = take_finished(b, {a_out});
+  EXPECT_EQ(taken.size(), 2u + 8u);
+  for (const auto& r : b.runs) {
+    const bool want = r.kind == "bed" || *r.seed == 3;
+    EXPECT_EQ(r.state, want ? RunState::Finished : RunState::New) << r.id;
+    if (!want) continue;
+    const auto i = static_cast<std::size_t>(&r - b.runs.data());
+    EXPECT_TRUE(
+        fs::equivalent(fs::path(r.dir) / "summary.json", fs::path(a.runs[i].dir) / "summary.json"))
+        << r.id;
+  }
+  EXPECT_EQ(error_of([&] { check_unchanged(b, false); }), "(no error)");
+  write_plan(b);
+  Plan b_again = plan_study(
+      study_from_text(two_stage_text(b_out, "    set: {swimmer.incline_deg: 0}\n"), "b.yaml"));
+  EXPECT_EQ(error_of([&] { check_unchanged(b_again, false); }), "(no error)");
+  int b_finished = 0;
+  for (const auto& r : b_again.runs) b_finished += r.state == RunState::Finished;
+  EXPECT_EQ(b_finished, 10);
+
+  Plan c = plan_study(
+      study_from_text(two_stage_text(c_out, "    set: {swimmer.incline_deg: 5}\n"), "c.yaml"));
+  EXPECT_EQ(take_finished(c, {a_out}).size(), 2u);  // the beds only
+  EXPECT_THROW(take_finished(c, {root + "/nowhere"}), IoError);
+}
+
 // Aggregation of hand-written summaries: the mean, the interval with
 // t_{0.975,3} = 3.1824463 (four seeds) and Welch's difference, computed here.
 TEST(StudyAggregate, MeansIntervalsAndDifferences) {

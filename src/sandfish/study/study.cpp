@@ -782,6 +782,62 @@ void check_unchanged(Plan& plan, bool replace) {
   }
 }
 
+std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string>& from) {
+  // Every finished run folder (scene.yaml + summary.json) under the other
+  // studies' folders, its scene parsed once.
+  struct Candidate {
+    fs::path dir;
+    Value scene;
+  };
+  std::vector<Candidate> found;
+  std::error_code ec;
+  for (const std::string& other : from) {
+    const fs::path root = fs::absolute(other).lexically_normal();
+    if (!fs::is_directory(root, ec))
+      throw IoError(other + ": no such study folder to take finished runs from (--take-from)");
+    if (fs::equivalent(root, plan.study.output, ec)) continue;
+    for (auto it = fs::recursive_directory_iterator(root, ec); it != fs::end(it);
+         it.increment(ec)) {
+      if (ec) break;
+      if (!it->is_directory() || !fs::exists(it->path() / "scene.yaml")) continue;
+      if (run_state(it->path().string()) != RunState::Finished) continue;
+      std::ifstream in(it->path() / "scene.yaml");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      try {
+        found.push_back(
+            {it->path(), scene::parse_yaml(ss.str(), (it->path() / "scene.yaml").string())});
+      } catch (const SceneError&) {
+        // A folder whose scene does not parse is no run to take.
+      }
+      it.disable_recursion_pending();  // a run folder holds no runs
+    }
+  }
+  // In plan order: a stage's inputs are taken before the runs that read
+  // them, so those runs' inputs are then hard links of the other study's.
+  std::vector<std::string> taken;
+  for (auto& r : plan.runs) {
+    if (r.state != RunState::New) continue;
+    const Value now = scene::parse_yaml(r.scene_yaml, "the study's plan");
+    for (const Candidate& c : found) {
+      if (!first_change(c.scene, now).empty()) continue;
+      // The planned folder holds at most the planned scene.yaml.
+      fs::remove_all(r.dir, ec);
+      fs::create_directories(fs::path(r.dir).parent_path(), ec);
+      fs::copy(c.dir, r.dir, fs::copy_options::recursive | fs::copy_options::create_hard_links, ec);
+      if (ec)
+        throw IoError(
+            fmt::format("{}: cannot hard-link the finished run {} into it: {} (both "
+                        "folders must be on one file system)",
+                        r.dir, c.dir.string(), ec.message()));
+      r.state = run_state(r.dir);
+      taken.push_back(r.id + " <- " + c.dir.string());
+      break;
+    }
+  }
+  return taken;
+}
+
 void write_plan(const Plan& plan) {
   const Study& st = plan.study;
   std::error_code ec;

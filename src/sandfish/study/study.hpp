@@ -110,6 +110,12 @@ Plan plan_study(const Study& s);
 // differently in the study folder's plan.json: names the first run and key
 // that changed. With `replace`, those runs' folders are removed instead.
 void check_unchanged(Plan& plan, bool replace);
+// Take, as hard links (no disk), the finished runs of other study folders
+// that are runs of this plan not yet run: the same scene but for name,
+// threads and output (first_change). Runs are taken in plan order, so a
+// bed taken first makes the runs reading it the same input as the other
+// study's. Returns "id <- folder" for each run taken.
+std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string>& from);
 // Write plan.json and every run's scene.yaml (atomically).
 void write_plan(const Plan& plan);
 
