@@ -59,16 +59,20 @@ int run_study(const std::string& path, const std::string& out, const std::string
   }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int local = st::local_jobs(plan, jobs, cores);
-  if (!quiet || dry_run) st::print_plan(plan, local, cores);
-  if (dry_run) return kOk;
+  if (dry_run) {
+    st::print_plan(plan, local, cores);
+    return kOk;
+  }
   st::check_unchanged(plan, replace_changed);
   if (!take_from.empty()) {
+    // Taken before the plan is printed, so its counts hold them.
     const auto taken = st::take_finished(plan, take_from);
     if (!quiet)
-      for (const auto& t : taken) std::printf("  took %s\n", t.c_str());
+      for (const auto& t : taken) std::printf("took %s\n", t.c_str());
     std::printf("took %zu finished run(s) from %zu other study folder(s), as hard links\n",
                 taken.size(), take_from.size());
   }
+  if (!quiet) st::print_plan(plan, local, cores);
   st::write_plan(plan);
   int failed = 0;
   if (!aggregate_only) {
