@@ -532,14 +532,6 @@ bool same_file(const Value* a, const Value* b) {
   return same && !ec;
 }
 
-bool same_number_text(const std::string& a, const std::string& b) {
-  double x = 0, y = 0;
-  const auto ra = std::from_chars(a.data(), a.data() + a.size(), x);
-  const auto rb = std::from_chars(b.data(), b.data() + b.size(), y);
-  return ra.ec == std::errc{} && ra.ptr == a.data() + a.size() && rb.ec == std::errc{} &&
-         rb.ptr == b.data() + b.size() && x == y;
-}
-
 // Whether `v`, at dotted key `k`, is what the scene schema gives when the key
 // is left out: a scalar equal to its default, or a section that is built
 // when absent (time, material) whose every key is at its default. An
@@ -548,7 +540,7 @@ bool at_default(const Value& v, const std::string& k) {
   const scene::Field* f = scene::field_at(scene::scene_schema(), k);
   if (!f) return false;
   if (v.is_scalar())
-    return !f->def.empty() && (f->def == v.scalar || same_number_text(f->def, v.scalar));
+    return !f->def.empty() && (f->def == v.scalar || scene::same_number(f->def, v.scalar));
   if (!v.is_map() || f->type != scene::Type::Map || f->section) return false;
   for (const auto& [key, child] : v.map)
     if (!at_default(child, k + "." + key)) return false;
