@@ -813,15 +813,24 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
     const Value now = scene::parse_yaml(r.scene_yaml, "the study's plan");
     for (const Candidate& c : found) {
       if (!first_change(c.scene, now).empty()) continue;
-      // The planned folder holds at most the planned scene.yaml.
-      fs::remove_all(r.dir, ec);
-      fs::create_directories(fs::path(r.dir).parent_path(), ec);
-      fs::copy(c.dir, r.dir, fs::copy_options::recursive | fs::copy_options::create_hard_links, ec);
-      if (ec)
+      // Linked beside the planned folder (which holds at most the planned
+      // scene.yaml) and renamed into place: a failure part way leaves no
+      // folder that looks finished.
+      const fs::path taking = r.dir + ".taking";
+      fs::remove_all(taking, ec);
+      fs::create_directories(taking.parent_path(), ec);
+      fs::copy(c.dir, taking, fs::copy_options::recursive | fs::copy_options::create_hard_links,
+               ec);
+      if (!ec) fs::remove_all(r.dir, ec);
+      if (!ec) fs::rename(taking, r.dir, ec);
+      if (ec) {
+        std::error_code ignore;
+        fs::remove_all(taking, ignore);
         throw IoError(
             fmt::format("{}: cannot hard-link the finished run {} into it: {} (both "
                         "folders must be on one file system)",
                         r.dir, c.dir.string(), ec.message()));
+      }
       r.state = run_state(r.dir);
       taken.push_back(r.id + " <- " + c.dir.string());
       break;
