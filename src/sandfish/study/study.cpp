@@ -792,6 +792,7 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
          it.increment(ec)) {
       if (ec) break;
       if (!it->is_directory() || !fs::exists(it->path() / "scene.yaml")) continue;
+      if (it->path().extension() == ".taking") continue;  // a taking that failed part way
       if (run_state(it->path().string()) != RunState::Finished) continue;
       std::ifstream in(it->path() / "scene.yaml");
       std::stringstream ss;
