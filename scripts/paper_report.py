@@ -692,7 +692,7 @@ class Report:
                      if a["prof"].get("granular_temperature_max_m2_s2")])
             self.row(it, f"temp_{k}", f"largest granular temperature at the body's depth "
                      f"(m² s⁻²), {LABEL[k]}", "no number (Fig. 11C: near the body only)", e,
-                     "—" if e.n else "not run", "{:.2g}")
+                     "no paper number" if e.n else "not run", "{:.2g}")
         pu, pt = (self.swim(k, "swim.mean_actuator_power_w") for k in ("U22", "T22"))
         r = Est(paired(pt, pu, lambda t, u: t / u - 1))
         self.row(it, "power_taper", "tapered actuator power relative to uniform",
@@ -734,7 +734,8 @@ class Report:
             P = np.array(sorted(pts[body])) if pts[body] else np.zeros((0, 5))
             k = origin_fit(P[:, 0], P[:, 1]) if len(P) else Est([])
             self.row(it, f"slope_{body}", f"actuator power / f through the origin (J), {body} "
-                     f"({len(P)} frequencies, one bed; interval from the fit)", f"{slope} J",
+                     f"({len(P)} frequenc{'y' if len(P) == 1 else 'ies'}, one bed; interval from "
+                     "the fit)", f"{slope} J",
                      k, judge_range(k, *about(slope)) if len(P) >= 2 else
                      ("one bed" if len(P) else "not run"), "{:.3f}")
             c = line_fit(P[:, 0], P[:, 3] / P[:, 3].mean()) if len(P) else Est([])
@@ -882,7 +883,7 @@ class Report:
             if both:
                 m = np.mean([b for _, b in both])
                 self.row(it, f"rft_over_dem_{model}", f"RFT ({model}) speed above the DEM's, mean "
-                         f"over {len(both)} amplitudes (one bed)", "≈ 25 %", None,
+                         f"over {len(both)} amplitude{'' if len(both) == 1 else 's'} (one bed)", "≈ 25 %", None,
                          ("within" if about(0.25)[0] <= m <= about(0.25)[1] else "outside")
                          + " (one bed)", ours=f"{100 * m:+.0f} %")
         if dem or rft:
@@ -998,8 +999,8 @@ def power_sd(r):
     return float(P[w].std()) if w.any() else 0.0
 
 
-VERDICTS = ["within", "outside", "unresolved", "one bed", "not run", "—", "denser: larger",
-            "denser: smaller", "no change resolved"]
+VERDICTS = ["within", "outside", "unresolved", "one bed", "not run", "no paper number",
+            "denser: larger", "denser: smaller", "no change resolved"]
 ITEMS = ["Fig. 3", "Fig. 4", "Fig. 5", "Figs. 6–7", "Fig. 8", "Fig. 9", "Figs. 10–11",
          "Fig. 12 / Table 3", "Table 2 / Fig. 2", "Speed vs A/λ"]
 
@@ -1051,7 +1052,8 @@ def markdown(rep, study, causes, out):
          "ratio bed by bed. One-bed rows say so.",
          "- Verdicts: **within** (the paper's value, read as a range, meets our interval), "
          "**outside**, **unresolved** (a sign or a difference our interval neither confirms nor "
-         "rules out), **one bed** (no interval; not judged), **not run**. A paper value given "
+         "rules out), **one bed** (no interval; not judged), **not run**, **no paper number** "
+         "(the paper shows the quantity without a value). A paper value given "
          f"as 'about x' is read as x ± {100 * ABOUT:.0f} %; Table 2's constants as ± 0.005.", ""]
     tally = {k: sum(1 for r in rep.rows if r[5].startswith(k)) for k in VERDICTS}
     L += ["Verdicts: " + ", ".join(f"{k} {v}" for k, v in tally.items() if v) + ".", ""]
