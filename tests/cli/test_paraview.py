@@ -58,6 +58,20 @@ for n in range(91, 120):
 if not display:
     sys.exit("could not start Xvfb")
 
+def pvpython(args):
+    """pvpython under the display. Its OpenGL probe (vtkXOpenGLRenderWindow::
+    CreateAWindow, before any file is read) aborts now and then under Xvfb on
+    this kind of machine (seen once in a CI run whose next run passed): that
+    abort, and only that, is retried twice, and said so."""
+    for attempt in range(3):
+        p = subprocess.run(["pvpython", *args], capture_output=True, text=True, timeout=600,
+                           env=dict(os.environ, DISPLAY=display))
+        if p.returncode != -6 or "CreateAWindow" not in p.stderr:
+            return p
+        print(f"note: pvpython's window probe aborted under Xvfb (try {attempt + 1} of 3)")
+    return p
+
+
 try:
     bed = f"{out}/bed"
     sandfish("run", f"{src}/tests/golden/bed.yaml", "-o", bed, "-q")
@@ -81,10 +95,8 @@ try:
                    f"{body}: orientations are unit quaternions ({segs} segments)")
         for reader in ("default", "legacy"):
             report, png = f"{run}/{reader}.json", f"{run}/{reader}.png"
-            p = subprocess.run(["pvpython", f"{src}/scripts/paraview_state.py", run, "--reader", reader,
-                                "--png", png, "--report", report, "--size", "800", "500"],
-                               capture_output=True, text=True, timeout=600,
-                               env=dict(os.environ, DISPLAY=display))
+            p = pvpython([f"{src}/scripts/paraview_state.py", run, "--reader", reader,
+                          "--png", png, "--report", report, "--size", "800", "500"])
             if p.returncode != 0 or not os.path.exists(report):
                 expect(False, f"{body}/{reader}: pvpython ran ({p.returncode}): {p.stderr[-1500:]}")
                 continue
@@ -115,9 +127,7 @@ try:
         p = subprocess.run([exe, "export", f"{run}/run.h5", f"{run}/run.pvd"], capture_output=True,
                            text=True)
         expect(p.returncode == 0, f"{body}: sandfish export run.h5 run.pvd ({p.stdout.strip()})")
-        p = subprocess.run(["pvpython", counter, f"{run}/run.pvd", f"{run}/pvd.json"],
-                           capture_output=True, text=True, timeout=600,
-                           env=dict(os.environ, DISPLAY=display))
+        p = pvpython([counter, f"{run}/run.pvd", f"{run}/pvd.json"])
         if p.returncode != 0:
             expect(False, f"{body}/pvd: pvpython ran ({p.returncode}): {p.stderr[-1500:]}")
             continue
