@@ -56,3 +56,60 @@ opt_rft_forward: >-
   from A/lambda 0.20 to 0.25 (docs/rft.md), and its vertex, 0.222, is a
   hair above "about 0.2" read as 0.18-0.22; the paper's own typical animal
   is A/lambda = 0.22.
+eta_U22: >-
+  The paper's number is the animal's (about 0.5); of its simulation it says
+  only that it "agreed well", and Fig. 3B draws the simulation as a bar
+  from the uniform to the tapered body that the text gives no value for. Our
+  uniform body is 14 % above 0.5. The relation the paper does state holds:
+  the forward RFT is 21 % above our DEM (row eta_rft_forward_U22), as the
+  paper's is about 20 % above its simulation, so our DEM and our RFT (Table
+  2's laws, docs/rft.md: eta 0.690) are high together. Candidates, untested:
+  the paper's simulated bar sits above 0.5 too (the figure cannot be read
+  here), or the bed: the paper's RFT constants are its own rod drags, and
+  ours are 2-5 % above Table 2 in the natural beds (Table 2 rows).
+eta_rft_3dof_U22: >-
+  The paper's RFT is the forward-only balance ("only motion in the forward
+  direction was considered"); that row (eta_rft_forward_U22) is within.
+  The 3-DOF model lets the body recoil and yaw (14 degrees at A/lambda
+  0.22, the DEM about 7 here), which costs 23 % of the speed (docs/rft.md),
+  so it falls below the DEM; the paper makes no claim about it.
+ymin0_U22: >-
+  0.23 is two segments (1/60 of the body each) beyond 0.22, the edge of
+  "near 0.2" read as 0.2 +- 10 %, and the same in every bed; the head-half
+  minimum (0.88) sits on the edge of its band too. The paper reads both off
+  Fig. 5D by eye. A minimum of y_RMS is where the yaw about the CoM cancels
+  the wave (the paper's reading, and our corr_yaw_min < 0), so it moves
+  with the CoM's position along the body and the yaw amplitude (about 7
+  degrees here against the paper's 9); not tested.
+rft_net_U22: >-
+  Along the DEM's own kinematics the empirical relations' body thrust is
+  the DEM's to 2 % (1.39-1.43 N against 1.41-1.43 N in beds 1-3): they do
+  not overestimate thrust here, where the paper found they did; the net is
+  negative because their head drag is 13 % above the DEM head's (1.59
+  against 1.41 N, row rft_head_U22), which is about the whole deficit. The
+  paper puts its thrust overestimate down to the slow rise of drag after a
+  segment reverses (Fig. 8); the oscillate stage measures that rise in our
+  beds (not run yet).
+rft_head_U22: >-
+  Table 2's head law is the steady drag of a rod's cap advancing at constant
+  speed into grains at rest. The swimming head yaws by about 7 degrees and
+  its speed swings by 127 % at 2 f, so a share of each stroke is spent where
+  the previous one has already moved the grains; a lower drag than the
+  steady law's is what that would give. Not tested: the head drag of the
+  swim against that of a rod cap oscillating at the head's speed history
+  (the drag_oscillate scene along x) would test it.
+rft_over_dem_forward: >-
+  The paper's two statements differ: its Fig. 3 text says the RFT
+  overpredicts eta "by about 20 %", its speed comparison "about 25 %"; +21 %
+  is within the first (row eta_rft_forward_U22) and 1.5 points below the
+  second's band. Only A/lambda = 0.22 has run in the DEM so far (the
+  amplitude stage has not), so this is one amplitude.
+rft_over_dem_3dof: >-
+  As eta_rft_3dof_U22: the paper's RFT is the forward balance; the 3-DOF
+  model's recoil and yaw cost it 23 % of the speed.
+rod_axial_caps_dense: >-
+  The denser beds' drag is higher on every face (+8 % broadside, +19 % on
+  the caps; docs/physics.md, 'The four paper beds'), as granular drag grows
+  with packing; the paper's law is measured at the natural pour's packing,
+  where the caps are within (rod_axial_caps_natural). This row is the cause
+  test, not a claim.
