@@ -113,3 +113,10 @@ rod_axial_caps_dense: >-
   with packing; the paper's law is measured at the natural pour's packing,
   where the caps are within (rod_axial_caps_natural). This row is the cause
   test, not a claim.
+yaw_U22: >-
+  7.1 degrees against about 9 (read as 8.1-9.9), in all four beds (6.7 to
+  7.6). The yaw is the body's turn about its CoM against the lateral forces'
+  torque, so it is set by the same lateral forces that set y_RMS and its
+  minima (ymin0_U22, also just outside); the 3-DOF RFT, with Table 2's laws,
+  yaws 14 degrees (docs/rft.md). Not tested; the tapered swims (not run yet)
+  give a second body.
