@@ -883,7 +883,8 @@ class Report:
             if both:
                 m = np.mean([b for _, b in both])
                 self.row(it, f"rft_over_dem_{model}", f"RFT ({model}) speed above the DEM's, mean "
-                         f"over {len(both)} amplitude{'' if len(both) == 1 else 's'} (one bed)", "≈ 25 %", None,
+                         f"over {len(both)} amplitude{'' if len(both) == 1 else 's'} (one bed)",
+                         "≈ 25 %", None,
                          ("within" if about(0.25)[0] <= m <= about(0.25)[1] else "outside")
                          + " (one bed)", ours=f"{100 * m:+.0f} %")
         if dem or rft:

@@ -71,11 +71,9 @@ int run_study(const std::string& path, const std::string& out, const std::string
       for (const auto& t : taken) std::printf("took %s\n", t.c_str());
     std::printf("took %zu finished run(s) from %zu other study folder(s), as hard links\n",
                 taken.size(), take_from.size());
-    // Planned again, so the estimates are scaled by the runs taken too.
-    if (!taken.empty()) {
-      plan = st::plan_study(s);
-      st::check_unchanged(plan, false);
-    }
+    // Planned again, so the estimates are scaled by the runs taken too (each
+    // taken run passed first_change, the comparison check_unchanged makes).
+    if (!taken.empty()) plan = st::plan_study(s);
   }
   if (!quiet) st::print_plan(plan, local, cores);
   st::write_plan(plan);

@@ -742,12 +742,9 @@ void check_unchanged(Plan& plan, bool replace) {
   for (auto& r : plan.runs) {
     const fs::path f = fs::path(r.dir) / "scene.yaml";
     if (!fs::exists(f) || r.state == RunState::New) continue;
-    std::ifstream in(f);
-    std::stringstream ss;
-    ss << in.rdbuf();
     Value old;
     try {
-      old = scene::parse_yaml(ss.str(), f.string());
+      old = scene::load_yaml_file(f.string());
     } catch (const SceneError&) {
       old = Value{};
     }
@@ -794,12 +791,8 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
       if (!it->is_directory() || !fs::exists(it->path() / "scene.yaml")) continue;
       if (it->path().extension() == ".taking") continue;  // a taking that failed part way
       if (run_state(it->path().string()) != RunState::Finished) continue;
-      std::ifstream in(it->path() / "scene.yaml");
-      std::stringstream ss;
-      ss << in.rdbuf();
       try {
-        found.push_back(
-            {it->path(), scene::parse_yaml(ss.str(), (it->path() / "scene.yaml").string())});
+        found.push_back({it->path(), scene::load_yaml_file((it->path() / "scene.yaml").string())});
       } catch (const SceneError&) {
         // A folder whose scene does not parse is no run to take.
       }
