@@ -16,10 +16,17 @@ p2p_U22: >-
 p2p_T22: >-
   As for the uniform body (p2p_U22).
 speed_taper: >-
-  The tapered head drags 31 % less, but the thin tail third (0.2 to 1.6 cm)
-  thrusts less by about as much (docs/swimming.md); the paper's Working
-  Model 2D body has stepped cuboid segments where ours are slices of the
-  mesh with inclined side faces (docs/swimmer.md).
+  The mechanism the paper names is there, and stronger: the tapered head
+  drags about a third less than the blunt one (row head_taper; the paper 18
+  %). But the tapered body's thrust is lower by as much (over a cycle thrust
+  balances drag: about 0.96 against 1.41 N), and the thin tail third (0.2
+  to 1.6 cm wide) is where it is lost (docs/swimming.md), so the speed
+  barely moves. The outline is the paper's (its widths and height,
+  docs/swimmer.md; its Fig. 9 text: the tapered part's surface is not
+  parallel to the axis, as ours is not). Untested candidate: the friction of
+  grains sliding along the inclined faces at both ends (row head_taper),
+  low in our beds as the rod's axial faces show, which would cut the tail's
+  thrust as it cuts the head's drag.
 power_taper: >-
   The lower head drag and the thin tail both cut the tapered body's power
   more than in the paper (docs/swimming.md); the same cause as speed_taper.
@@ -120,3 +127,27 @@ yaw_U22: >-
   minima (ymin0_U22, also just outside); the 3-DOF RFT, with Table 2's laws,
   yaws 14 degrees (docs/rft.md). Not tested; the tapered swims (not run yet)
   give a second body.
+eta_T22: >-
+  As eta_U22: the paper gives the animal's 0.5 and draws its simulation as
+  a bar from the uniform to the tapered body without a number. Our tapered
+  body is 2 % faster than our uniform one (row speed_taper), so it sits
+  above 0.5 by the uniform body's margin and a little more; the stated
+  relation, the forward RFT about 20 % above the DEM, holds for it too
+  (row eta_rft_forward_T22).
+eta_rft_3dof_T22: >-
+  As eta_rft_3dof_U22: the paper's RFT is the forward balance (row
+  eta_rft_forward_T22, within); the 3-DOF model's recoil and yaw cost it
+  speed, and the paper makes no claim about it.
+head_taper: >-
+  Our tapered head is the paper's "tapered segments on the head" (the last
+  sixth of the segments, width 1.6 to 0.2 cm over 2 cm, height 1.6 cm; the
+  net force on them along the snout axis) and drags about a third less than
+  the blunt head, against the paper's 18 %. The side faces of a taper push
+  grains aside at about 19 degrees to the axis where a flat head pushes them
+  ahead, and what they cost is largely friction of grains sliding along
+  them (body-grain mu 0.27, Table 1, as in the paper). Our sliding faces
+  drag less than the paper's: the rod's axial faces are 11 % below Table 2
+  (row rod_axial_faces_natural), and the friction regularisation moves them
+  most (slip_kappa 1: +23 % on the axial faces; docs/physics.md). A taper
+  that slides more easily than the paper's would save more of the blunt
+  head's drag. Not tested: the tapered swim at slip_kappa 1.
