@@ -464,13 +464,19 @@ class Report:
             runs = self.S.select("swims", **SWIMS[k])
             self.count(it, runs)
             prof[k] = [a for a in (self.S.analysed(r) for r in Study.done(runs)) if a]
-        for k in ("U22", "T22"):
+        # The paper's minima near 0.2 and 0.8 are of the two bodies it shows: the uniform
+        # at 0.22 (Fig. 5D) and the tapered at 0.16 entering at 22 degrees (Fig. 5C). The
+        # tapered body at 0.22 in the horizontal plane is not in Fig. 5: shown, not judged.
+        for k in ("U22", "T16", "T22"):
             mins = [local_minima(a["prof"]["s_segment"], a["prof"]["y_rms_m"]) for a in prof[k]]
             for j, target in enumerate((0.2, 0.8)):
                 e = Est([m[j] for m in mins])
+                shown = k != "T22"
                 self.row(it, f"ymin{j}_{k}", f"y_RMS minimum in the {'tail' if j == 0 else 'head'}"
-                         f" half (s/L from the tail), {LABEL[k]}", f"near {target}", e,
-                         judge_range(e, *about(target)), "{:.2f}")
+                         f" half (s/L from the tail), {LABEL[k]}",
+                         f"near {target}" if shown else "— (not in Fig. 5)", e,
+                         judge_range(e, *about(target)) if shown
+                         else "no paper number" if e.n else "not run", "{:.2f}")
         com = Est([np.interp(0.5, a["prof"]["s_segment"], a["prof"]["corr_y_com"])
                    for a in prof["U22"]])
         self.row(it, "corr_com_mid", "⟨y y_CoM⟩ / y_RMS² at mid-body, uniform 0.22",
