@@ -12,6 +12,9 @@ Body frame: x along the body axis from the tail tip (x = 0) to the snout
   rod_square_4cm.obj   1.6 x 1.6 x 4 cm square rod (drag experiments)
   rod_square_10cm.obj  1.6 x 1.6 x 10 cm square rod (oscillating rod)
   rod_cylinder_4cm.obj 1.6 cm diameter x 4 cm cylinder, 64 facets
+  rod_wedge_2cm.obj    the tapered body's head as a rod: 2 cm long, width
+                       1.6 -> 0.2 cm towards +x, height 1.6 cm (docs/drag.md)
+  rod_square_2cm.obj   1.6 x 1.6 x 2 cm, the blunt head's block beside it
 
 usage: /usr/bin/python3 scripts/make_meshes.py [OUT_DIR]
 """
@@ -58,6 +61,11 @@ def main(out):
                          (L, rect(tip, H))],
         "rod_square_4cm": [(0, rect(16, 16)), (40, rect(16, 16))],
         "rod_square_10cm": [(0, rect(16, 16)), (100, rect(16, 16))],
+        # The last sixth of the tapered body (L/6 = 2 cm), narrowing towards +x, the end that
+        # leads when the rod moves along its axis (drag.angle_deg 0), and a blunt block of the
+        # same length.
+        "rod_wedge_2cm": [(0, rect(W, H)), (L / 6, rect(tip, H))],
+        "rod_square_2cm": [(0, rect(W, H)), (L / 6, rect(W, H))],
     }
     circle = [(8 * math.cos(2 * math.pi * k / 64), 8 * math.sin(2 * math.pi * k / 64))
               for k in range(64)]
