@@ -16,9 +16,24 @@ the peak resident memory of the run and bytes per grain; then the growth:
 the log-log slope of the time per step against N, and the memory's linear
 fit (bytes per grain and fixed cost).
 
+With --swim TILES it times the swim instead, as the bed grows: the bed tiled
+nx x ny (one layer, so the same 10 cm depth on a larger floor: 1x1 is the
+paper bed), and in each the paper swim's window of scripts/bench_swim.py
+(the body at the scene's place, in the first copy) with each --margins
+active margin (0: every grain integrated); ms per DEM step by phase, the
+active grains at the window's end, and the growth of the step's cost with N.
+
 usage: /usr/bin/python3 scripts/bench_scaling.py BED.h5 [--sizes 20000,181469,1000000,4000000]
        [--threads 1,2] [--steps 200] [--rounds 1] [--work bench/work/scaling]
        [--sandfish build/sandfish] [--markdown] [--plot docs/img/scaling.png]
+       [--swim 1x1,2x1,2x2,3x3 --margins 0.02,0 --window 0.002]
+       [--prep 0.111,0.25 --prep-scene scenes/bed_paper_fast.yaml]
+
+With --prep FRACTIONS it times bed preparation instead: the scene (the fast
+paper bed) on floors of those fractions of its area (the same 10 cm depth
+and aspect), each prepared once on the last --threads; grains, steps to the
+end of the preparation, wall minutes and ns per grain-step. (BED.h5 is then
+not read.)
 
 e.g.  /usr/bin/python3 scripts/bench_scaling.py runs/bed_paper_fast/bed.h5
 (the bed: build/sandfish run scenes/bed_paper_fast.yaml).
@@ -31,10 +46,12 @@ import subprocess
 import sys
 
 import numpy as np
+import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import bench_dem  # noqa: E402
+import bench_swim  # noqa: E402
 import sandfish_tools as sf  # noqa: E402
 
 
@@ -75,6 +92,102 @@ def run(exe, bed_path, dt, steps, threads, work):
     return json.load(open(os.path.join(out, "summary.json"))), usage.ru_maxrss * 1024
 
 
+def prep_cost(a):
+    """Bed preparation on floors of the given fractions of the scene's."""
+    threads = int(a.threads.split(",")[-1])
+    scene = os.path.abspath(a.prep_scene)
+    check = subprocess.run([a.sandfish, "check", scene], capture_output=True, text=True, check=True)
+    size = yaml.safe_load(check.stdout)["container"]["size"]  # the scene as resolved
+    rows = []
+    for frac in (float(x) for x in a.prep.split(",")):
+        k = math.sqrt(frac)
+        box = [size[0] * k, size[1] * k, size[2]]
+        out = os.path.join(a.work, f"prep{frac:g}")
+        sets = [f"container.size=[{box[0]:.6g},{box[1]:.6g},{box[2]:.6g}]",
+                "output.checkpoint_interval=0"]
+        try:
+            s = sf.run(scene, out, sets=sets, threads=threads, sandfish=a.sandfish).summary
+        except sf.RunFailed as e:
+            sys.exit(f"{a.sandfish} failed:\n{e.tail}")
+        perf = s["performance"]
+        rows.append(dict(frac=frac, box=box, n=s["grains"], steps=s["time"]["steps"],
+                         sim=s["time"]["simulated_s"], wall=perf["loop_s"],
+                         ns=perf["ns_per_grain_step"]))
+        r = rows[-1]
+        print(f"floor {box[0]:.3f} x {box[1]:.3f} m ({frac:g} of the scene's): {r['n']:,} grains, "
+              f"{r['steps']:,} steps ({r['sim']:.3f} s), {r['wall'] / 60:.1f} min, "
+              f"{r['ns']:.1f} ns/grain-step", flush=True)
+    if a.markdown:
+        print("\n| floor (m) | grains | steps | simulated (s) | wall (min) | ns per grain-step |")
+        print("|---|---:|---:|---:|---:|---:|")
+        for r in rows:
+            print(f"| {r['box'][0]:.3f} × {r['box'][1]:.3f} | {r['n']:,} | {r['steps']:,} | "
+                  f"{r['sim']:.3f} | {r['wall'] / 60:.1f} | {r['ns']:.1f} |")
+    if len(rows) > 1:
+        n = np.array([r["n"] for r in rows], float)
+        slope = np.polyfit(np.log(n), np.log([r["wall"] for r in rows]), 1)[0]
+        print(f"\npreparation wall time grows as N^{slope:.3f} over {int(n[0]):,}-{int(n[-1]):,} "
+              f"grains ({threads} threads)")
+
+
+def swim_cost(a, bed):
+    """The paper swim's window in the bed tiled nx x ny, at each active margin."""
+    tiles = [tuple(int(k) for k in t.split("x")) for t in a.swim.split(",")]
+    margins = [float(x) for x in a.margins.split(",")]
+    threads = int(a.threads.split(",")[-1])
+    m = len(bed["r"])
+    rows = []
+    for nx, ny in tiles:
+        work = os.path.join(a.work, f"swim{nx}x{ny}")
+        os.makedirs(work, exist_ok=True)
+        path = os.path.join(work, "bed.h5")
+        b = tiled(bed, nx * ny * m, nx, ny)  # one layer: the paper bed's depth
+        bench_dem.write_sandfish_bed(b, path)
+        for margin in margins:
+            best = None
+            for _ in range(a.rounds):
+                try:
+                    row = bench_swim.one_run(a.sandfish, [f"swimmer.active_margin={margin:g}"], path,
+                                             a.window, threads, os.path.join(work, "run"))
+                except sf.RunFailed as e:
+                    sys.exit(f"{a.sandfish} failed:\n{e.tail}")
+                if best is None or row["total"] < best["total"]:
+                    best = row
+            best.update(tiles=f"{nx}x{ny}", margin=margin, floor=b["container"][:2].tolist())
+            rows.append(best)
+            print(f"{nx}x{ny}  N {best['grains']:>9,}  margin {margin:g} m  {best['total']:8.3f} ms/step  "
+                  f"active {best['active']:,}  " +
+                  "  ".join(f"{q} {best[q]:.3f}" for q in bench_swim.PHASES if q in best), flush=True)
+    print(f"\nms per DEM step, fastest of {a.rounds} round(s), {threads} threads, "
+          f"{rows[0]['steps']} steps ({a.window:g} s) of the paper swim")
+    # The phases include the run's set-up (the first force pass and neighbour build over the
+    # whole bed, before the region is made), the loop's total does not: a long enough window
+    # keeps that small.
+    cols = [q for q in ("pair", "integrate", "neighbor", "wall", "body", "multibody")
+            if any(q in r for r in rows)]
+    if a.markdown:
+        print("\n| tiles | floor (m) | grains | active margin | active at end | ms per step | "
+              + " | ".join(cols) + " | ns per grain-step | ns per active grain-step |")
+        print("|---|---|---:|---:|---:|---:|" + "---:|" * (len(cols) + 2))
+        for r in rows:
+            cells = " | ".join(f"{r.get(q, 0):.3f}" for q in cols)
+            per = 1e6 * r["total"]
+            margin = "none" if r["margin"] == 0 else f"{100 * r['margin']:g} cm"
+            print(f"| {r['tiles']} | {r['floor'][0]:.2f} × {r['floor'][1]:.2f} | {r['grains']:,} | "
+                  f"{margin} | {r['active']:,} | "
+                  f"{r['total']:.3f} | {cells} | {per / r['grains']:.1f} | {per / r['active']:.1f} |")
+    print()
+    for margin in margins:
+        rs = [r for r in rows if r["margin"] == margin]
+        if len(rs) < 2:
+            continue
+        n = np.array([r["grains"] for r in rs], float)
+        slope = np.polyfit(np.log(n), np.log([r["total"] for r in rs]), 1)[0]
+        fit = np.polyfit(n, [r["total"] for r in rs], 1)
+        print(f"margin {margin:g} m: the step grows as N^{slope:.3f} over {int(n[0]):,}-{int(n[-1]):,} "
+              f"grains; linear fit {fit[1]:.3f} ms + {1e6 * fit[0]:.3f} ns per grain")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("bed")
@@ -86,7 +199,16 @@ def main():
     ap.add_argument("--sandfish", default=os.path.join(ROOT, "build", "sandfish"))
     ap.add_argument("--markdown", action="store_true")
     ap.add_argument("--plot", default="")
+    ap.add_argument("--swim", default="", help="tilings nx x ny, e.g. 1x1,2x1,2x2,3x3")
+    ap.add_argument("--margins", default="0.02,0", help="active margins (m) for --swim")
+    ap.add_argument("--window", type=float, default=0.002, help="simulated seconds per --swim run")
+    ap.add_argument("--prep", default="", help="floor fractions for bed preparation, e.g. 0.111,0.25")
+    ap.add_argument("--prep-scene", default=os.path.join(ROOT, "scenes", "bed_paper_fast.yaml"))
     a = ap.parse_args()
+    if a.prep:
+        return prep_cost(a)
+    if a.swim:
+        return swim_cost(a, bench_dem.load_bed(a.bed))
     sizes = [int(x) for x in a.sizes.split(",")]
     threads = [int(x) for x in a.threads.split(",")]
     bed = bench_dem.load_bed(a.bed)
