@@ -16,17 +16,18 @@ p2p_U22: >-
 p2p_T22: >-
   As for the uniform body (p2p_U22).
 speed_taper: >-
-  The mechanism the paper names is there, and stronger: the tapered head
-  drags about a third less than the blunt one (row head_taper; the paper 18
-  %). But the tapered body's thrust is lower by as much (over a cycle thrust
-  balances drag: about 0.96 against 1.41 N), and the thin tail third (0.2
-  to 1.6 cm wide) is where it is lost (docs/swimming.md), so the speed
-  barely moves. The outline is the paper's (its widths and height,
-  docs/swimmer.md; its Fig. 9 text: the tapered part's surface is not
-  parallel to the axis, as ours is not). Untested candidate: the friction of
-  grains sliding along the inclined faces at both ends (row head_taper),
-  low in our beds as the rod's axial faces show, which would cut the tail's
-  thrust as it cuts the head's drag.
+  The mechanism the paper names is there, and larger: the tapered head
+  drags 32 % less than the blunt one (row head_taper, where the heads'
+  shapes alone give the paper's 17-22 %). But the tapered body's thrust is
+  lower by as much (over a cycle thrust balances drag: 0.96 against 1.41 N),
+  and the thin tail third (0.2 to 1.6 cm wide) is where it is lost
+  (docs/swimming.md), so the speed gains only 3 %. The outline is the
+  paper's (its widths and height, docs/swimmer.md; its Fig. 9 text: the
+  tapered part's surface is not parallel to the axis, as ours is not).
+  Untested candidate: the larger lateral swing of the tapered body (row
+  lat_taper, +180 %), which relieves its head (row head_taper) and may cost
+  its thin tail thrust; the paper describes the tail (near-zero force where
+  a segment moves along its axis) but gives no number to compare.
 power_taper: >-
   The lower head drag and the thin tail both cut the tapered body's power
   more than in the paper (docs/swimming.md); the same cause as speed_taper.
@@ -130,7 +131,7 @@ yaw_U22: >-
 eta_T22: >-
   As eta_U22: the paper gives the animal's 0.5 and draws its simulation as
   a bar from the uniform to the tapered body without a number. Our tapered
-  body is 2 % faster than our uniform one (row speed_taper), so it sits
+  body is 3 % faster than our uniform one (row speed_taper), so it sits
   above 0.5 by the uniform body's margin and a little more; the stated
   relation, the forward RFT about 20 % above the DEM, holds for it too
   (row eta_rft_forward_T22).
@@ -139,15 +140,25 @@ eta_rft_3dof_T22: >-
   eta_rft_forward_T22, within); the 3-DOF model's recoil and yaw cost it
   speed, and the paper makes no claim about it.
 head_taper: >-
-  Our tapered head is the paper's "tapered segments on the head" (the last
-  sixth of the segments, width 1.6 to 0.2 cm over 2 cm, height 1.6 cm; the
-  net force on them along the snout axis) and drags about a third less than
-  the blunt head, against the paper's 18 %. The side faces of a taper push
-  grains aside at about 19 degrees to the axis where a flat head pushes them
-  ahead, and what they cost is largely friction of grains sliding along
-  them (body-grain mu 0.27, Table 1, as in the paper). Our sliding faces
-  drag less than the paper's: the rod's axial faces are 11 % below Table 2
-  (row rod_axial_faces_natural), and the friction regularisation moves them
-  most (slip_kappa 1: +23 % on the axial faces; docs/physics.md). A taper
-  that slides more easily than the paper's would save more of the blunt
-  head's drag. Not tested: the tapered swim at slip_kappa 1.
+  The heads' shapes alone give the paper's saving; the swim doubles it.
+  scenes/studies/head_taper.yaml pushes the tapered head as a rod (a 2 cm
+  wedge, 1.6 to 0.2 cm wide, 1.6 cm high) and a blunt block of the same size
+  along the axis at the swim's depth through beds 1 and 2 (docs/drag.md,
+  'The tapered head'): the wedge drags 17.0 and 17.3 % less at 0.1 m/s and
+  18.8 and 21.7 % less at 0.2 m/s (the swimming head's mean speed), against
+  the paper's 18 %. In the swim the blunt head drags what the blunt block
+  does at 0.2 m/s (1.40-1.42 N in the four beds against 1.38 and 1.46 N),
+  but the tapered head drags 0.95-0.96 N against the wedge's 1.12 and
+  1.14 N. The tapered body's head swings sideways more than the blunt one
+  (lateral speed +180 %, row lat_taper; yaw 9.7 against 7.1 degrees). A
+  head swinging sideways loads its inclined faces unevenly, the one it
+  moves towards more and the other less (the paper's Fig. 9B: forces on
+  both sides contribute), while a flat cap meets the grains head-on
+  whatever the swing. The candidate is therefore the tapered head's larger
+  lateral motion. Not tested: a wedge pushed while it oscillates sideways
+  (the drag kind moves a rod at constant velocity or oscillates it, not
+  both). A
+  first version of the test, at slip_kappa 0.1 and 1, found the friction
+  regularisation no cause: the blunt block drags the same at 1 (1.18 and
+  1.12 N), and the wedge at 1 is refused by the energy guard during the
+  hold (docs/drag.md).
