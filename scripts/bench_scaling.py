@@ -72,6 +72,21 @@ def tiled(bed, n, nx=3, ny=3):
     return bench_dem.trim(big, n)
 
 
+def growth(rows, n_key, y_key):
+    """Over rows: N (array), the log-log slope of y against N, and y's linear fit in N."""
+    n = np.array([r[n_key] for r in rows], float)
+    y = np.array([r[y_key] for r in rows], float)
+    return n, np.polyfit(np.log(n), np.log(y), 1)[0], np.polyfit(n, y, 1)
+
+
+def groups(rows, key, values):
+    """(value, its rows) for each value that has at least two rows to fit."""
+    for v in values:
+        rs = [r for r in rows if r[key] == v]
+        if len(rs) >= 2:
+            yield v, rs
+
+
 def run(exe, bed_path, dt, steps, threads, work):
     """One run: (its summary, peak resident memory in bytes)."""
     scene = os.path.join(work, f"scaling_t{threads}.yaml")
@@ -124,8 +139,7 @@ def prep_cost(a):
             print(f"| {r['box'][0]:.3f} × {r['box'][1]:.3f} | {r['n']:,} | {r['steps']:,} | "
                   f"{r['sim']:.3f} | {r['wall'] / 60:.1f} | {r['ns']:.1f} |")
     if len(rows) > 1:
-        n = np.array([r["n"] for r in rows], float)
-        slope = np.polyfit(np.log(n), np.log([r["wall"] for r in rows]), 1)[0]
+        n, slope, _ = growth(rows, "n", "wall")
         print(f"\npreparation wall time grows as N^{slope:.3f} over {int(n[0]):,}-{int(n[-1]):,} "
               f"grains ({threads} threads)")
 
@@ -177,13 +191,8 @@ def swim_cost(a, bed):
                   f"{margin} | {r['active']:,} | "
                   f"{r['total']:.3f} | {cells} | {per / r['grains']:.1f} | {per / r['active']:.1f} |")
     print()
-    for margin in margins:
-        rs = [r for r in rows if r["margin"] == margin]
-        if len(rs) < 2:
-            continue
-        n = np.array([r["grains"] for r in rs], float)
-        slope = np.polyfit(np.log(n), np.log([r["total"] for r in rs]), 1)[0]
-        fit = np.polyfit(n, [r["total"] for r in rs], 1)
+    for margin, rs in groups(rows, "margin", margins):
+        n, slope, fit = growth(rs, "grains", "total")
         print(f"margin {margin:g} m: the step grows as N^{slope:.3f} over {int(n[0]):,}-{int(n[-1]):,} "
               f"grains; linear fit {fit[1]:.3f} ms + {1e6 * fit[0]:.3f} ns per grain")
 
@@ -247,14 +256,11 @@ def main():
                   f"{p.get('integrate', 0):.1f} | {p.get('wall', 0):.1f} | "
                   f"{p.get('neighbor', 0):.1f} | {r['rss'] / 2**20:.0f} | {r['rss'] / r['n']:.0f} |")
     print()
-    for t in threads:
-        rs = [r for r in rows if r["threads"] == t]
-        if len(rs) < 2:
-            continue
-        n = np.array([r["n"] for r in rs], float)
-        step = np.array([r["ns"] for r in rs]) * n  # ns per step
-        slope = np.polyfit(np.log(n), np.log(step), 1)[0]
-        mem = np.polyfit(n, [r["rss"] for r in rs], 1)
+    for t, rs in groups(rows, "threads", threads):
+        for r in rs:
+            r["ns_per_step"] = r["ns"] * r["n"]
+        n, slope, _ = growth(rs, "n", "ns_per_step")
+        mem = growth(rs, "n", "rss")[2]
         print(f"{t} thread(s): time per step grows as N^{slope:.3f} over {int(n[0]):,}-{int(n[-1]):,} "
               f"grains; memory {mem[0]:.0f} B per grain + {mem[1] / 2**20:.0f} MiB fixed")
     if a.plot:
