@@ -149,16 +149,16 @@ head_taper: >-
   the paper's 18 %. In the swim the blunt head drags what the blunt block
   does at 0.2 m/s (1.40-1.42 N in the four beds against 1.38 and 1.46 N),
   but the tapered head drags 0.95-0.96 N against the wedge's 1.12 and
-  1.14 N. The tapered body's head swings sideways more than the blunt one
-  (lateral speed +180 %, row lat_taper; yaw 9.7 against 7.1 degrees). A
+  1.14 N. The tapered body swings sideways more than the uniform one (the
+  CoM's lateral speed, RMS, +180 %, row lat_taper; yaw 9.7 against 7.1
+  degrees), and its head with it. A
   head swinging sideways loads its inclined faces unevenly, the one it
   moves towards more and the other less (the paper's Fig. 9B: forces on
   both sides contribute), while a flat cap meets the grains head-on
   whatever the swing. The candidate is therefore the tapered head's larger
   lateral motion. Not tested: a wedge pushed while it oscillates sideways
   (the drag kind moves a rod at constant velocity or oscillates it, not
-  both). A
-  first version of the test, at slip_kappa 0.1 and 1, found the friction
+  both). A first version of the test, at slip_kappa 0.1 and 1, found the friction
   regularisation no cause: the blunt block drags the same at 1 (1.18 and
   1.12 N), and the wedge at 1 is refused by the energy guard during the
   hold (docs/drag.md).
