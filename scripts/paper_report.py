@@ -35,6 +35,7 @@ read as x +/- 0.005 (their last digit).
 import argparse
 import json
 import os
+import re
 import sys
 
 import h5py
@@ -91,7 +92,11 @@ class Est:
         m = form.format(scale * self.mean)
         if not np.isfinite(self.half):
             return f"{m} (n = 1)"
-        return f"{m} ± {form.replace('+', '').format(scale * self.half)} (n = {self.n})"
+        h = form.replace('+', '').format(scale * self.half)
+        if self.half > 0 and not any(c in "123456789" for c in h.split(" ")[0]):
+            # An interval narrower than the format's last digit: one significant figure.
+            h = re.sub(r"\{:[^}]*\}", "{:.1g}", form).format(scale * self.half)
+        return f"{m} ± {h} (n = {self.n})"
 
 
 def welch(a, b):
