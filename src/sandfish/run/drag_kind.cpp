@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "sandfish/body/mesh.hpp"
 #include "sandfish/body/segments.hpp"
@@ -47,8 +48,8 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const Stat
   con.line(fmt::format(
       "Rod {} ({:.3g} x {:.3g} x {:.3g} m) with its axis {:.4g} m deep (bed surface at {:.4g} "
       "m); {} grains overlapping it removed, {} left",
-      c_.rod, seg.length, seg.width, seg.height, c_.depth, st.surface_height, removed,
-      e.grains().size()));
+      std::filesystem::path(c_.mesh).stem().string(), seg.length, seg.width, seg.height, c_.depth,
+      st.surface_height, removed, e.grains().size()));
   check_active_margin(s, "drag.active_margin", c_.active_margin, e);
   if (c_.active_margin > 0) e.set_active_region(region_around(poses_, reach_, c_.active_margin));
 }
@@ -188,6 +189,7 @@ void DragRod::record(io::H5mdFile& h5, std::int64_t step, double t) {
 json DragRod::summary() const {
   json j;
   j["rod"] = c_.rod;
+  j["mesh"] = c_.mesh;  // the rod's mesh: rod_<rod>.obj, or drag.mesh where given
   j["motion"] = c_.motion;
   j["depth_m"] = c_.depth;
   j["max_overlap_over_diameter"] = max_overlap_;
