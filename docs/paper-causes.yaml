@@ -162,3 +162,30 @@ head_taper: >-
   regularisation no cause: the blunt block drags the same at 1 (1.18 and
   1.12 N), and the wedge at 1 is refused by the energy guard during the
   hold (docs/drag.md).
+body_1: >-
+  Along the axis our long faces rub as Table 2's law does (F-par at 0
+  degrees: 0.50 against C_F + C_L = 0.56 N, row rod_axial_faces_natural),
+  but at oblique angles F-par stays flat to 30 degrees and falls after
+  (0.49 N at 45 degrees in bed 1) where the law's rises to 1.1 N near 35
+  degrees (docs/drag.md, 'Paper scale: force laws'). So C_F and C_L split
+  differently (bed 1: 0.88 and -0.38 against 2.30 and -1.74). The friction
+  regularisation raises the axial faces by 23 % at slip_kappa 1, not by
+  the factor of two the oblique angles need; cause not known.
+body_2: >-
+  See body_1: the same fit of F-par, whose sum C_F + C_L is the paper's
+  within 11 % and whose split is not.
+head_0: >-
+  Not identifiable: the head law's F-perp is C_S sin(atan(gamma sin psi')),
+  and both Table 2's gamma (0.14) and our points keep gamma sin psi' small,
+  where the law is C_S gamma sin psi' and only the product is fixed by the
+  data (row head_CSg: 2.72 N in bed 1 against the paper's 2.73). A free fit
+  trades C_S against gamma (bed 1: 1,720 N and 0.0016); the product is the
+  comparison (docs/drag.md).
+head_3: >-
+  See head_0: only C_S gamma is determined, and it is the paper's.
+head_1: >-
+  The caps' force across the axis is 0.1 N, a fifth to a half of Table 2's
+  head law (docs/drag.md, 'Paper scale: force laws'); C_F and C_L of the
+  head follow from it. Not tested further.
+head_2: >-
+  See head_1.
