@@ -336,6 +336,7 @@ class Report:
     def save(self, item, fig, name):
         os.makedirs(self.fig_dir, exist_ok=True)
         p = os.path.join(self.fig_dir, name + ".png")
+        fig.tight_layout()  # every figure: no panel's axis label over its neighbour
         fig.savefig(p + ".partial.png", dpi=150, bbox_inches="tight")
         os.replace(p + ".partial.png", p)
         plt.close(fig)
@@ -473,10 +474,10 @@ class Report:
         # at 0.22 (Fig. 5D) and the tapered at 0.16 entering at 22 degrees (Fig. 5C). The
         # tapered body at 0.22 in the horizontal plane is not in Fig. 5: shown, not judged.
         for k in ("U22", "T16", "T22"):
+            shown = k != "T22"
             mins = [local_minima(a["prof"]["s_segment"], a["prof"]["y_rms_m"]) for a in prof[k]]
             for j, target in enumerate((0.2, 0.8)):
                 e = Est([m[j] for m in mins])
-                shown = k != "T22"
                 self.row(it, f"ymin{j}_{k}", f"y_RMS minimum in the {'tail' if j == 0 else 'head'}"
                          f" half (s/L from the tail), {LABEL[k]}",
                          f"near {target}" if shown else "— (not in Fig. 5)", e,
