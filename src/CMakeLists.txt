@@ -28,6 +28,7 @@ add_library(sandfish_lib
   sandfish/run/vacuum.cpp
   sandfish/run/visual.cpp
   sandfish/run/rft_run.cpp
+  sandfish/run/recorded.cpp
   sandfish/run/swim_kind.cpp
   sandfish/run/drag_kind.cpp
   sandfish/run/placement.cpp

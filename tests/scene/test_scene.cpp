@@ -110,7 +110,7 @@ TEST(GoodScenes, ResolvedSceneRoundTrips) {
 }
 
 TEST(GoodScenes, ShippedScenesAreValid) {
-  // Swimming and drag scenes load a bed (RFT-along scenes a swim run) that
+  // Swimming and drag scenes load a bed (RFT-along and replay scenes a swim run) that
   // another scene writes under runs/, absent on a fresh clone: those scenes
   // are validated with the file pointed at a small bed this test writes, so
   // every other key of every shipped scene is still checked.
@@ -129,11 +129,18 @@ TEST(GoodScenes, ShippedScenesAreValid) {
   for (const auto& entry : fs::directory_iterator(fs::path(kSrc) / "scenes")) {
     if (entry.path().extension() != ".yaml") continue;
     ++files;
+    // Each input under runs/ in turn (a replay reads a bed and a swim run).
+    std::vector<std::string> sets;
     std::string e = error_of(entry.path().string());
-    if (e.find("bed.file: file '../runs/") != std::string::npos)
-      e = error_of(entry.path().string(), {"bed.file=" + bed});
-    else if (e.find("rft.kinematics: file '../runs/") != std::string::npos)
-      e = error_of(entry.path().string(), {"rft.kinematics=" + bed});
+    for (bool more = true; more;) {
+      more = false;
+      for (const char* key : {"bed.file", "rft.kinematics", "drag.kinematics"})
+        if (e.find(std::string(key) + ": file '../runs/") != std::string::npos) {
+          sets.push_back(std::string(key) + "=" + bed);
+          e = error_of(entry.path().string(), sets);
+          more = true;
+        }
+    }
     EXPECT_EQ(e, "(no error)") << entry.path();
     ++n;
   }

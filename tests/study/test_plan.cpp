@@ -174,6 +174,53 @@ TEST(StudyPlan, ChangedStudyIsRefusedNamingTheKey) {
   EXPECT_FALSE(fs::exists(fs::path(p.runs[0].dir) / "summary.json"));
 }
 
+// A stage that cannot vary another stage's keys (a rod replaying a swim has
+// no swimmer section) picks its input runs with match.<key>: each run reads
+// the one swim whose <key>s have its values, and its scene has no such key.
+// Leaving one of the swims' keys out matches two swims, which is refused.
+TEST(StudyPlan, MatchKeysPickTheInputRun) {
+  const std::string out = out_dir("match");
+  const std::string drag = out + "/replay.yaml";
+  write(drag,
+        "kind: drag\ntime: {duration: 0.1}\nbed: {file: none.h5}\n"
+        "drag: {motion: replay, kinematics: none.h5}\n");
+  auto text = [&](const std::string& grid) {
+    return two_stage_text(out) + "  - name: replays\n    scene: " + drag +
+           "\n    inputs: {bed.file: beds/bed.h5, drag.kinematics: swims/run.h5}\n    grid: " +
+           grid +
+           "\n    zip: {match.swimmer.depth: [0.004, 0.006], match.swimmer.a_over_lambda: "
+           "[0.2, 0.3]}\n";
+  };
+  const Plan p = plan_study(study_from_text(
+      text("{match.swimmer.body: [uniform, tapered], match.swimmer.frequency: [8]}"), "m.yaml"));
+  ASSERT_EQ(p.runs.size(), 2u + 16u + 8u);
+  int replays = 0;
+  for (const auto& r : p.runs) {
+    if (r.stage != 2) continue;
+    ++replays;
+    ASSERT_EQ(r.needs.size(), 2u);
+    const PlannedRun& swim = p.runs[r.needs[1]];
+    EXPECT_EQ(swim.seed, r.seed);
+    // The same point: the swim's label is the replay's (the match keys' last parts).
+    const std::string label = r.id.substr(r.id.find('/') + 1);
+    EXPECT_EQ(swim.id, "swims/" + label);
+    EXPECT_NE(label.find("frequency=8"), std::string::npos) << label;
+    EXPECT_NE(r.scene_yaml.find("kinematics: " + swim.dir + "/run.h5"), std::string::npos)
+        << r.scene_yaml;
+    EXPECT_EQ(r.scene_yaml.find("swimmer"), std::string::npos) << r.scene_yaml;
+  }
+  EXPECT_EQ(replays, 8);
+  const std::string two = error_of(
+      [&] { plan_study(study_from_text(text("{match.swimmer.body: [uniform]}"), "m.yaml")); });
+  EXPECT_NE(two.find("matches 2 runs of stage 'swims'"), std::string::npos) << two;
+  const std::string typo = error_of(
+      [&] { plan_study(study_from_text(text("{match.swimmer.bdy: [uniform]}"), "m.yaml")); });
+  EXPECT_NE(typo.find("stages[2].grid.match.swimmer.bdy: not a scene key; did you mean "
+                      "'swimmer.body'"),
+            std::string::npos)
+      << typo;
+}
+
 // A run folder taken from another study (docs/studies.md): its input is a
 // hard link of the file this study plans to read, so it is no change; a
 // copy of the same bytes is another file, and is refused naming the key.

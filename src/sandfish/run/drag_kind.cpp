@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -9,11 +10,65 @@
 #include "sandfish/body/segments.hpp"
 #include "sandfish/dem/bed.hpp"
 #include "sandfish/errors.hpp"
+#include "sandfish/run/recorded.hpp"
 #include "sandfish/run/visual.hpp"
 #include "sandfish/wall_clock.hpp"
 
 namespace sandfish::run {
 using nlohmann::json;
+
+PlanarTrack::At PlanarTrack::at(double time) const {
+  const std::size_t m = t.size();
+  if (time <= t.front()) return {c.front(), v.front(), theta.front(), omega.front()};
+  if (time >= t.back()) return {c.back(), v.back(), theta.back(), omega.back()};
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin()) - 1;
+  const std::size_t j = std::min(i + 1, m - 1);
+  const double h = t[j] - t[i], u = (time - t[i]) / h;
+  // Cubic Hermite basis and its derivative (per unit u).
+  const double h00 = (2 * u - 3) * u * u + 1, h10 = ((u - 2) * u + 1) * u,
+               h01 = (3 - 2 * u) * u * u, h11 = (u - 1) * u * u;
+  const double d00 = 6 * u * (u - 1), d10 = (3 * u - 4) * u + 1, d01 = -d00, d11 = (3 * u - 2) * u;
+  At a{};
+  for (int d = 0; d < 3; ++d) {
+    a.c[d] = h00 * c[i][d] + h10 * h * v[i][d] + h01 * c[j][d] + h11 * h * v[j][d];
+    a.v[d] = (d00 * c[i][d] + d01 * c[j][d]) / h + d10 * v[i][d] + d11 * v[j][d];
+  }
+  a.theta = h00 * theta[i] + h10 * h * omega[i] + h01 * theta[j] + h11 * h * omega[j];
+  a.omega = (d00 * theta[i] + d01 * theta[j]) / h + d10 * omega[i] + d11 * omega[j];
+  return a;
+}
+
+PlanarTrack track_of(const RecordedSwim& r, std::size_t k0, std::size_t k1) {
+  PlanarTrack tr;
+  const double w = 1.0 / static_cast<double>(k1 - k0 + 1);
+  for (std::size_t i = 0; i < r.ns; ++i) {
+    std::array<double, 3> c{0, 0, 0}, v{0, 0, 0};
+    double om = 0;
+    for (std::size_t k = k0; k <= k1; ++k)
+      for (int d = 0; d < 3; ++d) {
+        c[d] += w * r.P[(i * r.n + k) * 3 + d];
+        v[d] += w * r.V[(i * r.n + k) * 3 + d];
+      }
+    if (!r.W.empty())
+      for (std::size_t k = k0; k <= k1; ++k) om += w * r.W[i * r.n + k];
+    const double* a = &r.P[(i * r.n + k0) * 3];
+    const double* b = &r.P[(i * r.n + k1) * 3];
+    double th = std::atan2(b[1] - a[1], b[0] - a[0]);
+    if (i > 0) th += 2 * M_PI * std::round((tr.theta.back() - th) / (2 * M_PI));  // unwrap
+    tr.t.push_back(r.T[i]);
+    tr.c.push_back(c);
+    tr.v.push_back(v);
+    tr.theta.push_back(th);
+    tr.omega.push_back(om);
+  }
+  if (r.W.empty())  // the heading's rate by central differences (one-sided at the ends)
+    for (std::size_t i = 0; i < r.ns; ++i) {
+      const std::size_t a = i ? i - 1 : 0, b = std::min(i + 1, r.ns - 1);
+      tr.omega[i] = b > a ? (tr.theta[b] - tr.theta[a]) / (tr.t[b] - tr.t[a]) : 0.0;
+    }
+  return tr;
+}
 
 DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const StateMap* restore)
     : s_(s), c_(*s.drag) {
@@ -29,15 +84,29 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const Stat
   axis_ = {std::cos(a), std::sin(a), 0};
   layer_ = std::make_unique<contact::BodyContactLayer>(rod, e.params().material(s.material.mu_bp));
   poses_[0].R = {axis_, contact::V3{-axis_[1], axis_[0], 0}, contact::V3{0, 0, 1}};
+  if (c_.motion == "replay") {
+    mid_offset_ = 0.5 * (seg.x0 + seg.x1) - seg.com[0];
+    load_replay(s, con);
+  }
   if (restore) {
     check_active_margin(s, "drag.active_margin", c_.active_margin, e);
-    this->restore(*restore);  // the restored engine has its region
+    this->restore(*restore);                        // the restored engine has its region
+    if (c_.motion == "replay") set_pose(e.time());  // the heading and its rate
     return;
   }
   // The surface as the bed kind measures it (bins of the smallest diameter).
   const dem::BedStats st = dem::measure_bed(e, smallest_diameter(e));
   p0_ = {c_.position[0], c_.position[1], st.surface_height - c_.depth};
-  if (p0_[2] - 0.5 * seg.height < 0)
+  if (c_.motion == "replay") {
+    double zmin = track_.c[0][2];
+    for (const auto& c : track_.c) zmin = std::min(zmin, c[2]);
+    if (zmin - 0.5 * seg.height < 0)
+      throw SceneError(s.resolved.at_path("drag.kinematics")->mark, "drag.kinematics",
+                       fmt::format("the replayed path's centre comes within {:.3g} m of the "
+                                   "floor, less than the rod's half height ({:.3g} m); replay "
+                                   "the swim in its own bed",
+                                   zmin, 0.5 * seg.height));
+  } else if (p0_[2] - 0.5 * seg.height < 0)
     throw SceneError(s.resolved.at_path("drag.depth")->mark, "drag.depth",
                      fmt::format("the rod's bottom would be {:.3g} m below the floor (bed surface "
                                  "at {:.4g} m); use a depth below {:.3g} m",
@@ -45,11 +114,20 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const Stat
                                  st.surface_height - 0.5 * seg.height));
   set_pose(e.time());
   const std::size_t removed = remove_overlapping(*layer_, e, poses_);
-  con.line(fmt::format(
-      "Rod {} ({:.3g} x {:.3g} x {:.3g} m) with its axis {:.4g} m deep (bed surface at {:.4g} "
-      "m); {} grains overlapping it removed, {} left",
-      std::filesystem::path(c_.mesh).stem().string(), seg.length, seg.width, seg.height, c_.depth,
-      st.surface_height, removed, e.grains().size()));
+  if (c_.motion == "replay")
+    con.line(fmt::format(
+        "Rod {} ({:.3g} x {:.3g} x {:.3g} m) replaying segments {}..{} of {} from its t = {:.4g} "
+        "s, its centre {:.4g} m deep at the start (bed surface at {:.4g} m); {} grains "
+        "overlapping it removed, {} left",
+        std::filesystem::path(c_.mesh).stem().string(), seg.length, seg.width, seg.height, link0_,
+        link1_, c_.kinematics, replay_t0_, st.surface_height - poses_[0].pos[2], st.surface_height,
+        removed, e.grains().size()));
+  else
+    con.line(fmt::format(
+        "Rod {} ({:.3g} x {:.3g} x {:.3g} m) with its axis {:.4g} m deep (bed surface at {:.4g} "
+        "m); {} grains overlapping it removed, {} left",
+        std::filesystem::path(c_.mesh).stem().string(), seg.length, seg.width, seg.height, c_.depth,
+        st.surface_height, removed, e.grains().size()));
   check_active_margin(s, "drag.active_margin", c_.active_margin, e);
   if (c_.active_margin > 0) e.set_active_region(region_around(poses_, reach_, c_.active_margin));
 }
@@ -97,8 +175,66 @@ void DragRod::restore(const StateMap& s) {
                                       q[i + 7], q[i + 8]});
 }
 
+void DragRod::load_replay(const scene::Scene& s, Console& con) {
+  const RecordedSwim r = read_recorded_swim(c_.kinematics, "drag.kinematics", 0, con);
+  auto mark = [&](const char* key) {
+    const scene::Value* v = s.resolved.at_path(key);
+    return v ? v->mark : SourceMark{s.resolved.mark.file, 0, 0};
+  };
+  const long n = static_cast<long>(r.n);
+  const long k0 = c_.first_link < 0 ? n + c_.first_link : c_.first_link;
+  const long k1 = c_.last_link < 0 ? n + c_.last_link : c_.last_link;
+  if (k0 < 0 || k0 >= n)
+    throw SceneError(mark("drag.first_link"), "drag.first_link",
+                     fmt::format("{} has segments 0..{}; first_link {} is not one of them (-1 "
+                                 "is the snout)",
+                                 c_.kinematics, n - 1, c_.first_link));
+  if (k1 <= k0 || k1 >= n)
+    throw SceneError(mark("drag.last_link"), "drag.last_link",
+                     fmt::format("last_link must name a segment of {} (0..{}) beyond first_link "
+                                 "(segment {}): the rod's heading is the chord between them",
+                                 c_.kinematics, n - 1, k0));
+  link0_ = static_cast<std::size_t>(k0);
+  link1_ = static_cast<std::size_t>(k1);
+  replay_t0_ = c_.replay_from < 0 ? r.actuation_start : c_.replay_from;
+  if (r.ns < 2 || replay_t0_ < r.T.front() || replay_t0_ >= r.T.back())
+    throw SceneError(mark("drag.replay_from"), "drag.replay_from",
+                     fmt::format("{} is recorded from t = {:.4g} to {:.4g} s; start the replay "
+                                 "inside that range",
+                                 c_.kinematics, r.T.empty() ? 0.0 : r.T.front(),
+                                 r.T.empty() ? 0.0 : r.T.back()));
+  const double t_end = replay_t0_ + std::max(0.0, s.time.duration - c_.start_time);
+  if (t_end > r.T.back() + 1e-9)
+    throw SceneError(
+        mark("time.duration"), "time.duration",
+        fmt::format("the replay would follow {} to its t = {:.4g} s, but it is "
+                    "recorded to {:.4g} s; use a duration of at most {:.4g} s "
+                    "(start_time + the recording after replay_from)",
+                    c_.kinematics, t_end, r.T.back(), c_.start_time + r.T.back() - replay_t0_));
+  track_ = track_of(r, link0_, link1_);
+  source_head_drag_ = r.D;
+}
+
 void DragRod::set_pose(double t) {
   auto& p = poses_[0];
+  if (c_.motion == "replay") {
+    const bool moving = t > c_.start_time;
+    const PlanarTrack::At a = track_.at(replay_t0_ + std::max(0.0, t - c_.start_time));
+    const double ct = std::cos(a.theta), st = std::sin(a.theta);
+    axis_ = {ct, st, 0};
+    const contact::V3 nrm{-st, ct, 0};
+    p.R = {axis_, nrm, contact::V3{0, 0, 1}};
+    // The chord's centre is the rod's mid-length: its COM sits mid_offset_
+    // along the axis from there (towards the wide end for a wedge).
+    const double w = moving ? a.omega : 0.0;
+    for (int d = 0; d < 3; ++d) {
+      p.pos[d] = a.c[d] - mid_offset_ * axis_[d];
+      p.vel[d] = moving ? a.v[d] - w * mid_offset_ * nrm[d] : 0.0;
+    }
+    p.omega = {0, 0, w};
+    move_ = axis_;
+    return;
+  }
   const double tm = std::max(0.0, t - c_.start_time);
   double x = 0, v = 0;
   if (t > c_.start_time) {
@@ -164,7 +300,10 @@ DragRod::Parts DragRod::parts() const {
   p.cap_perp = -sn * dot(fc, nrm);
   p.cap_z = fc[2];
   const double speed = std::sqrt(dot(v, v));
-  p.drag = speed > 0 ? -dot(L.force, v) / speed : 0.0;
+  // A replayed head's drag is against its axis, as a swim's head drag.
+  p.drag = c_.motion == "replay" ? -dot(L.force, axis_)
+           : speed > 0           ? -dot(L.force, v) / speed
+                                 : 0.0;
   p.lateral = -dot(L.force, move_);
   return p;
 }
@@ -197,18 +336,14 @@ json DragRod::summary() const {
   if (samples_.empty()) return j;
   if (c_.motion == "constant")
     constant_summary(j);
+  else if (c_.motion == "replay")
+    replay_summary(j);
   else
     oscillation_summary(j);
   return j;
 }
 
-// Constant speed: the mean resistive components over the window from
-// average_from of the path on.
-void DragRod::constant_summary(json& j) const {
-  const double t_end = samples_.back().first;
-  j["speed_m_s"] = c_.speed;
-  j["angle_deg"] = c_.angle_deg;
-  const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
+DragRod::Parts DragRod::mean_from(double from, std::size_t* count, double* drag_std) const {
   Parts m;
   std::size_t n = 0;
   double d2 = 0;
@@ -221,18 +356,64 @@ void DragRod::constant_summary(json& j) const {
     m.cap_perp += p.cap_perp;
     m.cap_z += p.cap_z;
     m.drag += p.drag;
+    m.lateral += p.lateral;
     d2 += p.drag * p.drag;
     ++n;
   }
   const double inv = n ? 1.0 / n : 0.0;
+  for (double* x : {&m.long_par, &m.long_perp, &m.long_z, &m.cap_par, &m.cap_perp, &m.cap_z,
+                    &m.drag, &m.lateral})
+    *x *= inv;
+  *count = n;
+  *drag_std = n ? std::sqrt(std::max(0.0, d2 * inv - m.drag * m.drag)) : 0.0;
+  return m;
+}
+
+namespace {
+void put_parts(json& j, double from, double t_end, double drag_std, const DragRod::Parts& m) {
   j["window_s"] = {from, t_end};
+  j["long_faces"] = {{"F_par_n", m.long_par}, {"F_perp_n", m.long_perp}, {"F_lift_n", m.long_z}};
+  j["end_caps"] = {{"F_par_n", m.cap_par}, {"F_perp_n", m.cap_perp}, {"F_lift_n", m.cap_z}};
+  j["drag_n"] = m.drag;
+  j["drag_std_n"] = drag_std;
+}
+}  // namespace
+
+// Constant speed: the mean resistive components over the window from
+// average_from of the path on.
+void DragRod::constant_summary(json& j) const {
+  const double t_end = samples_.back().first;
+  j["speed_m_s"] = c_.speed;
+  j["angle_deg"] = c_.angle_deg;
+  const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
+  std::size_t n = 0;
+  double sd = 0;
+  const Parts m = mean_from(from, &n, &sd);
   j["distance_m"] = c_.speed * (t_end - c_.start_time);
-  j["long_faces"] = {
-      {"F_par_n", m.long_par * inv}, {"F_perp_n", m.long_perp * inv}, {"F_lift_n", m.long_z * inv}};
-  j["end_caps"] = {
-      {"F_par_n", m.cap_par * inv}, {"F_perp_n", m.cap_perp * inv}, {"F_lift_n", m.cap_z * inv}};
-  j["drag_n"] = m.drag * inv;
-  j["drag_std_n"] = n ? std::sqrt(std::max(0.0, d2 * inv - m.drag * m.drag * inv * inv)) : 0.0;
+  put_parts(j, from, t_end, sd, m);
+}
+
+// Replay: the same means, the drag against the rod's axis; beside them the
+// source swim's head drag over the same stretch of its time (its samples'
+// mean), and where the window lies in the swim's time.
+void DragRod::replay_summary(json& j) const {
+  const double t_end = samples_.back().first;
+  const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
+  std::size_t n = 0;
+  double sd = 0;
+  const Parts m = mean_from(from, &n, &sd);
+  put_parts(j, from, t_end, sd, m);
+  const double a = replay_t0_ + (from - c_.start_time), b = replay_t0_ + (t_end - c_.start_time);
+  j["kinematics"] = c_.kinematics;
+  j["links"] = {link0_, link1_};
+  j["replay_window_s"] = {a, b};
+  double sum = 0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < track_.t.size(); ++i)
+    if (track_.t[i] >= a && track_.t[i] <= b) sum += source_head_drag_[i], ++k;
+  if (k) j["source_head_drag_n"] = sum / static_cast<double>(k);
+  const PlanarTrack::At pa = track_.at(a), pb = track_.at(b);
+  j["path_speed_m_s"] = b > a ? std::hypot(pb.c[0] - pa.c[0], pb.c[1] - pa.c[1]) / (b - a) : 0.0;
 }
 
 void DragRod::oscillation_summary(json& j) const {
@@ -287,6 +468,12 @@ void DragRod::summarize(json& summary, Console& con) const {
         dj["long_faces"]["F_par_n"].get<double>(), dj["long_faces"]["F_perp_n"].get<double>(),
         dj["end_caps"]["F_par_n"].get<double>(), dj["end_caps"]["F_perp_n"].get<double>(),
         dj["window_s"][0].get<double>(), dj["window_s"][1].get<double>()));
+  if (dj.contains("source_head_drag_n"))
+    con.line(
+        fmt::format("Replay: the swim's head drag over the same stretch of its motion, "
+                    "t = {:.3g}..{:.3g} s: {:.4g} N; the path's mean speed {:.4g} m/s",
+                    dj["replay_window_s"][0].get<double>(), dj["replay_window_s"][1].get<double>(),
+                    dj["source_head_drag_n"].get<double>(), dj["path_speed_m_s"].get<double>()));
   if (dj.contains("mean_rise_fraction"))
     con.line(fmt::format(
         "Oscillation: {} half-cycles, force reaches 90 % of its steady value after {:.3f} of a "

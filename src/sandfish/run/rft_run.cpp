@@ -9,6 +9,7 @@
 #include "sandfish/io/h5.hpp"
 #include "sandfish/io/h5md.hpp"
 #include "sandfish/rft/rft_swimming.hpp"
+#include "sandfish/run/recorded.hpp"
 #include "sandfish/run/setup.hpp"
 #include "sandfish/version.hpp"
 #include "sandfish/wall_clock.hpp"
@@ -17,54 +18,6 @@ namespace sandfish::run {
 using nlohmann::json;
 
 namespace {
-
-// A swim run's recorded segment kinematics and forces (rft.kinematics).
-struct Recorded {
-  std::vector<double> P, V, F, T, D, W;  // positions, velocities, forces (ns x n x 3), times,
-                                         // head drag, snout omega (may be empty)
-  size_t n = 0, ns = 0;                  // segments, samples
-  double actuation_start = 0;            // s
-  rft::V2 at(const std::vector<double>& a, size_t i, size_t k) const {
-    return {a[(i * n + k) * 3], a[(i * n + k) * 3 + 1]};
-  }
-};
-
-Recorded read_kinematics(RunContext& ctx, size_t segments) {
-  const std::string& src = ctx.s.rft->kinematics;
-  io::Handle f = io::open_file(src);
-  const std::string g = "/observables/swimmer/";
-  std::vector<hsize_t> dp, dv, dfc;
-  Recorded r;
-  try {
-    r.P = io::read_doubles(f.get(), g + "link_position/value", &dp);
-    r.V = io::read_doubles(f.get(), g + "link_velocity/value", &dv);
-    r.F = io::read_doubles(f.get(), g + "segment_force/value", &dfc);
-    r.T = io::read_doubles(f.get(), g + "link_position/time");
-    r.D = io::read_doubles(f.get(), g + "head_drag/value");
-  } catch (const IoError& e) {
-    throw IoError(
-        fmt::format("rft.kinematics: {} is not a swim run with segment kinematics "
-                    "(written by a `swim` scene of this version): {}",
-                    src, e.what()));
-  }
-  // Segment angular velocities (files before link_omega existed: the head cap
-  // then moves with the snout segment's centre).
-  try {
-    r.W = io::read_doubles(f.get(), g + "link_omega/value");
-  } catch (const IoError&) {
-    ctx.con.line("Note: no link_omega in " + src +
-                 "; the head cap moves with the snout segment's centre");
-  }
-  r.n = segments;
-  if (dp.size() != 3 || dp[1] != r.n || dv != dp || dfc != dp)
-    throw IoError(fmt::format("rft.kinematics: {} holds {} segments; the scene's swimmer has {}",
-                              src, dp.size() == 3 ? dp[1] : 0, r.n));
-  const scene::Value src_scene =
-      scene::parse_yaml(io::read_string(f.get(), "/parameters/scene"), src + ":/parameters/scene");
-  r.actuation_start = std::stod(src_scene.at_path("swimmer.actuation_start")->scalar);
-  r.ns = dp[0];
-  return r;
-}
 
 // Running sums of the comparison: lateral forces' moments, thrust, head drag.
 struct AlongSums {
@@ -75,7 +28,7 @@ struct AlongSums {
 
 // RFT's forces at sample i of the recorded kinematics beside the DEM's, into
 // the sums and run.h5.
-void along_sample(const Recorded& r, size_t i, const rft::SwimConfig& cfg, const rft::V2& ex,
+void along_sample(const RecordedSwim& r, size_t i, const rft::SwimConfig& cfg, const rft::V2& ex,
                   AlongSums& S, io::H5mdFile& h5) {
   const size_t n = r.n;
   std::vector<rft::V2> pos(n), vel(n), axis(n);
@@ -124,7 +77,8 @@ void along_sample(const Recorded& r, size_t i, const rft::SwimConfig& cfg, const
 RunResult rft_along(RunContext& ctx, const rft::SwimConfig& cfg) {
   const double t0 = wall_seconds();
   const std::string& src = ctx.s.rft->kinematics;
-  const Recorded r = read_kinematics(ctx, cfg.body.segments.size());
+  const RecordedSwim r =
+      read_recorded_swim(src, "rft.kinematics", cfg.body.segments.size(), ctx.con);
   const size_t n = r.n, ns = r.ns;
   // Forward axis: the mean link position's displacement over the window.
   size_t i0 = 0;

@@ -255,6 +255,14 @@ Scene build_scene(const Value& merged, const std::string& source) {
     c.start_time = num(*d, "start_time");
     c.average_from = num(*d, "average_from");
     c.active_margin = num(*d, "active_margin");
+    if (d->find("kinematics")) c.kinematics = need(*d, "kinematics").scalar;
+    c.first_link = static_cast<int>(num(*d, "first_link"));
+    c.last_link = static_cast<int>(num(*d, "last_link"));
+    c.replay_from = num(*d, "replay_from");
+    if (c.motion == "replay" && c.kinematics.empty())
+      throw SceneError(need(*d, "motion").mark, "drag.motion",
+                       "`replay` follows a recorded swim: set drag.kinematics to a swim run's "
+                       "run.h5");
     s.drag = c;
   }
   if (s.kind == "drag" && (!s.drag || !s.bed || s.grains || s.pour || s.swimmer))

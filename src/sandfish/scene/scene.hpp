@@ -84,6 +84,12 @@ struct DragCfg {
   double speed{}, angle_deg{}, heading_deg{};
   double amplitude{}, frequency{};
   double start_time{}, average_from{}, active_margin{};
+  // replay: the rod follows links first_link..last_link (negative: counted
+  // from the snout, -1 the snout) of the swim run `kinematics` (its run.h5)
+  // from its time replay_from (negative: its actuation start) on.
+  std::string kinematics;
+  int first_link{}, last_link{};
+  double replay_from{};
 };
 
 struct BedCfg {

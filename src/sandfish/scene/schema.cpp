@@ -430,9 +430,11 @@ Field build_schema() {
                   "Start position of the rod's centre (x, y; z is set by `depth`).")
                   .range(-10, 10)
                   .because("within the container's 10 m limit"),
-              choice("motion", {"constant", "oscillate"}, "constant",
+              choice("motion", {"constant", "oscillate", "replay"}, "constant",
                      "`constant`: velocity `speed` at `angle_deg` to the rod's axis; "
-                     "`oscillate`: lateral oscillation normal to the axis, y = A sin(2 pi f t)."),
+                     "`oscillate`: lateral oscillation normal to the axis, y = A sin(2 pi f t); "
+                     "`replay`: the recorded motion of some segments of a swim (`kinematics`, "
+                     "`first_link`, `last_link`, `replay_from`; docs/drag.md)."),
               num("speed", "0.01", "m/s", "Speed of the constant-velocity motion.")
                   .range(0, 100, true)
                   .because("impact speeds beyond 100 m/s break the Hertz law"),
@@ -456,6 +458,27 @@ Field build_schema() {
                   "Constant motion: the steady force is averaged from this fraction of the "
                   "run's moving time to its end (skips the start-up transient).")
                   .range(0, 0.99),
+              val("kinematics", Type::Path, "", "",
+                  "Replay: a swim run's run.h5. The rod's axis follows the chord from segment "
+                  "`first_link` to `last_link`, its centre their mean position (position, "
+                  "depth, speed, angle_deg and heading_deg are not used)."),
+              [] {
+                Field f = val("first_link", Type::Int, "-10", "",
+                              "Replay: the tail-most segment followed (0 the tail; negative "
+                              "counts from the snout, -1 the snout).");
+                f.range(-100000, 100000);
+                return f;
+              }(),
+              [] {
+                Field f = val("last_link", Type::Int, "-1", "",
+                              "Replay: the snout-most segment followed (as first_link).");
+                f.range(-100000, 100000);
+                return f;
+              }(),
+              num("replay_from", "-1", "s",
+                  "Replay: the swim's time at which the rod starts to follow it (at "
+                  "start_time); negative: the swim's actuation start.")
+                  .range(-1, 1e3),
               num("active_margin", "0.03", "m",
                   "Integrate only grains within this distance of the rod's box (the column "
                   "above included); 0 integrates every grain (docs/physics.md).")

@@ -61,7 +61,9 @@ Field build_study_schema() {
       key("inputs", Type::AnyMap, "",
           "Scene keys set to a file of an earlier stage's run, as `stage/file`: `{bed.file: "
           "beds/bed.h5}` gives each run the bed of the same seed (and of the same value of every "
-          "key both stages vary)."),
+          "key both stages vary). A `grid` or `zip` key `match.<key>` is not set in this stage's "
+          "scenes: it picks the input run whose `<key>` has that value (a rod replaying the "
+          "`swims` stage's heads: `{match.swimmer.body: [uniform, tapered]}`)."),
       key("per_seed", Type::Bool, "true",
           "One run per seed of `seeds` (the scene's `seed` key); false: one run per point with "
           "the scene's own seed."),
@@ -179,6 +181,9 @@ Value scalar(const std::string& text, const SourceMark& mark) {
   v.mark = mark;
   return v;
 }
+
+// A grid or zip key `match.<key>` selects input runs by their <key>.
+const std::string kMatch = "match.";
 
 // A scene key named in a study: it must exist in the scene schema.
 void check_scene_key(const std::string& k, const SourceMark& mark, const std::string& where,
@@ -420,7 +425,13 @@ Study build_study(const Value& raw, const std::string& file) {
       const std::string sect = g == grid ? ".grid" : ".zip";
       for (size_t k = 0; k < g->map.size(); ++k) {
         const std::string& gk = g->map[k].first;
-        check_scene_key(gk, g->key_marks[k], where + sect, false);
+        // match.<key>: not set in this stage's scenes; it picks the input
+        // runs whose <key> has this value (docs/studies.md, 'Inputs').
+        if (gk.rfind(kMatch, 0) == 0)
+          check_scene_key(gk.substr(kMatch.size()), g->key_marks[k], where + sect + ".match",
+                          false);
+        else
+          check_scene_key(gk, g->key_marks[k], where + sect, false);
         if (gk == "seed")
           throw SceneError(g->key_marks[k], where + sect + ".seed",
                            "seeds are varied by the study's 'seeds' list, not as a parameter");
@@ -637,7 +648,8 @@ Plan plan_study(const Study& st) {
         Value tree = base;
         for (size_t k = 0; k < stage.set.map.size(); ++k)
           set_at(tree, stage.set.map[k].first, stage.set.map[k].second, stage.set.key_marks[k]);
-        for (const auto& p : pt.params) set_at(tree, p.key, p.value, p.value.mark);
+        for (const auto& p : pt.params)
+          if (p.key.rfind(kMatch, 0) != 0) set_at(tree, p.key, p.value, p.value.mark);
         if (seed) set_at(tree, "seed", scalar(std::to_string(*seed), {st.file, 0, 0}), {});
         const SourceMark here{st.file, 0, 0};
         set_at(tree, "name", scalar(st.name + "/" + r.id, here), here);
@@ -654,7 +666,8 @@ Plan plan_study(const Study& st) {
             bool ok = true;
             for (const auto& op : st.stages[src].points[o.point].params)
               for (const auto& p : pt.params)
-                if (op.key == p.key && op.text != p.text && !scene::same_number(op.text, p.text))
+                if ((op.key == p.key || kMatch + op.key == p.key) && op.text != p.text &&
+                    !scene::same_number(op.text, p.text))
                   ok = false;
             if (ok) match.push_back(q);
           }
