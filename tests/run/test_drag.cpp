@@ -89,6 +89,10 @@ TEST(Drag, BroadsideExceedsAxialAndGrowsWithDepth) {
   EXPECT_GT(broad["drag_n"].get<double>(), axial["drag_n"].get<double>());
   EXPECT_GT(axial["end_caps"]["F_par_n"].get<double>(),
             axial["long_faces"]["F_par_n"].get<double>());
+  // Of the caps' axial force the leading one carries it all: the rear face
+  // trails in the rod's wake (measured -0.0007 N of 0.066 N; bound 10 %).
+  EXPECT_LT(std::abs(axial["tail_cap_F_axial_n"].get<double>()),
+            0.1 * axial["end_caps"]["F_par_n"].get<double>());
   // Deeper, more pressure, more drag.
   EXPECT_GT(deep["drag_n"].get<double>(), 1.3 * broad["drag_n"].get<double>());
 }

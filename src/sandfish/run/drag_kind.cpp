@@ -150,6 +150,7 @@ void DragRod::save(StateMap& s) const {
   s.put("rod.counters",
         {max_overlap_, static_cast<double>(contacts_), static_cast<double>(L.contacts)});
   s.put("rod.samples", std::move(samples));
+  s.put("rod.tail_cap_samples", tail_samples_);
 }
 
 void DragRod::restore(const StateMap& s) {
@@ -173,6 +174,9 @@ void DragRod::restore(const StateMap& s) {
   for (std::size_t i = 0; i + 9 <= q.size(); i += 9)
     samples_.emplace_back(q[i], Parts{q[i + 1], q[i + 2], q[i + 3], q[i + 4], q[i + 5], q[i + 6],
                                       q[i + 7], q[i + 8]});
+  // Checkpoints before the tail cap was split out: zeros for its samples.
+  tail_samples_ = s.has("rod.tail_cap_samples") ? s.vec("rod.tail_cap_samples")
+                                                : std::vector<double>(samples_.size(), 0.0);
 }
 
 void DragRod::load_replay(const scene::Scene& s, Console& con) {
@@ -267,7 +271,11 @@ void DragRod::step(dem::Engine* engine) {
   max_overlap_ = std::max(max_overlap_, st.max_overlap);
   e.finish_step();
   const double t2 = wall_seconds();
-  if (e.time() > c_.start_time) samples_.emplace_back(e.time(), parts());
+  if (e.time() > c_.start_time) {
+    samples_.emplace_back(e.time(), parts());
+    const auto& f = loads_[0].by_face[static_cast<int>(contact::FaceKind::TailCap)];
+    tail_samples_.push_back(-(f[0] * axis_[0] + f[1] * axis_[1] + f[2] * axis_[2]));
+  }
   e.times_mutable().measure += wall_seconds() - t2;
 }
 
@@ -369,6 +377,14 @@ DragRod::Parts DragRod::mean_from(double from, std::size_t* count, double* drag_
   return m;
 }
 
+double DragRod::tail_cap_from(double from) const {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < samples_.size() && i < tail_samples_.size(); ++i)
+    if (samples_[i].first >= from) sum += tail_samples_[i], ++n;
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
 namespace {
 void put_parts(json& j, double from, double t_end, double drag_std, const DragRod::Parts& m) {
   j["window_s"] = {from, t_end};
@@ -391,6 +407,7 @@ void DragRod::constant_summary(json& j) const {
   const Parts m = mean_from(from, &n, &sd);
   j["distance_m"] = c_.speed * (t_end - c_.start_time);
   put_parts(j, from, t_end, sd, m);
+  j["tail_cap_F_axial_n"] = tail_cap_from(from);
 }
 
 // Replay: the same means, the drag against the rod's axis; beside them the
@@ -403,6 +420,7 @@ void DragRod::replay_summary(json& j) const {
   double sd = 0;
   const Parts m = mean_from(from, &n, &sd);
   put_parts(j, from, t_end, sd, m);
+  j["tail_cap_F_axial_n"] = tail_cap_from(from);
   const double a = replay_t0_ + (from - c_.start_time), b = replay_t0_ + (t_end - c_.start_time);
   j["kinematics"] = c_.kinematics;
   j["links"] = {link0_, link1_};
@@ -463,11 +481,13 @@ void DragRod::summarize(json& summary, Console& con) const {
   if (dj.contains("drag_n"))
     con.line(fmt::format(
         "Drag: {:.4g} N (std {:.3g}); long faces F_par {:.4g} N, F_perp {:.4g} N; end caps "
-        "F_par {:.4g} N, F_perp {:.4g} N (mean over t = {:.3g}..{:.3g} s)",
+        "F_par {:.4g} N, F_perp {:.4g} N, of which the tail cap {:.4g} N against the axis (mean "
+        "over t = {:.3g}..{:.3g} s)",
         dj["drag_n"].get<double>(), dj["drag_std_n"].get<double>(),
         dj["long_faces"]["F_par_n"].get<double>(), dj["long_faces"]["F_perp_n"].get<double>(),
         dj["end_caps"]["F_par_n"].get<double>(), dj["end_caps"]["F_perp_n"].get<double>(),
-        dj["window_s"][0].get<double>(), dj["window_s"][1].get<double>()));
+        dj["tail_cap_F_axial_n"].get<double>(), dj["window_s"][0].get<double>(),
+        dj["window_s"][1].get<double>()));
   if (dj.contains("source_head_drag_n"))
     con.line(
         fmt::format("Replay: the swim's head drag over the same stretch of its motion, "

@@ -80,6 +80,8 @@ class DragRod : public Body {
   Parts mean_from(double from, std::size_t* n, double* drag_std) const;
   void constant_summary(nlohmann::json& j) const;
   void replay_summary(nlohmann::json& j) const;
+  // Mean force on the tail cap (the rear face) against the axis, samples at t >= from.
+  double tail_cap_from(double from) const;
   void load_replay(const scene::Scene& s, Console& con);
   void oscillation_summary(nlohmann::json& j) const;
 
@@ -98,6 +100,9 @@ class DragRod : public Body {
   std::size_t link0_ = 0, link1_ = 0;
   double replay_t0_ = 0, mid_offset_ = 0;
   std::vector<double> source_head_drag_;
+  // The tail cap's force against the axis at each sample (a wedge's wide
+  // rear face; a swimming head has the body there instead).
+  std::vector<double> tail_samples_;
   // Samples after start_time: t, Parts.
   std::vector<std::pair<double, Parts>> samples_;
 };
