@@ -15,6 +15,8 @@ Body frame: x along the body axis from the tail tip (x = 0) to the snout
   rod_wedge_2cm.obj    the tapered body's head as a rod: 2 cm long, width
                        1.6 -> 0.2 cm towards +x, height 1.6 cm (docs/drag.md)
   rod_square_2cm.obj   1.6 x 1.6 x 2 cm, the blunt head's block beside it
+  rod_square_4mm.obj   1.6 x 1.6 x 0.4 cm, the uniform body's last two segments
+                       (its snout cap replayed along their chord; docs/drag.md)
 
 usage: /usr/bin/python3 scripts/make_meshes.py [OUT_DIR]
 """
@@ -66,6 +68,7 @@ def main(out):
         # same length.
         "rod_wedge_2cm": [(0, rect(W, H)), (L / 6, rect(tip, H))],
         "rod_square_2cm": [(0, rect(W, H)), (L / 6, rect(W, H))],
+        "rod_square_4mm": [(0, rect(W, H)), (2 * L / 60, rect(W, H))],
     }
     circle = [(8 * math.cos(2 * math.pi * k / 64), 8 * math.sin(2 * math.pi * k / 64))
               for k in range(64)]

@@ -10,7 +10,7 @@
 # about what the tapered head drags in its swim. The swims and beds are the
 # paper study's; take them:
 #   build/sandfish study scenes/studies/head_replay.yaml --take-from runs/studies/paper
-# About 6 min a replay on 2 cores (4 per bed).
+# About 3.5 min a replay on 2 cores (5 per bed).
 name: head_replay
 seeds: [1, 2]
 threads: 2
@@ -33,6 +33,13 @@ stages:
     scene: ../drag_head_replay_blunt.yaml
     inputs: {bed.file: beds/bed.h5, drag.kinematics: swims/run.h5}
     grid: {match.swimmer.body: [uniform, tapered]}
+  # The uniform snout alone (its last two segments as a 4 mm block): does
+  # the cap's orientation, the snout's rather than a 2 cm chord's, account
+  # for the rigid block's higher cap drag?
+  - name: snout
+    scene: ../drag_head_replay_snout.yaml
+    inputs: {bed.file: beds/bed.h5, drag.kinematics: swims/run.h5}
+    grid: {match.swimmer.body: [uniform]}
 compare:
   - {stage: wedge, key: match.swimmer.body, a: tapered, b: uniform, paired: true}
   - {stage: blunt, key: match.swimmer.body, a: tapered, b: uniform, paired: true}
