@@ -126,8 +126,12 @@ yaw_U22: >-
   7.6). The yaw is the body's turn about its CoM against the lateral forces'
   torque, so it is set by the same lateral forces that set y_RMS and its
   minima (ymin0_U22, also just outside); the 3-DOF RFT, with Table 2's laws,
-  yaws 14 degrees (docs/rft.md). Not tested; the tapered swims (not run yet)
-  give a second body.
+  yaws 14 degrees (docs/rft.md). The paper gives one excursion, "about 9
+  degrees", for both bodies; our tapered body yaws 9.7 +- 0.7 degrees (row
+  yaw_T22, within), so the pair brackets it and the uniform body is the one
+  that yaws less. Its head is a flat cap that meets the grains head-on
+  (1.41 N, against the tapered head's 0.96 N), and the larger drag ahead of
+  the CoM resists the turn; not tested.
 eta_T22: >-
   As eta_U22: the paper gives the animal's 0.5 and draws its simulation as
   a bar from the uniform to the tapered body without a number. Our tapered

@@ -4,12 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <iostream>
 #include <numbers>
 
+#include "../recording.hpp"
 #include "sandfish/body/mesh.hpp"
 #include "sandfish/body/segments.hpp"
 #include "sandfish/rft/rft.hpp"
 #include "sandfish/rft/rft_swimming.hpp"
+#include "sandfish/run/runner.hpp"
+#include "sandfish/scene/scene.hpp"
 
 using namespace sandfish;
 using rft::V2;
@@ -152,4 +157,38 @@ TEST(RftAlong, ElementsFromKinematicsMatchTheGaitsElements) {
   EXPECT_NEAR(els[n].vel[1], ref[n].vel[1], 1e-6);
   EXPECT_NEAR(b.f[n][0], a.f[n][0], 1e-6);
   EXPECT_NEAR(b.f[n][1], a.f[n][1], 1e-6);
+}
+
+// End to end (kind rft with rft.kinematics): a uniform body recorded moving
+// straight along its axis at 0.1 m/s. Every long face then slides along the
+// axis (psi = 0: F_par = C_F + C_L = 0.56 N per 4 cm rod) and the snout cap
+// advances face-on (the cap's psi = 90 degrees: C_S sin(atan(gamma)) =
+// 19.52 sin(atan 0.14) = 2.7065 N), both at the axis depth 4.7 cm over the
+// laws' 7.6 cm: body drag 0.56 x (12 cm / 4 cm) x 47/76 = 1.0389 N (thrust
+// -1.0389 N), head drag 2.7065 x 47/76 = 1.6737 N. The recording's own head
+// drag (0.7 N) comes back as the DEM's.
+TEST(RftAlong, StraightRecordingGivesTheLawsAtZeroAngle) {
+  const std::string out = std::string(SANDFISH_TEST_OUT) + "/rft_along_straight";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const auto rec = test::record(
+      0.1, 1e-3, 60, 0.002,
+      [](double t) {
+        return test::PathPoint{{0.1 + 0.1 * t, 0.075, 0.05}, {0.1, 0, 0}, 0, 0};
+      },
+      true, 0.7);
+  test::write_recording(out + "/swim.h5", rec);
+  const auto s = scene::scene_from_text(
+      "kind: rft\nswimmer: {body: uniform}\nrft: {kinematics: " + out + "/swim.h5}\n", "rft");
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = out + "/run";
+  const auto sum = run::run_scene(s, opt).summary["rft_along"];
+  std::cout << sum.dump() << "\n";
+  const double scale = 0.047 / 0.076;
+  EXPECT_NEAR(sum["mean_head_drag_n"]["rft"].get<double>(),
+              19.52 * std::sin(std::atan(0.14)) * scale, 1e-9);
+  EXPECT_NEAR(sum["mean_body_thrust_n"]["rft"].get<double>(), -(2.30 - 1.74) * 3 * scale, 1e-9);
+  EXPECT_NEAR(sum["mean_head_drag_n"]["dem"].get<double>(), 0.7, 1e-12);
+  EXPECT_EQ(sum["samples"].get<int>(), 101);
 }

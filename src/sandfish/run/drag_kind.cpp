@@ -73,7 +73,7 @@ PlanarTrack track_of(const RecordedSwim& r, std::size_t k0, std::size_t k1) {
 DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const StateMap* restore)
     : s_(s), c_(*s.drag) {
   const body::SegmentedBody rod =
-      body::segment_body(body::load_mesh(c_.mesh, c_.scale, 0.005, 1.0), 1, 1.0);
+      body::segment_body(body::load_mesh(c_.mesh, c_.scale, 0.002, 1.0), 1, 1.0);
   const auto& seg = rod.segments[0];
   reach_ = 0.5 * std::hypot(seg.length, seg.width, seg.height);
   const double deg = M_PI / 180;
