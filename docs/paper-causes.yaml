@@ -17,17 +17,19 @@ p2p_T22: >-
   As for the uniform body (p2p_U22).
 speed_taper: >-
   The mechanism the paper names is there, and larger: the tapered head
-  drags 32 % less than the blunt one (row head_taper, where the heads'
-  shapes alone give the paper's 17-22 %). But the tapered body's thrust is
-  lower by as much (over a cycle thrust balances drag: 0.96 against 1.41 N),
-  and the thin tail third (0.2 to 1.6 cm wide) is where it is lost
-  (docs/swimming.md), so the speed gains only 3 %. The outline is the
-  paper's (its widths and height, docs/swimmer.md; its Fig. 9 text: the
-  tapered part's surface is not parallel to the axis, as ours is not).
-  Untested candidate: the larger lateral swing of the tapered body (row
-  lat_taper, +180 %), which relieves its head (row head_taper) and may cost
-  its thin tail thrust; the paper describes the tail (near-zero force where
-  a segment moves along its axis) but gives no number to compare.
+  drags 32 % less than the blunt one (row head_taper: the shapes' saving on
+  a swimming path, 30-31 % for rigid heads replaying either swim's head).
+  But the tapered body's thrust is lower by as much (over a cycle thrust
+  balances drag: 0.96 against 1.41 N), and the thin tail third (0.2 to
+  1.6 cm wide) is where it is lost (docs/swimming.md), so the speed gains
+  only 3 %. The outline is the paper's (its widths and height,
+  docs/swimmer.md; its Fig. 9 text: the tapered part's surface is not
+  parallel to the axis, as ours is not). The tapered body's larger lateral
+  swing (row lat_taper, +180 %) does not relieve its head (a wedge drags
+  the same on either body's head path, docs/drag.md); whether it costs the
+  thin tail thrust is untested. The paper describes the tail (near-zero
+  force where a segment moves along its axis) but gives no number to
+  compare.
 power_taper: >-
   The lower head drag and the thin tail both cut the tapered body's power
   more than in the paper (docs/swimming.md); the same cause as speed_taper.
@@ -99,13 +101,18 @@ rft_net_U22: >-
   segment reverses (Fig. 8); the oscillate stage measures that rise in our
   beds (not run yet).
 rft_head_U22: >-
-  Table 2's head law is the steady drag of a rod's cap advancing at constant
-  speed into grains at rest. The swimming head yaws by about 7 degrees and
-  its speed swings by 127 % at 2 f, so a share of each stroke is spent where
-  the previous one has already moved the grains; a lower drag than the
-  steady law's is what that would give. Not tested: the head drag of the
-  swim against that of a rod cap oscillating at the head's speed history
-  (the drag_oscillate scene along x) would test it.
+  Table 2's head law describes a rigid head, and along the swim's path it
+  gives what a rigid head drags there. A 2 cm block replaying the uniform
+  head's recorded path in bed 1 drags 1.61 N on its cap, and a 4 mm block
+  following the snout's last two segments 1.54 N (scenes/studies/head_replay.yaml,
+  docs/drag.md, 'The heads replayed'), against the law's 1.59 N along the
+  same kinematics. The swimming head drags 1.41 N, 9-13 % below the rigid
+  ones on its own path. The law itself agrees with our rods (the head law's
+  C_S gamma 2.72 against Table 2's 2.73 in bed 1, row head_0). The
+  swimming head's smaller drag is a property of the swim, not of the law.
+  Candidates: the head bends with the wave and the body follows it, where a
+  rigid rod has the bed closing behind it; the swim's bed was held 0.3 s
+  around the whole body. Neither is tested.
 rft_over_dem_forward: >-
   The paper's two statements differ: its Fig. 3 text says the RFT
   overpredicts eta "by about 20 %", its speed comparison "about 25 %"; +21 %
@@ -144,28 +151,25 @@ eta_rft_3dof_T22: >-
   eta_rft_forward_T22, within); the 3-DOF model's recoil and yaw cost it
   speed, and the paper makes no claim about it.
 head_taper: >-
-  The heads' shapes alone give the paper's saving; the swim doubles it.
-  scenes/studies/head_taper.yaml pushes the tapered head as a rod (a 2 cm
-  wedge, 1.6 to 0.2 cm wide, 1.6 cm high) and a blunt block of the same size
-  along the axis at the swim's depth through beds 1 and 2 (docs/drag.md,
-  'The tapered head'): the wedge drags 17.0 and 17.3 % less at 0.1 m/s and
-  18.8 and 21.7 % less at 0.2 m/s (the swimming head's mean speed), against
-  the paper's 18 %. In the swim the blunt head drags what the blunt block
-  does at 0.2 m/s (1.40-1.42 N in the four beds against 1.38 and 1.46 N),
-  but the tapered head drags 0.95-0.96 N against the wedge's 1.12 and
-  1.14 N. The tapered body swings sideways more than the uniform one (the
-  CoM's lateral speed, RMS, +180 %, row lat_taper; yaw 9.7 against 7.1
-  degrees), and its head with it. A
-  head swinging sideways loads its inclined faces unevenly, the one it
-  moves towards more and the other less (the paper's Fig. 9B: forces on
-  both sides contribute), while a flat cap meets the grains head-on
-  whatever the swing. The candidate is therefore the tapered head's larger
-  lateral motion. Not tested: a wedge pushed while it oscillates sideways
-  (the drag kind moves a rod at constant velocity or oscillates it, not
-  both). A first version of the test, at slip_kappa 0.1 and 1, found the friction
-  regularisation no cause: the blunt block drags the same at 1 (1.18 and
-  1.12 N), and the wedge at 1 is refused by the energy guard during the
-  hold (docs/drag.md).
+  The shapes' saving on a swimming head's path, where the paper's 18 % is
+  what they save pushed straight. scenes/studies/head_taper.yaml pushes the
+  tapered head as a rod (a 2 cm wedge, 1.6 to 0.2 cm wide, 1.6 cm high) and
+  a blunt block of the same size along the axis at the swim's depth through
+  beds 1 and 2 (docs/drag.md, 'The tapered head'): the wedge drags 17.0 and
+  17.3 % less at 0.1 m/s and 18.8 and 21.7 % less at 0.2 m/s, the swimming
+  head's mean speed. scenes/studies/head_replay.yaml makes each rigid head
+  replay each swim's recorded head path (its last ten segments, drag over
+  the swims' second cycle) in bed 1 (docs/drag.md, 'The heads replayed'):
+  the wedge drags 1.21 and 1.25 N on the tapered and the uniform head's
+  paths, the block 1.77 and 1.78 N, 31 and 30 % less. The yaw and sway
+  raise the flat cap's drag by 28 % over the straight push and the wedge's
+  by 8-11 %, and the swims' heads differ by the same ratio (0.98 against
+  1.41 N, 0.70; the rigid heads 0.68-0.70). Either body's path gives the
+  same drags within 3 %, so the earlier candidate, the tapered body's
+  larger swing relieving its head, is refuted. Why the paper's swimming
+  heads differ by 18 % only is not settled: its heads may swing less than
+  ours (it gives a yaw of about 9 degrees for both bodies; ours 7.1 and
+  9.7), or its 18 % may be a straight-ahead comparison.
 body_1: >-
   Along the axis our long faces rub as Table 2's law does (F-par at 0
   degrees: 0.50 against C_F + C_L = 0.56 N, row rod_axial_faces_natural),
