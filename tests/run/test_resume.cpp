@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 
+#include "../recording.hpp"
 #include "sandfish/errors.hpp"
 #include "sandfish/io/h5.hpp"
 #include "sandfish/run/console.hpp"
@@ -201,6 +202,38 @@ TEST(Resume, DragOscillating) {
        "drag.depth=0.015", "drag.amplitude=0.004", "drag.frequency=25", "time.duration=0.05",
        "time.impact_speed=0.5", "time.steps_per_contact=25", "drag.active_margin=0.02"});
   check_resume("drag", s, {4400});  // while the rod moves (from t = 0.02 s)
+}
+
+// A replaying rod's heading and turning rate are recomputed from the
+// recording on resume (the checkpoint holds its pose and samples): a rod
+// circling and yawing (R = 3 cm at 0.1 m/s, yaw 0.2 rad at 25 Hz on top).
+TEST(Resume, DragReplayTurning) {
+  const std::string dir = std::string(SANDFISH_TEST_OUT) + "/resume_replay_src";
+  std::filesystem::create_directories(dir);
+  const double R = 0.03, W = 0.1 / R, Y = 2 * M_PI * 25;
+  test::write_recording(
+      dir + "/arc.h5",
+      test::record(
+          0.05, 1e-3, 10, 0.002,
+          [&](double t) {
+            return test::PathPoint{
+                {0.05 + R * std::sin(W * t), 0.025 + R - R * std::cos(W * t), 0.02},
+                {R * W * std::cos(W * t), R * W * std::sin(W * t), 0},
+                W * t + 0.2 * std::sin(Y * t),
+                W + 0.2 * Y * std::cos(Y * t)};
+          },
+          true));
+  const auto s = scene::scene_from_text(fmt::format(R"(
+kind: drag
+time: {{duration: 0.05, impact_speed: 0.5, steps_per_contact: 25}}
+bed: {{file: {}}}
+drag: {{scale: 0.0005, motion: replay, kinematics: {}/arc.h5, first_link: 0, start_time: 0.02,
+        active_margin: 0.02}}
+output: {{observables_interval: 0.001, thermo_interval: 0.01}}
+)",
+                                                    golden_bed(), dir),
+                                        "drag_replay");
+  check_resume("drag_replay", s, {4400});
 }
 
 // The Hertz-Mindlin law's contact history (contact/laws.hpp) is state too:
