@@ -10,7 +10,7 @@
 # about what the tapered head drags in its swim. The swims and beds are the
 # paper study's; take them:
 #   build/sandfish study scenes/studies/head_replay.yaml --take-from runs/studies/paper
-# About 3.5 min a replay on 2 cores (5 per bed).
+# About 3.5 min a replay on 2 cores (5 per bed, and the held snout in bed 1).
 name: head_replay
 seeds: [1, 2]
 threads: 2
@@ -39,6 +39,15 @@ stages:
   - name: snout
     scene: ../drag_head_replay_snout.yaml
     inputs: {bed.file: beds/bed.h5, drag.kinematics: swims/run.h5}
+    grid: {match.swimmer.body: [uniform]}
+  # The same snout held 0.3 s before it moves, as the swims' bodies are (the
+  # replays above are held 0.02 s): does the bed's settling around the head
+  # account for the rest of the rigid head's higher drag?
+  - name: snout_held
+    scene: ../drag_head_replay_snout.yaml
+    inputs: {bed.file: beds/bed.h5, drag.kinematics: swims/run.h5}
+    seeds: [1]
+    set: {drag.start_time: 0.3, time.duration: 0.8}
     grid: {match.swimmer.body: [uniform]}
 compare:
   - {stage: wedge, key: match.swimmer.body, a: tapered, b: uniform, paired: true}
