@@ -108,7 +108,8 @@ rft_head_U22: >-
   docs/drag.md, 'The heads replayed'), against the law's 1.59 N along the
   same kinematics. The swimming head drags 1.41 N, 9-13 % below the rigid
   ones on its own path. The law itself agrees with our rods (the head law's
-  C_S gamma 2.72 against Table 2's 2.73 in bed 1, row head_0). The
+  C_S gamma 2.66 +- 0.09 N over four beds against Table 2's 2.73, row
+  head_CSg). The
   swimming head's smaller drag is a property of the swim, not of the law.
   Candidates: the head bends with the wave and the body follows it, where a
   rigid rod has the bed closing behind it; the swim's bed was held 0.3 s
@@ -176,18 +177,22 @@ body_1: >-
   but at oblique angles F-par stays flat to 30 degrees and falls after
   (0.49 N at 45 degrees in bed 1) where the law's rises to 1.1 N near 35
   degrees (docs/drag.md, 'Paper scale: force laws'). So C_F and C_L split
-  differently (bed 1: 0.88 and -0.38 against 2.30 and -1.74). The friction
+  differently (four beds: 0.81 +- 0.13 and -0.29 +- 0.17 against 2.30 and
+  -1.74), while C_S and gamma are Table 2's (rows body_0, body_3). The friction
   regularisation raises the axial faces by 23 % at slip_kappa 1, not by
   the factor of two the oblique angles need; cause not known.
 body_2: >-
   See body_1: the same fit of F-par, whose sum C_F + C_L is the paper's
-  within 11 % and whose split is not.
+  within 8 % over the four beds (0.52 against 0.56 N) and whose split is
+  not.
 head_0: >-
   Not identifiable: the head law's F-perp is C_S sin(atan(gamma sin psi')),
   and both Table 2's gamma (0.14) and our points keep gamma sin psi' small,
   where the law is C_S gamma sin psi' and only the product is fixed by the
-  data (row head_CSg: 2.72 N in bed 1 against the paper's 2.73). A free fit
-  trades C_S against gamma (bed 1: 1,720 N and 0.0016); the product is the
+  data (row head_CSg: 2.66 +- 0.09 N over four beds against the paper's
+  2.73). A free fit
+  trades C_S against gamma (four beds: 1,300 +- 490 N and 0.0021); the
+  product is the
   comparison (docs/drag.md).
 head_3: >-
   See head_0: only C_S gamma is determined, and it is the paper's.
