@@ -18,7 +18,7 @@ p2p_T22: >-
 speed_taper: >-
   The mechanism the paper names is there, and larger: the tapered head
   drags 32 % less than the blunt one (row head_taper: the shapes' saving on
-  a swimming path, 30-31 % for rigid heads replaying either swim's head).
+  a swimming path, 28-31 % for rigid heads replaying either swim's head).
   But the tapered body's thrust is lower by as much (over a cycle thrust
   balances drag: 0.96 against 1.41 N), and the thin tail third (0.2 to
   1.6 cm wide) is where it is lost (docs/swimming.md), so the speed gains
@@ -103,17 +103,19 @@ rft_net_U22: >-
 rft_head_U22: >-
   Table 2's head law describes a rigid head, and along the swim's path it
   gives what a rigid head drags there. A 2 cm block replaying the uniform
-  head's recorded path in bed 1 drags 1.61 N on its cap, and a 4 mm block
-  following the snout's last two segments 1.54 N (scenes/studies/head_replay.yaml,
-  docs/drag.md, 'The heads replayed'), against the law's 1.59 N along the
-  same kinematics. The swimming head drags 1.41 N, 9-13 % below the rigid
-  ones on its own path. The law itself agrees with our rods (the head law's
+  head's recorded path in beds 1 and 2 drags 1.61 N on its cap, and a 4 mm
+  block following the snout's last two segments 1.52-1.54 N
+  (scenes/studies/head_replay.yaml, docs/drag.md, 'The heads replayed'),
+  against the law's 1.59 N along the same kinematics. The swimming head
+  drags 1.41-1.42 N, 6-12 % below the rigid ones on its own path; holding
+  the snout block 0.3 s before it moves, as the swims are held, changes
+  its cap's drag by 0.5 %. The law itself agrees with our rods (the head law's
   C_S gamma 2.66 +- 0.09 N over four beds against Table 2's 2.73, row
   head_CSg). The
   swimming head's smaller drag is a property of the swim, not of the law.
-  Candidates: the head bends with the wave and the body follows it, where a
-  rigid rod has the bed closing behind it; the swim's bed was held 0.3 s
-  around the whole body. Neither is tested.
+  The candidate left: the head bends with the wave and the body follows it
+  through the grains it has moved, where a rigid rod has the bed closing
+  behind it. Not tested.
 rft_over_dem_forward: >-
   The paper's two statements differ: its Fig. 3 text says the RFT
   overpredicts eta "by about 20 %", its speed comparison "about 25 %"; +21 %
@@ -160,14 +162,15 @@ head_taper: >-
   17.3 % less at 0.1 m/s and 18.8 and 21.7 % less at 0.2 m/s, the swimming
   head's mean speed. scenes/studies/head_replay.yaml makes each rigid head
   replay each swim's recorded head path (its last ten segments, drag over
-  the swims' second cycle) in bed 1 (docs/drag.md, 'The heads replayed'):
-  the wedge drags 1.21 and 1.25 N on the tapered and the uniform head's
-  paths, the block 1.77 and 1.78 N, 31 and 30 % less. The yaw and sway
-  raise the flat cap's drag by 28 % over the straight push and the wedge's
-  by 8-11 %, and the swims' heads differ by the same ratio (0.98 against
-  1.41 N, 0.70; the rigid heads 0.68-0.70). Either body's path gives the
-  same drags within 3 %, so the earlier candidate, the tapered body's
-  larger swing relieving its head, is refuted. Why the paper's swimming
+  the swims' second cycle) in beds 1 and 2 (docs/drag.md, 'The heads
+  replayed'): on either body's head path the wedge drags 28-31 % less than
+  the block (1.21-1.27 against 1.76-1.78 N). The yaw and sway raise the
+  flat cap's drag by 28 % over the straight push and the wedge's by 8-11 %
+  (bed 1). The swims' heads differ by the same ratio: 0.70 and 0.67 in
+  beds 1 and 2, where each rigid head on its own body's path gives 0.68
+  and 0.71. Either body's path gives the same drags within 3 %, so the
+  earlier candidate, the tapered body's larger swing relieving its head,
+  is refuted. Why the paper's swimming
   heads differ by 18 % only is not settled: its heads may swing less than
   ours (it gives a yaw of about 9 degrees for both bodies; ours 7.1 and
   9.7), or its 18 % may be a straight-ahead comparison.
