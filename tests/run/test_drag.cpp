@@ -49,6 +49,16 @@ output: {{observables_interval: 0.01, thermo_interval: 0.1}}
   return run::run_scene(s, opt).summary;
 }
 
+// A clean folder `out` with the swim regression test's small bed in it.
+std::string fresh_bed(const std::string& out) {
+  fs::remove_all(out);
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = out + "/bed";
+  run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
+  return out + "/bed/bed.h5";
+}
+
 json drag(const std::string& out, const std::string& bed, double angle, double depth) {
   const json sum =
       run_drag(out, fmt::format("drag_{}_{}", angle, depth), bed,
@@ -70,12 +80,7 @@ json drag(const std::string& out, const std::string& bed, double angle, double d
 
 TEST(Drag, BroadsideExceedsAxialAndGrowsWithDepth) {
   const std::string out = std::string(SANDFISH_TEST_OUT) + "/drag";
-  fs::remove_all(out);
-  run::RunOptions opt;
-  opt.quiet = true;
-  opt.out_dir = out + "/bed";
-  run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
-  const std::string bed = out + "/bed/bed.h5";
+  const std::string bed = fresh_bed(out);
   const json broad = drag(out, bed, 90, 0.010);
   const json axial = drag(out, bed, 0, 0.010);
   const json deep = drag(out, bed, 90, 0.020);
@@ -158,19 +163,14 @@ TEST(DragReplay, TrackFollowsAYawingCircleBetweenSamples) {
 
 // End to end in the small bed: a replay of a straight recording at constant
 // speed along the rod's axis is the constant-speed rod (the same poses to
-// rounding: measured drag difference 0.0 %, bound 1 %), and a replay that
+// rounding, so the same drags until the bed's chaos amplifies that), and a replay that
 // turns (a circle of R = 3 cm at 0.1 m/s, the heading along it, the rod
 // turning 29 degrees) closes the energy account as the constant path does
 // (the layer's input work is F . v at the contacts, so velocities that did
 // not match the poses' motion would leave a residual; bound 1 %).
 TEST(DragReplay, StraightReplayIsTheConstantRodAndATurnConservesEnergy) {
   const std::string out = std::string(SANDFISH_TEST_OUT) + "/drag_replay";
-  fs::remove_all(out);
-  run::RunOptions opt;
-  opt.quiet = true;
-  opt.out_dir = out + "/bed";
-  run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
-  const std::string bed = out + "/bed/bed.h5";
+  const std::string bed = fresh_bed(out);
   const json constant =
       run_drag(out, "constant", bed, "  speed: 0.1\n  angle_deg: 0\n  depth: 0.01");
   // Where the constant rod started (its centre; the square rod's COM is mid-length).
@@ -243,6 +243,8 @@ bed: {{file: {}}}
 drag: {{motion: replay, kinematics: {}/straight.h5, first_link: 0}}
 )",
                                            bed, out);
+  run::RunOptions opt;
+  opt.quiet = true;
   opt.out_dir = out + "/too_long";
   try {
     run::run_scene(scene::scene_from_text(too_long, "too_long"), opt);
