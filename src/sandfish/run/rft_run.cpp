@@ -79,6 +79,7 @@ RunResult rft_along(RunContext& ctx, const rft::SwimConfig& cfg) {
   const std::string& src = ctx.s.rft->kinematics;
   const RecordedSwim r =
       read_recorded_swim(src, "rft.kinematics", cfg.body.segments.size(), ctx.con);
+  if (r.W.empty()) ctx.con.line("(the head cap moves with the snout segment's centre)");
   const size_t n = r.n, ns = r.ns;
   // Forward axis: the mean link position's displacement over the window.
   size_t i0 = 0;

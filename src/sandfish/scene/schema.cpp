@@ -455,8 +455,9 @@ Field build_schema() {
                   "rod are removed at t = 0).")
                   .range(0, 1e3),
               num("average_from", "0.5", "",
-                  "Constant motion: the steady force is averaged from this fraction of the "
-                  "run's moving time to its end (skips the start-up transient).")
+                  "Constant motion and replay: the steady force is averaged from this "
+                  "fraction of the run's moving time to its end (skips the start-up "
+                  "transient).")
                   .range(0, 0.99),
               val("kinematics", Type::Path, "", "",
                   "Replay: a swim run's run.h5. The rod's axis follows the chord from segment "
