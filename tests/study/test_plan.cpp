@@ -219,6 +219,16 @@ TEST(StudyPlan, MatchKeysPickTheInputRun) {
                       "'swimmer.body'"),
             std::string::npos)
       << typo;
+  // A match key in a stage without inputs has nothing to pick.
+  const std::string alone = error_of([&] {
+    study_from_text("stages:\n  - name: a\n    scene: " + drag +
+                        "\n    grid: {match.swimmer.body: [uniform]}\n",
+                    "m.yaml");
+  });
+  EXPECT_NE(alone.find("m.yaml:4:12: stages[0].grid.match.swimmer.body: a match key picks the "
+                       "input run"),
+            std::string::npos)
+      << alone;
 }
 
 // A run folder taken from another study (docs/studies.md): its input is a

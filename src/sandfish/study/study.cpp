@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -420,6 +421,7 @@ Study build_study(const Value& raw, const std::string& file) {
     }
     const Value* grid = v.find("grid");
     const Value* zip = v.find("zip");
+    std::optional<std::pair<SourceMark, std::string>> match_key;  // the first match.<key>
     for (const Value* g : {grid, zip}) {
       if (!g) continue;
       const std::string sect = g == grid ? ".grid" : ".zip";
@@ -427,10 +429,11 @@ Study build_study(const Value& raw, const std::string& file) {
         const std::string& gk = g->map[k].first;
         // match.<key>: not set in this stage's scenes; it picks the input
         // runs whose <key> has this value (docs/studies.md, 'Inputs').
-        if (gk.rfind(kMatch, 0) == 0)
+        if (gk.rfind(kMatch, 0) == 0) {
           check_scene_key(gk.substr(kMatch.size()), g->key_marks[k], where + sect + ".match",
                           false);
-        else
+          if (!match_key) match_key.emplace(g->key_marks[k], where + sect + "." + gk);
+        } else
           check_scene_key(gk, g->key_marks[k], where + sect, false);
         if (gk == "seed")
           throw SceneError(g->key_marks[k], where + sect + ".seed",
@@ -462,6 +465,10 @@ Study build_study(const Value& raw, const std::string& file) {
         }
         st.inputs.push_back(input);
       }
+    if (match_key && st.inputs.empty())
+      throw SceneError(match_key->first, match_key->second,
+                       "a match key picks the input run of each point, and this stage has no "
+                       "'inputs'; vary the scene key itself, or add the input it should pick");
     s.stages.push_back(st);
   }
   if (const Value* cs = r.find("compare"))
