@@ -791,13 +791,25 @@ class Report:
         for s, R in full.items():
             fits["body"].append(drag.fit(np.radians(R[:, 0]), R[:, 1], R[:, 2]))
             fits["head"].append(drag.fit(np.pi / 2 - np.radians(R[:, 0]), R[:, 4], R[:, 3]))
+        def bend(g):
+            """How far C_S sin(atan(g sin psi)) falls below its linear part at psi = 90 deg."""
+            return 1 - np.sin(np.arctan(g)) / g if g > 0 else 0.0
+
         for law in ("body", "head"):
             F = np.array(fits[law]) if fits[law] else np.zeros((0, 4))
+            # Where the fit finds the law straight (its gamma so small that the law
+            # departs from C_S gamma sin psi by under 0.1 % at any angle), the data
+            # fix only the product C_S gamma: C_S and gamma alone are not judged
+            # (docs/paper-causes.yaml, head_0).
+            flat = len(F) > 0 and bend(float(np.mean(F[:, 3]))) < 0.001
             for j, name in enumerate(("C_S (N)", "C_F (N)", "C_L (N)", "γ")):
                 e = Est(F[:, j])
                 p = drag.TABLE2[law][j]
+                v = judge_range(e, p - 0.005, p + 0.005)
+                if flat and j in (0, 3) and v in ("within", "outside"):
+                    v = "not identified"
                 self.row(it, f"{law}_{j}", f"{law} law {name} ({len(F)} beds with ≥ 5 angles)",
-                         f"{p}", e, judge_range(e, p - 0.005, p + 0.005), "{:.3g}")
+                         f"{p}", e, v, "{:.3g}")
             e = Est(F[:, 0] * F[:, 3])
             p = drag.TABLE2[law][0] * drag.TABLE2[law][3]
             self.row(it, f"{law}_CSg", f"{law} law C_S γ (N), the slope at small angles",
@@ -1013,7 +1025,7 @@ def power_sd(r):
 
 
 VERDICTS = ["within", "outside", "unresolved", "one bed", "not run", "no paper number",
-            "denser: larger", "denser: smaller", "no change resolved"]
+            "not identified", "denser: larger", "denser: smaller", "no change resolved"]
 ITEMS = ["Fig. 3", "Fig. 4", "Fig. 5", "Figs. 6–7", "Fig. 8", "Fig. 9", "Figs. 10–11",
          "Fig. 12 / Table 3", "Table 2 / Fig. 2", "Speed vs A/λ"]
 
@@ -1066,7 +1078,9 @@ def markdown(rep, study, causes, out):
          "- Verdicts: **within** (the paper's value, read as a range, meets our interval), "
          "**outside**, **unresolved** (a sign or a difference our interval neither confirms nor "
          "rules out), **one bed** (no interval; not judged), **not run**, **no paper number** "
-         "(the paper shows the quantity without a value). A paper value given "
+         "(the paper shows the quantity without a value), **not identified** (a fitted "
+         "constant the data do not fix alone: only the head law's C_S γ is, row head_CSg). "
+         "A paper value given "
          f"as 'about x' is read as x ± {100 * ABOUT:.0f} %; Table 2's constants as ± 0.005.", ""]
     tally = {k: sum(1 for r in rep.rows if r[5].startswith(k)) for k in VERDICTS}
     L += ["Verdicts: " + ", ".join(f"{k} {v}" for k, v in tally.items() if v) + ".", ""]
@@ -1079,12 +1093,12 @@ def markdown(rep, study, causes, out):
         for it, rid, q, paper, ours, v in rep.rows:
             if it == item:
                 L.append(f"| `{rid}` | {q} | {paper} | {ours} | {v} |")
-                if v.startswith("outside"):
+                if v.startswith("outside") or v == "not identified":
                     outside.append(rid)
         L.append("")
         for png in rep.figs.get(item, []):
             L += [f"![{item}]({os.path.join(rel, os.path.basename(png))})", ""]
-    L += ["## Causes of the rows outside", ""]
+    L += ["## Causes of the rows outside (and of those not identified)", ""]
     if not outside:
         L += ["None so far.", ""]
     for rid in outside:
