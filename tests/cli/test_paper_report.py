@@ -254,5 +254,31 @@ expect(r["ours"] == "0.210" and r["verdict"].startswith("within"),
 for rid in ("thrust_05", "rft_net_U22", "settle_U22"):
     expect(rows[rid]["verdict"] == "not run", f"{rid}: not run ({rows[rid]['verdict']})")
 
+# Caps whose law is straight to 0.003 % (C_S 273 N, gamma 0.01: C_S gamma 2.73 N, as our
+# beds' caps give, whose fit runs gamma to 0.002): only C_S gamma is fixed by such data,
+# so C_S and gamma alone are 'not identified' while C_S gamma is judged.
+for r in runs:
+    if r["stage"] == "rods":
+        q = math.pi / 2 - math.radians(float(r["parameters"]["drag.angle_deg"]))
+        sp = os.path.join(r["dir"], "summary.json")
+        sm = json.load(open(sp))
+        sm["drag"]["end_caps"]["F_par_n"] = f_perp(q, 273.0, 0.01)
+        json.dump(sm, open(sp, "w"))
+p = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts/paper_report.py"), study,
+                    "--out", os.path.join(out, "straight.md"), "--figures",
+                    os.path.join(out, "img_straight"), "--beds", beds],
+                   capture_output=True, text=True)
+expect(p.returncode == 0,
+       f"the straight-caps report is written (exit {p.returncode}: {p.stderr[-1500:]})")
+srows = json.load(open(os.path.join(out, "straight.json")))["rows"] if p.returncode == 0 else {}
+for rid in ("head_0", "head_3"):
+    v = srows.get(rid, {}).get("verdict")
+    expect(v == "not identified", f"straight caps: {rid} not identified ({v})")
+r = srows.get("head_CSg", {})
+expect(close(r.get("mean"), 2.73, 1e-3) and r.get("verdict") == "within",
+       f"straight caps: C_S gamma {r.get('mean')} against 2.73, {r.get('verdict')}")
+expect(rows["body_0"]["verdict"] == "within" and srows.get("body_0", {}).get("verdict") ==
+       "within", "the body law (gamma 1.93, curved) is judged in both")
+
 print(f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)
