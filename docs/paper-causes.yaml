@@ -118,10 +118,17 @@ rft_head_U22: >-
   behind it. Not tested.
 rft_over_dem_forward: >-
   The paper's two statements differ: its Fig. 3 text says the RFT
-  overpredicts eta "by about 20 %", its speed comparison "about 25 %"; +21 %
-  is within the first (row eta_rft_forward_U22) and 1.5 points below the
-  second's band. Only A/lambda = 0.22 has run in the DEM so far (the
-  amplitude stage has not), so this is one amplitude.
+  overpredicts eta "by about 20 %", its speed comparison "about 25 %". At
+  A/lambda = 0.22 ours is +21 %, within the first (row eta_rft_forward_U22)
+  and 1.5 points below the second's band. At 0.05 (bed 1) the forward RFT
+  is 21 % below the DEM, 0.0090 against 0.0115 m/s: both swims move about
+  1 cm/s, and the difference is of two small numbers. There the laws along
+  the DEM's own kinematics give 34 % less body thrust than the DEM (0.41
+  against 0.63 N) and 11 % less head drag (rows rft_net_U05, rft_head_U05).
+  So at a small amplitude they underestimate the thrust, where the paper
+  finds they overestimate it at 0.22 (our 0.22: equal to 2 %). The mean
+  over these two amplitudes is -0 %; the amplitude stage (0.1-0.4, not run
+  yet) gives the rest.
 rft_over_dem_3dof: >-
   As eta_rft_3dof_U22: the paper's RFT is the forward balance; the 3-DOF
   model's recoil and yaw cost it 23 % of the speed.
