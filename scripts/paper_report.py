@@ -602,6 +602,10 @@ class Report:
                         x.quiver(P[::3, 0], P[::3, 1], F[::3, 0] * sc, F[::3, 1] * sc,
                                  angles="xy", scale_units="xy", scale=1, color=c, width=0.004,
                                  label=lab)
+                    # Room for the arrows (at most about 1.5 cm) around the body, which
+                    # at a small amplitude is nearly straight.
+                    x.set_xlim(P[:, 0].min() - 1.8, P[:, 0].max() + 1.8)
+                    x.set_ylim(P[:, 1].min() - 1.8, P[:, 1].max() + 1.8)
                     x.set_aspect("equal")
                     x.set_title(f"{LABEL[k]}, phase {col / 4:.2f}", fontsize=7)
                     x.tick_params(labelsize=6)
