@@ -114,20 +114,18 @@ DragRod::DragRod(const scene::Scene& s, dem::Engine& e, Console& con, const Stat
                                  st.surface_height - 0.5 * seg.height));
   set_pose(e.time());
   const std::size_t removed = remove_overlapping(*layer_, e, poses_);
-  if (c_.motion == "replay")
-    con.line(fmt::format(
-        "Rod {} ({:.3g} x {:.3g} x {:.3g} m) replaying segments {}..{} of {} from its t = {:.4g} "
-        "s, its centre {:.4g} m deep at the start (bed surface at {:.4g} m); {} grains "
-        "overlapping it removed, {} left",
-        std::filesystem::path(c_.mesh).stem().string(), seg.length, seg.width, seg.height, link0_,
-        link1_, c_.kinematics, replay_t0_, st.surface_height - poses_[0].pos[2], st.surface_height,
-        removed, e.grains().size()));
-  else
-    con.line(fmt::format(
-        "Rod {} ({:.3g} x {:.3g} x {:.3g} m) with its axis {:.4g} m deep (bed surface at {:.4g} "
-        "m); {} grains overlapping it removed, {} left",
-        std::filesystem::path(c_.mesh).stem().string(), seg.length, seg.width, seg.height, c_.depth,
-        st.surface_height, removed, e.grains().size()));
+  const std::string where =
+      c_.motion == "replay"
+          ? fmt::format(
+                "replaying segments {}..{} of {} from its t = {:.4g} s, its centre {:.4g} "
+                "m deep at the start",
+                link0_, link1_, c_.kinematics, replay_t0_, st.surface_height - poses_[0].pos[2])
+          : fmt::format("with its axis {:.4g} m deep", c_.depth);
+  con.line(fmt::format(
+      "Rod {} ({:.3g} x {:.3g} x {:.3g} m) {} (bed surface at {:.4g} m); {} grains overlapping it "
+      "removed, {} left",
+      std::filesystem::path(c_.mesh).stem().string(), seg.length, seg.width, seg.height, where,
+      st.surface_height, removed, e.grains().size()));
   check_active_margin(s, "drag.active_margin", c_.active_margin, e);
   if (c_.active_margin > 0) e.set_active_region(region_around(poses_, reach_, c_.active_margin));
 }
@@ -181,10 +179,8 @@ void DragRod::restore(const StateMap& s) {
 
 void DragRod::load_replay(const scene::Scene& s, Console& con) {
   const RecordedSwim r = read_recorded_swim(c_.kinematics, "drag.kinematics", 0, con);
-  auto mark = [&](const char* key) {
-    const scene::Value* v = s.resolved.at_path(key);
-    return v ? v->mark : SourceMark{s.resolved.mark.file, 0, 0};
-  };
+  // The resolved scene holds every key, its default included.
+  auto mark = [&](const char* key) { return s.resolved.at_path(key)->mark; };
   const long n = static_cast<long>(r.n);
   const long k0 = c_.first_link < 0 ? n + c_.first_link : c_.first_link;
   const long k1 = c_.last_link < 0 ? n + c_.last_link : c_.last_link;
@@ -351,11 +347,17 @@ json DragRod::summary() const {
   return j;
 }
 
-DragRod::Parts DragRod::mean_from(double from, std::size_t* count, double* drag_std) const {
+// The window from average_from of the moving time to the end: the mean
+// resistive components, the drag's mean and RMS deviation, and the tail
+// cap's mean, into j. Returns the window's start.
+double DragRod::window_means(json& j) const {
+  const double t_end = samples_.back().first;
+  const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
   Parts m;
+  double d2 = 0, tail = 0;
   std::size_t n = 0;
-  double d2 = 0;
-  for (const auto& [t, p] : samples_) {
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    const auto& [t, p] = samples_[i];
     if (t < from) continue;
     m.long_par += p.long_par;
     m.long_perp += p.long_perp;
@@ -364,63 +366,35 @@ DragRod::Parts DragRod::mean_from(double from, std::size_t* count, double* drag_
     m.cap_perp += p.cap_perp;
     m.cap_z += p.cap_z;
     m.drag += p.drag;
-    m.lateral += p.lateral;
     d2 += p.drag * p.drag;
+    tail += tail_samples_[i];
     ++n;
   }
   const double inv = n ? 1.0 / n : 0.0;
-  for (double* x : {&m.long_par, &m.long_perp, &m.long_z, &m.cap_par, &m.cap_perp, &m.cap_z,
-                    &m.drag, &m.lateral})
-    *x *= inv;
-  *count = n;
-  *drag_std = n ? std::sqrt(std::max(0.0, d2 * inv - m.drag * m.drag)) : 0.0;
-  return m;
-}
-
-double DragRod::tail_cap_from(double from) const {
-  double sum = 0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < samples_.size() && i < tail_samples_.size(); ++i)
-    if (samples_[i].first >= from) sum += tail_samples_[i], ++n;
-  return n ? sum / static_cast<double>(n) : 0.0;
-}
-
-namespace {
-void put_parts(json& j, double from, double t_end, double drag_std, const DragRod::Parts& m) {
   j["window_s"] = {from, t_end};
-  j["long_faces"] = {{"F_par_n", m.long_par}, {"F_perp_n", m.long_perp}, {"F_lift_n", m.long_z}};
-  j["end_caps"] = {{"F_par_n", m.cap_par}, {"F_perp_n", m.cap_perp}, {"F_lift_n", m.cap_z}};
-  j["drag_n"] = m.drag;
-  j["drag_std_n"] = drag_std;
+  j["long_faces"] = {
+      {"F_par_n", m.long_par * inv}, {"F_perp_n", m.long_perp * inv}, {"F_lift_n", m.long_z * inv}};
+  j["end_caps"] = {
+      {"F_par_n", m.cap_par * inv}, {"F_perp_n", m.cap_perp * inv}, {"F_lift_n", m.cap_z * inv}};
+  j["drag_n"] = m.drag * inv;
+  j["drag_std_n"] = n ? std::sqrt(std::max(0.0, d2 * inv - m.drag * m.drag * inv * inv)) : 0.0;
+  j["tail_cap_F_axial_n"] = tail * inv;
+  return from;
 }
-}  // namespace
 
-// Constant speed: the mean resistive components over the window from
-// average_from of the path on.
+// Constant speed: the window's means, and the path's speed and length.
 void DragRod::constant_summary(json& j) const {
-  const double t_end = samples_.back().first;
   j["speed_m_s"] = c_.speed;
   j["angle_deg"] = c_.angle_deg;
-  const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
-  std::size_t n = 0;
-  double sd = 0;
-  const Parts m = mean_from(from, &n, &sd);
-  j["distance_m"] = c_.speed * (t_end - c_.start_time);
-  put_parts(j, from, t_end, sd, m);
-  j["tail_cap_F_axial_n"] = tail_cap_from(from);
+  j["distance_m"] = c_.speed * (samples_.back().first - c_.start_time);
+  window_means(j);
 }
 
-// Replay: the same means, the drag against the rod's axis; beside them the
-// source swim's head drag over the same stretch of its time (its samples'
-// mean), and where the window lies in the swim's time.
+// Replay: the window's means, the drag against the rod's axis; beside them
+// the source swim's head drag over the same stretch of its time (its
+// samples' mean), and where the window lies in the swim's time.
 void DragRod::replay_summary(json& j) const {
-  const double t_end = samples_.back().first;
-  const double from = c_.start_time + c_.average_from * (t_end - c_.start_time);
-  std::size_t n = 0;
-  double sd = 0;
-  const Parts m = mean_from(from, &n, &sd);
-  put_parts(j, from, t_end, sd, m);
-  j["tail_cap_F_axial_n"] = tail_cap_from(from);
+  const double from = window_means(j), t_end = samples_.back().first;
   const double a = replay_t0_ + (from - c_.start_time), b = replay_t0_ + (t_end - c_.start_time);
   j["kinematics"] = c_.kinematics;
   j["links"] = {link0_, link1_};

@@ -49,15 +49,6 @@ PlanarTrack track_of(const RecordedSwim& r, std::size_t k0, std::size_t k1);
 
 class DragRod : public Body {
  public:
-  // Resistive components of the last load: (F_par, F_perp, F_z) of the long
-  // faces and of the caps; par/perp are against the velocity's components
-  // along and across the axis (positive = resisting), z is the lift (up > 0).
-  struct Parts {
-    double long_par = 0, long_perp = 0, long_z = 0, cap_par = 0, cap_perp = 0, cap_z = 0;
-    double drag = 0;     // -F . v_hat, the whole rod (replay: -F . axis, as a head drag)
-    double lateral = 0;  // -F . m_hat (oscillation: against the direction of positive motion)
-  };
-
   // Places the rod and removes the grains it overlaps; from a checkpoint's
   // state (`restore`), where it was, removing nothing.
   DragRod(const scene::Scene& s, dem::Engine& engine, Console& con,
@@ -75,13 +66,19 @@ class DragRod : public Body {
   // Pose and velocity of the rod at time t.
   void set_pose(double t);
   void restore(const StateMap& s);
+  // Resistive components of the last load: (F_par, F_perp, F_z) of the long
+  // faces and of the caps; par/perp are against the velocity's components
+  // along and across the axis (positive = resisting), z is the lift (up > 0).
+  struct Parts {
+    double long_par = 0, long_perp = 0, long_z = 0, cap_par = 0, cap_perp = 0, cap_z = 0;
+    double drag = 0;     // -F . v_hat, the whole rod (replay: -F . axis, as a head drag)
+    double lateral = 0;  // -F . m_hat (oscillation: against the direction of positive motion)
+  };
   Parts parts() const;
-  // The mean Parts over samples at t >= from (with the drag's RMS deviation).
-  Parts mean_from(double from, std::size_t* n, double* drag_std) const;
+  // The means over the averaging window into j; returns the window's start.
+  double window_means(nlohmann::json& j) const;
   void constant_summary(nlohmann::json& j) const;
   void replay_summary(nlohmann::json& j) const;
-  // Mean force on the tail cap (the rear face) against the axis, samples at t >= from.
-  double tail_cap_from(double from) const;
   void load_replay(const scene::Scene& s, Console& con);
   void oscillation_summary(nlohmann::json& j) const;
 
