@@ -37,6 +37,48 @@ def series(f, name):
     return g["time"][:], g["value"][:]
 
 
+ARCHIVED_TEMPERATURE = "archive/granular_temperature"
+
+
+def granular_temperature_maps(f, t, links, w, ta, t1):
+    """[(time, ix, iy, T, body xy)] at the grain snapshots inside the window
+    (ta, t1]: <(u - <u>)^2> in 0.3 x 0.3 cm cells of the 1.6 cm band at the
+    body's mean depth; [] without snapshots. From the stored maps where the
+    run is an archived one."""
+    temps = []
+    if "particles/grains/velocity" not in f:
+        if ARCHIVED_TEMPERATURE in f:
+            g = f[ARCHIVED_TEMPERATURE]
+            for k in sorted(g, key=int):
+                m = g[k]
+                temps.append((float(m.attrs["time"]), m["ix"][:], m["iy"][:], m["T"][:],
+                              m["body_xy"][:]))
+        return temps
+    gt = f["particles/grains/velocity/time"][:]
+    zb = links[w][:, :, 2].mean()
+    for k, tk in enumerate(gt):
+        if not (ta < tk <= t1 + 1e-9):
+            continue
+        p = f["particles/grains/position/value"][k]
+        u = f["particles/grains/velocity/value"][k]
+        band = np.abs(p[:, 2] - zb) < 0.008
+        p, u = p[band], u[band]
+        cell = 0.003
+        ix = np.floor(p[:, 0] / cell).astype(int)
+        iy = np.floor(p[:, 1] / cell).astype(int)
+        key = ix * 100000 + iy
+        order = np.argsort(key)
+        key, u, ix, iy = key[order], u[order], ix[order], iy[order]
+        uniq, start, count = np.unique(key, return_index=True, return_counts=True)
+        T = np.zeros(len(uniq))
+        for q, (s0, c) in enumerate(zip(start, count)):
+            uu = u[s0:s0 + c]
+            T[q] = ((uu - uu.mean(axis=0)) ** 2).sum(axis=1).mean() if c > 1 else 0.0
+        temps.append((float(tk), ix[start], iy[start], T,
+                      links[np.argmin(np.abs(t - tk))][:, :2]))
+    return temps
+
+
 def analyse(run_dir):
     h5 = os.path.join(run_dir, "run.h5")
     if not os.path.exists(h5):
@@ -104,34 +146,13 @@ def analyse(run_dir):
         "net_forward_force_mean_n": float((net[w] @ ex).mean()),
     }
     tw = t[w] - ta
-    # Granular temperature at the body's depth from the grain snapshots.
-    temps = []
-    if "particles/grains/velocity" in f:
-        gt = f["particles/grains/velocity/time"][:]
-        zb = links[w][:, :, 2].mean()
-        for k, tk in enumerate(gt):
-            if not (ta < tk <= t1 + 1e-9):
-                continue
-            p = f["particles/grains/position/value"][k]
-            u = f["particles/grains/velocity/value"][k]
-            band = np.abs(p[:, 2] - zb) < 0.008
-            p, u = p[band], u[band]
-            cell = 0.003
-            ix = np.floor(p[:, 0] / cell).astype(int)
-            iy = np.floor(p[:, 1] / cell).astype(int)
-            key = ix * 100000 + iy
-            order = np.argsort(key)
-            key, u, ix, iy = key[order], u[order], ix[order], iy[order]
-            uniq, start, count = np.unique(key, return_index=True, return_counts=True)
-            T = np.zeros(len(uniq))
-            for q, (s0, c) in enumerate(zip(start, count)):
-                uu = u[s0:s0 + c]
-                T[q] = ((uu - uu.mean(axis=0)) ** 2).sum(axis=1).mean() if c > 1 else 0.0
-            temps.append((float(tk), ix[start], iy[start], T,
-                          links[np.argmin(np.abs(t - tk))][:, :2]))
-        if temps:
-            prof["granular_temperature_max_m2_s2"] = [float(x[3].max()) for x in temps]
-            prof["granular_temperature_times_s"] = [x[0] for x in temps]
+    # Granular temperature at the body's depth from the grain snapshots, or,
+    # in a run restored from a study archive (scripts/study_archive.py, which
+    # keeps no snapshots), the maps the archive computed from them here.
+    temps = granular_temperature_maps(f, t, links, w, ta, t1)
+    if temps:
+        prof["granular_temperature_max_m2_s2"] = [float(x[3].max()) for x in temps]
+        prof["granular_temperature_times_s"] = [x[0] for x in temps]
     return dict(t=tw, X=X, Y=Y, vx=vx, vy=vy, yaw=yaw, drag=drag[w], netx=net[w] @ ex,
                 s_seg=s_seg, s_joint=s_joint, prof=prof, temps=temps, sw=sw, freq=freq,
                 scene=scene, summary=summary, cycles=cycles)

@@ -10,6 +10,9 @@ Slurm (scripts/slurm-local.sh: munged, slurmctld, slurmd from slurm-wlm):
 - Ctrl-C in the middle leaves checkpoints, exit 130; the next call resumes
   and its results are bit-identical to the uninterrupted run's;
 - a changed study is refused (exit 65) naming the key;
+- scripts/study_archive.py packs the study and restores it: the restored study
+  runs nothing and reports the same; swims in restored beds are
+  bit-identical; a damaged archive is refused; granular temperature survives;
 - the same study submitted to Slurm (a job array per stage, afterok, an
   aggregating job) gives bit-identical run results and the same study.h5
   numbers.
@@ -158,7 +161,92 @@ p = sandfish("study", f"{out}/changed.yaml", "-o", f"{out}/local", "--no-plots")
 expect(p.returncode == 65 and "time.duration = 0.0835" in p.stderr,
        f"a changed study is refused naming the key (exit {p.returncode}): {p.stderr.strip()[:160]}")
 
-# 5. Slurm: a real single-node cluster started here.
+# 5. The archive (scripts/study_archive.py): pack the finished study, restore
+# it into a folder of its own, and the study there runs nothing and gives the
+# same numbers; a folder given only the archived beds runs the swims again
+# bit-identically (the beds' grains came back exactly); a damaged archive is
+# refused; a swim's granular-temperature maps survive the snapshots' loss.
+archive_py = os.path.join(src, "scripts/study_archive.py")
+
+
+def archive(*args):
+    return subprocess.run(["/usr/bin/python3", archive_py, *args], capture_output=True,
+                          text=True)
+
+
+p = archive("pack", f"{out}/local", f"{out}/archive")
+expect(p.returncode == 0 and "6 run(s) packed" in p.stdout,
+       f"pack: {p.stdout.strip().splitlines()[-1:]} {p.stderr.strip()[-300:]}")
+p = archive("pack", f"{out}/local", f"{out}/archive")
+expect(p.returncode == 0 and "6 already packed" in p.stdout, "packing again packs nothing")
+any_swim = sorted(glob.glob(f"{out}/archive/swims/*/seed1/run.h5"))[0]
+with h5py.File(any_swim, "r") as a, \
+        h5py.File(any_swim.replace(f"{out}/archive", f"{out}/local"), "r") as b:
+    expect("particles" in b and "particles" not in a, "the archive leaves the snapshots out")
+    names = []
+    b["observables"].visit(lambda n: names.append(n) if isinstance(b["observables"][n],
+                                                                   h5py.Dataset) else None)
+    expect(len(names) > 20 and all(np.array_equal(a["observables"][n][()],
+                                                   b["observables"][n][()]) for n in names),
+           f"and keeps every observable exactly ({len(names)} datasets)")
+text = open(any_swim.replace("run.h5", "summary.json")).read()
+expect(f"{out}/local" not in text and "{study}/beds/base/seed1/bed.h5" in text,
+       "its summary names the study folder as {study}")
+p = archive("restore", f"{out}/archive", f"{out}/restored")
+expect(p.returncode == 0 and "6 run(s) restored" in p.stdout, f"restore: {p.stdout.strip()[:120]}")
+p = sandfish("study", study, "-o", f"{out}/restored", "--no-plots")
+expect(p.returncode == 0 and "0 run(s) to do" in p.stdout,
+       f"the study takes the restored runs as finished (exit {p.returncode}): "
+       f"{p.stderr.strip()[-200:]}")
+expect(open(f"{out}/restored/study.csv").read() == open(f"{out}/local/study.csv").read(),
+       "and its study.csv is the original's")
+reports = []
+for d in ("local", "restored"):
+    q = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts/paper_report.py"),
+                        f"{out}/{d}", "--out", f"{out}/{d}-paper/paper.md", "--figures",
+                        f"{out}/{d}-paper/img"], capture_output=True, text=True)
+    reports.append(json.load(open(f"{out}/{d}-paper/paper.json"))["rows"]
+                   if q.returncode == 0 else None)
+expect(reports[0] is not None and reports[0] == reports[1],
+       "the paper report on the restored runs is the original's, row for row")
+os.makedirs(f"{out}/archive-beds")
+shutil.copytree(f"{out}/archive/beds", f"{out}/archive-beds/beds")
+p = archive("restore", f"{out}/archive-beds", f"{out}/beds-only")
+p = sandfish("study", study, "-o", f"{out}/beds-only", "--jobs", "2", "--no-plots")
+expect(p.returncode == 0 and "4 run(s) to do" in p.stdout and
+       swim_values(f"{out}/beds-only") == local,
+       "swims run in the restored beds are bit-identical to the original swims")
+bad = glob.glob(f"{out}/archive-beds/beds/base/seed2/bed.h5")[0]
+data = bytearray(open(bad, "rb").read())
+data[len(data) // 2] ^= 0xFF
+open(bad, "wb").write(bytes(data))
+p = archive("restore", f"{out}/archive-beds", f"{out}/damaged")
+expect(p.returncode != 0 and "bed.h5" in p.stderr and "damaged" in p.stderr,
+       f"a damaged archive is refused naming the file: {p.stderr.strip()[-160:]}")
+snap = open(study).read().replace("output.observables_interval: 0.002",
+                                  "output.observables_interval: 0.002, "
+                                  "output.snapshot_interval: 0.02")
+snap = snap.replace("../golden/", os.path.join(src, "tests/golden/"))
+snap = snap.replace("seeds: [1, 2]", "seeds: [1]").replace("[uniform, tapered]", "[uniform]")
+snap = snap[:snap.index("compare:")]
+open(f"{out}/snapshots.yaml", "w").write(snap)
+p = sandfish("study", f"{out}/snapshots.yaml", "-o", f"{out}/snap", "--no-plots")
+expect(p.returncode == 0, f"a swim with grain snapshots while it swims (exit {p.returncode}: "
+       f"{p.stderr.strip()[-200:]})")
+archive("pack", f"{out}/snap", f"{out}/snap-archive")
+archive("restore", f"{out}/snap-archive", f"{out}/snap-restored")
+sys.path.insert(0, os.path.join(src, "scripts"))
+import plot_swim  # noqa: E402
+
+runs = [glob.glob(f"{out}/{d}/swims/*/seed1")[0] for d in ("snap", "snap-restored")]
+a, b = (plot_swim.analyse(r)["prof"] for r in runs)
+temps = a.get("granular_temperature_max_m2_s2", [])
+expect(len(temps) >= 2 and temps == b.get("granular_temperature_max_m2_s2") and
+       a["granular_temperature_times_s"] == b["granular_temperature_times_s"],
+       f"its granular temperature at {len(temps)} snapshots is the same from the archive "
+       f"({temps[:2]})")
+
+# 6. Slurm: a real single-node cluster started here.
 cluster = f"{out}/slurm-cluster"
 env = dict(os.environ, SANDFISH_SLURM_DIR=cluster, SANDFISH_SLURMCTLD_PORT="6917",
            SANDFISH_SLURMD_PORT="6918", SLURM_CONF=f"{cluster}/slurm.conf")
