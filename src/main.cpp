@@ -44,7 +44,8 @@ void plot_study(const std::string& folder, bool quiet) {
 
 int run_study(const std::string& path, const std::string& out, const std::string& executor,
               bool dry_run, bool status, bool aggregate_only, bool replace_changed, bool no_plots,
-              int jobs, int threads, bool quiet, const std::vector<std::string>& take_from) {
+              int jobs, int threads, bool quiet, const std::vector<std::string>& take_from,
+              const std::vector<std::string>& only) {
   namespace st = sandfish::study;
   st::Study s = st::load_study(path);
   if (!out.empty()) s.output = std::filesystem::absolute(out).lexically_normal().string();
@@ -59,10 +60,36 @@ int run_study(const std::string& path, const std::string& out, const std::string
   }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int local = st::local_jobs(plan, jobs, cores);
+  const std::vector<bool> selected = st::select_runs(plan, only);
+  // What --only picks: its runs by state and their estimated cost.
+  const auto print_selection = [&] {
+    if (only.empty()) return;
+    int n = 0, left = 0;
+    double cost = 0;
+    for (size_t i = 0; i < plan.runs.size(); ++i) {
+      if (!selected[i]) continue;
+      ++n;
+      if (plan.runs[i].state == st::RunState::Finished) continue;
+      ++left;
+      cost += plan.runs[i].est_seconds;
+      if (!quiet)
+        std::printf("  --only: %s (%s)\n", plan.runs[i].id.c_str(),
+                    st::state_name(plan.runs[i].state));
+    }
+    std::printf(
+        "--only picks %d of %zu run(s) with what they read: %d to run, ~%.0f min of "
+        "run time\n",
+        n, plan.runs.size(), left, cost / 60);
+  };
   if (dry_run) {
     st::print_plan(plan, local, cores);
+    print_selection();
     return kOk;
   }
+  if (!only.empty() && executor == "slurm")
+    throw sandfish::UsageError(
+        "--only runs a part of the study on this machine; with --executor slurm the whole "
+        "study is submitted (leave --only out, or run the part here)");
   st::check_unchanged(plan, replace_changed);
   if (!take_from.empty()) {
     // Taken before the plan is printed, so its counts hold them.
@@ -76,6 +103,7 @@ int run_study(const std::string& path, const std::string& out, const std::string
     if (!taken.empty()) plan = st::plan_study(s);
   }
   if (!quiet) st::print_plan(plan, local, cores);
+  print_selection();
   st::write_plan(plan);
   int failed = 0;
   if (!aggregate_only) {
@@ -83,6 +111,7 @@ int run_study(const std::string& path, const std::string& out, const std::string
     opt.exe = st::self_exe();
     opt.jobs = local;
     opt.quiet = quiet;
+    opt.selected = selected;  // the same runs in the same order after --take-from
     if (executor == "slurm") {
       std::printf("submitted to Slurm:\n%s", st::submit_slurm(plan, opt).c_str());
       std::printf("follow with: sandfish study %s --status (the last job aggregates)\n",
@@ -194,6 +223,12 @@ int main(int argc, char** argv) {
                     "Another study's folder: its finished runs that are runs of this study (the "
                     "same scene but for name, threads and output) are taken as hard links, not "
                     "run again (repeatable)");
+  std::vector<std::string> only;
+  study
+      ->add_option("--only", only,
+                   "Run only the runs whose id matches this glob (e.g. 'swims/body=tapered*'), "
+                   "and the runs they read (repeatable); the rest wait for a later call")
+      ->allow_extra_args(false);
   study->add_option("--jobs", jobs, "Runs at once on this machine (default: cores / threads)")
       ->check(CLI::Range(1, 1024));
   study->add_option("--threads", threads, "Threads per run (overrides the study's)")
@@ -274,7 +309,7 @@ int main(int argc, char** argv) {
     if (*study) {
       sandfish::run::install_signal_handlers();
       return run_study(study_path, out_dir, executor, dry_run, status, aggregate_only,
-                       replace_changed, no_plots, jobs, threads, quiet, take_from);
+                       replace_changed, no_plots, jobs, threads, quiet, take_from, only);
     }
     const sandfish::scene::Scene scene = sandfish::scene::load_scene(scene_path, sets);
     if (*check) {

@@ -13,6 +13,7 @@ Slurm (scripts/slurm-local.sh: munged, slurmctld, slurmd from slurm-wlm):
 - scripts/study_archive.py packs the study and restores it: the restored study
   runs nothing and reports the same; swims in restored beds are
   bit-identical; a damaged archive is refused; granular temperature survives;
+- --only runs the runs a pattern picks (and their beds) and nothing else;
 - the same study submitted to Slurm (a job array per stage, afterok, an
   aggregating job) gives bit-identical run results and the same study.h5
   numbers.
@@ -212,8 +213,14 @@ expect(reports[0] is not None and reports[0] == reports[1],
 os.makedirs(f"{out}/archive-beds")
 shutil.copytree(f"{out}/archive/beds", f"{out}/archive-beds/beds")
 p = archive("restore", f"{out}/archive-beds", f"{out}/beds-only")
+p = sandfish("study", study, "-o", f"{out}/beds-only", "--jobs", "2", "--no-plots",
+             "--only", "swims/body=uniform/*")
+part = swim_values(f"{out}/beds-only")
+expect(p.returncode == 0 and "--only picks 4 of 6 run(s) with what they read: 2 to run" in
+       p.stdout and sorted(part) == sorted(k for k in local if "uniform" in k),
+       f"--only runs the uniform swims alone ({sorted(part)})")
 p = sandfish("study", study, "-o", f"{out}/beds-only", "--jobs", "2", "--no-plots")
-expect(p.returncode == 0 and "4 run(s) to do" in p.stdout and
+expect(p.returncode == 0 and "2 run(s) to do" in p.stdout and
        swim_values(f"{out}/beds-only") == local,
        "swims run in the restored beds are bit-identical to the original swims")
 bad = glob.glob(f"{out}/archive-beds/beds/base/seed2/bed.h5")[0]

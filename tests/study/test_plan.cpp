@@ -3,6 +3,7 @@
 // against values computed here (src/sandfish/study/).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -349,6 +350,42 @@ TEST(StudyPlan, TakesAnotherStudysFinishedRunsAsHardLinks) {
       study_from_text(two_stage_text(c_out, "    set: {swimmer.incline_deg: 5}\n"), "c.yaml"));
   EXPECT_EQ(take_finished(c, {a_out}).size(), 2u);  // the beds only
   EXPECT_THROW(take_finished(c, {root + "/nowhere"}), IoError);
+}
+
+// --only: the runs matching a pattern and the beds they read, and nothing
+// else; '*' spans the '/' of a run id; a pattern matching nothing is refused.
+TEST(StudyPlan, OnlyPicksTheMatchingRunsAndWhatTheyRead) {
+  const std::string out = out_dir("only");
+  const Plan p = plan_study(study_from_text(two_stage_text(out), "t.yaml"));
+  ASSERT_EQ(p.runs.size(), 2u + 2u * 4u * 2u);
+  const auto picked = [&](const std::vector<std::string>& only) {
+    std::vector<std::string> ids;
+    const auto on = select_runs(p, only);
+    for (size_t i = 0; i < p.runs.size(); ++i)
+      if (on[i]) ids.push_back(p.runs[i].id);
+    return ids;
+  };
+  EXPECT_EQ(picked({}).size(), p.runs.size());
+  // The tapered swim of seed 5 at 8 Hz and 4 mm deep: one run and its bed.
+  const auto one = picked({"swims/body=tapered,frequency=8,depth=0.004*/seed5"});
+  ASSERT_EQ(one.size(), 2u) << ::testing::PrintToString(one);
+  EXPECT_EQ(one[0], "beds/base/seed5");
+  // Every tapered swim: 2 frequencies x 2 zipped points x 2 seeds, both beds.
+  const auto tapered = picked({"*tapered*"});
+  EXPECT_EQ(tapered.size(), 2u + 8u);
+  EXPECT_EQ(std::count_if(tapered.begin(), tapered.end(),
+                          [](const std::string& id) { return id.rfind("beds/", 0) == 0; }),
+            2);
+  // Two patterns: their union; a bed alone reads nothing.
+  EXPECT_EQ(picked({"beds/base/seed3", "swims/body=uniform*/seed3"}).size(), 1u + 4u);
+  try {
+    select_runs(p, {"swims/body=wedge*"});
+    ADD_FAILURE() << "a pattern matching no run was taken";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--only 'swims/body=wedge*' matches no run"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Aggregation of hand-written summaries: the mean, the interval with

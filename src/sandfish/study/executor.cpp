@@ -149,7 +149,8 @@ int run_local(Plan& plan, const ExecOptions& opt) {
   std::map<pid_t, Child> running;
   std::vector<int> todo;
   for (size_t i = 0; i < plan.runs.size(); ++i)
-    if (plan.runs[i].state != RunState::Finished) todo.push_back(static_cast<int>(i));
+    if (plan.runs[i].state != RunState::Finished && (opt.selected.empty() || opt.selected[i]))
+      todo.push_back(static_cast<int>(i));
   std::vector<bool> failed(plan.runs.size(), false);
   int n_failed = 0, done = 0;
   const int total = static_cast<int>(todo.size());

@@ -5,6 +5,7 @@
 // same way, `sandfish study-run DIR`, which resumes a run that left a
 // checkpoint and keeps one that finished (docs/studies.md).
 #include <string>
+#include <vector>
 
 #include "sandfish/study/study.hpp"
 
@@ -15,6 +16,7 @@ struct ExecOptions {
   int jobs = 0;     // 0: the study's, else cores / threads
   int threads = 0;  // 0: each stage's
   bool quiet = false;
+  std::vector<bool> selected;  // the runs to run (select_runs); empty: all
 };
 
 // The plan as a table: stages, points, seeds, runs by state, estimated cost.
@@ -24,9 +26,9 @@ void print_plan(const Plan& plan, int jobs, int cores);
 // (UsageError) when jobs x threads exceeds the cores.
 int local_jobs(const Plan& plan, int requested, int cores);
 
-// Runs every unfinished run here; returns the number that failed (a run
-// whose input failed is not started and counts as failed). Ctrl-C stops
-// the runs (each leaves its checkpoint) and throws Interrupted.
+// Runs every unfinished run here (of opt.selected where given); returns the number that failed (a
+// run whose input failed is not started and counts as failed). Ctrl-C stops the runs (each leaves
+// its checkpoint) and throws Interrupted.
 int run_local(Plan& plan, const ExecOptions& opt);
 
 // Writes the sbatch scripts under <study>/slurm/ and submits them: one array

@@ -1,6 +1,7 @@
 #include "sandfish/study/study.hpp"
 
 #include <fmt/format.h>
+#include <fnmatch.h>
 
 #include <algorithm>
 #include <charconv>
@@ -851,6 +852,29 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
     }
   }
   return taken;
+}
+
+std::vector<bool> select_runs(const Plan& plan, const std::vector<std::string>& only) {
+  std::vector<bool> on(plan.runs.size(), only.empty());
+  if (only.empty()) return on;
+  for (const std::string& pat : only) {
+    bool any = false;
+    for (size_t i = 0; i < plan.runs.size(); ++i)
+      if (::fnmatch(pat.c_str(), plan.runs[i].id.c_str(), 0) == 0) on[i] = any = true;
+    if (!any)
+      throw UsageError(fmt::format(
+          "--only '{}' matches no run of study '{}'; run ids are stage/point/seed, e.g. '{}' "
+          "(--dry-run lists the stages, plan.json every id); quote the pattern so the shell "
+          "leaves its '*' alone",
+          pat, plan.study.name,
+          plan.runs.empty() ? std::string("beds/base/seed1") : plan.runs.back().id));
+  }
+  // A run's inputs come from earlier runs (stages read earlier stages), so
+  // one pass from the back closes the selection over what it reads.
+  for (size_t i = plan.runs.size(); i-- > 0;)
+    if (on[i])
+      for (int q : plan.runs[i].needs) on[q] = true;
+  return on;
 }
 
 void write_plan(const Plan& plan) {

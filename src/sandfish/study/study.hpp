@@ -116,6 +116,11 @@ void check_unchanged(Plan& plan, bool replace);
 // bed taken first makes the runs reading it the same input as the other
 // study's. Returns "id <- folder" for each run taken.
 std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string>& from);
+// The runs `--only` picks: those whose id matches one of the glob patterns
+// (fnmatch; '*' also matches '/'), and every run they read, transitively.
+// All runs when `only` is empty. A pattern that matches no run is refused
+// (UsageError), naming it and the form run ids take.
+std::vector<bool> select_runs(const Plan& plan, const std::vector<std::string>& only);
 // Write plan.json and every run's scene.yaml (atomically).
 void write_plan(const Plan& plan);
 
