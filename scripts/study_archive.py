@@ -17,7 +17,7 @@ finished run of STUDY_FOLDER (its plan.json names them) to ARCHIVE/<run id>/:
   compressed losslessly (shuffle + gzip). A swim's granular-temperature maps,
   which the paper report draws from the snapshots, are computed here first and
   stored as /archive/granular_temperature (scripts/plot_swim.py reads them);
-- bed.h5 whole (the input of later runs; the same bytes of grain data).
+- bed.h5 as it is (the input of later runs, compressed as written).
 
 Every dataset written is read back and compared with the original's before
 the run's folder is renamed into place; ARCHIVED.json holds the SHA-256 of
@@ -86,16 +86,28 @@ def copy_attrs(src, dst):
         dst.attrs.create(k, src.attrs[k], shape=a.shape, dtype=a.dtype)
 
 
-def copy_tree(src, dst, skip=()):
+def copy_tree(src, dst, skip=(), seen=None):
     """Groups and datasets of src into dst (h5py groups), leaving out the
     top-level names in skip; large datasets compressed, small ones copied as
-    they are, in one block (the archive is read, never appended to)."""
+    they are, in one block (the archive is read, never appended to). A soft
+    link stays a soft link, and an object reached a second time (a hard
+    link, as H5MD's /particles/grains/box) becomes a hard link again."""
+    seen = {} if seen is None else seen
     copy_attrs(src, dst)
-    for name, obj in src.items():
+    for name in src:
         if name in skip:
             continue
+        link = src.get(name, getlink=True)
+        if isinstance(link, (h5py.SoftLink, h5py.ExternalLink)):
+            dst[name] = link
+            continue
+        obj = src[name]
+        if obj.id in seen:
+            dst[name] = dst.file[seen[obj.id]]
+            continue
+        seen[obj.id] = f"{dst.name.rstrip('/')}/{name}"
         if isinstance(obj, h5py.Group):
-            copy_tree(obj, dst.create_group(name))
+            copy_tree(obj, dst.create_group(name), seen=seen)
         elif obj.shape == () or obj.dtype.kind in "OSUV":
             src.copy(obj, dst, name)
         elif obj.nbytes < SMALL:  # contiguous: a chunk per appended sample costs more
@@ -206,8 +218,8 @@ def pack(study, archive):
             elif name == "run.h5":
                 summary = json.loads(open(os.path.join(src, "summary.json")).read())
                 pack_h5(p, os.path.join(tmp, name), DROPPED, temperature_maps(src, summary))
-            elif name == "bed.h5":
-                pack_h5(p, os.path.join(tmp, name), ())
+            elif name == "bed.h5":  # compressed as written; later runs read these bytes
+                shutil.copyfile(p, os.path.join(tmp, name))
             else:
                 left.append(name)
                 continue
