@@ -42,16 +42,43 @@ void plot_study(const std::string& folder, bool quiet) {
                 script.c_str());
 }
 
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// scripts/study_archive.py of this source tree (restore or pack), with
+// Debian's python3; its exit status.
+int study_archive(const std::string& verb, const std::string& from, const std::string& to,
+                  bool quiet) {
+  const std::string script = std::string(SANDFISH_SOURCE_DIR) + "/scripts/study_archive.py";
+  if (!std::filesystem::exists(script) || !std::filesystem::exists("/usr/bin/python3"))
+    throw sandfish::UsageError("--archive needs " + script +
+                               " and /usr/bin/python3 with h5py (bash scripts/install-deps.sh)");
+  const std::string cmd = "/usr/bin/python3 " + shell_quote(script) + " " + verb + " " +
+                          shell_quote(from) + " " + shell_quote(to) + (quiet ? " > /dev/null" : "");
+  std::fflush(stdout);
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
+}
+
 int run_study(const std::string& path, const std::string& out, const std::string& executor,
               bool dry_run, bool status, bool aggregate_only, bool replace_changed, bool no_plots,
               int jobs, int threads, bool quiet, const std::vector<std::string>& take_from,
-              const std::vector<std::string>& only) {
+              const std::vector<std::string>& only, const std::string& archive) {
   namespace st = sandfish::study;
   st::Study s = st::load_study(path);
   if (!out.empty()) s.output = std::filesystem::absolute(out).lexically_normal().string();
   if (threads > 0) {
     s.threads = threads;
     for (auto& g : s.stages) g.threads = 0;
+  }
+  if (!archive.empty() && !dry_run && !status && std::filesystem::exists(archive)) {
+    // The archive's runs first, so the plan counts them finished (and
+    // check_unchanged checks their scenes against the study).
+    if (study_archive("restore", archive, s.output, quiet) != 0)
+      throw sandfish::IoError(archive + ": restoring the study's archived runs failed (above)");
   }
   st::Plan plan = st::plan_study(s);
   if (status) {
@@ -105,13 +132,21 @@ int run_study(const std::string& path, const std::string& out, const std::string
   if (!quiet) st::print_plan(plan, local, cores);
   print_selection();
   st::write_plan(plan);
-  int failed = 0;
+  int failed = 0, pack_failed = 0;
   if (!aggregate_only) {
     st::ExecOptions opt;
     opt.exe = st::self_exe();
     opt.jobs = local;
     opt.quiet = quiet;
     opt.selected = selected;  // the same runs in the same order after --take-from
+    if (!archive.empty())
+      opt.on_finished = [&](const st::PlannedRun& r) {
+        if (study_archive("pack", s.output, archive, true) != 0) {
+          ++pack_failed;
+          std::fprintf(stderr, "warning: packing %s into %s failed (its results are in %s)\n",
+                       r.id.c_str(), archive.c_str(), r.dir.c_str());
+        }
+      };
     if (executor == "slurm") {
       std::printf("submitted to Slurm:\n%s", st::submit_slurm(plan, opt).c_str());
       std::printf("follow with: sandfish study %s --status (the last job aggregates)\n",
@@ -124,6 +159,13 @@ int run_study(const std::string& path, const std::string& out, const std::string
   const std::string report = st::write_results(plan, res);
   std::printf("results: %s (study.h5, study.csv, runs.csv beside it)\n", report.c_str());
   if (!no_plots) plot_study(s.output, quiet);
+  // Every finished run in the archive, those finished before this call too.
+  if (!archive.empty() && study_archive("pack", s.output, archive, quiet) != 0) ++pack_failed;
+  if (pack_failed > 0)
+    std::fprintf(stderr,
+                 "error: packing the finished runs into %s failed (above); their results are "
+                 "in the study folder, and 'scripts/study_archive.py pack %s %s' packs them\n",
+                 archive.c_str(), s.output.c_str(), archive.c_str());
   if (failed > 0) {
     std::fprintf(stderr,
                  "error: %d run(s) of the study failed (their logs are named above); "
@@ -131,7 +173,7 @@ int run_study(const std::string& path, const std::string& out, const std::string
                  failed);
     return kFailure;
   }
-  return kOk;
+  return pack_failed > 0 ? kIoError : kOk;
 }
 }  // namespace
 
@@ -223,6 +265,10 @@ int main(int argc, char** argv) {
                     "Another study's folder: its finished runs that are runs of this study (the "
                     "same scene but for name, threads and output) are taken as hard links, not "
                     "run again (repeatable)");
+  std::string archive;
+  study->add_option("--archive", archive,
+                    "A study archive (scripts/study_archive.py): its runs are restored into the "
+                    "study folder first, and every run is packed into it as it finishes");
   std::vector<std::string> only;
   study
       ->add_option("--only", only,
@@ -309,7 +355,7 @@ int main(int argc, char** argv) {
     if (*study) {
       sandfish::run::install_signal_handlers();
       return run_study(study_path, out_dir, executor, dry_run, status, aggregate_only,
-                       replace_changed, no_plots, jobs, threads, quiet, take_from, only);
+                       replace_changed, no_plots, jobs, threads, quiet, take_from, only, archive);
     }
     const sandfish::scene::Scene scene = sandfish::scene::load_scene(scene_path, sets);
     if (*check) {

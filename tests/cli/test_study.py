@@ -14,6 +14,7 @@ Slurm (scripts/slurm-local.sh: munged, slurmctld, slurmd from slurm-wlm):
   runs nothing and reports the same; swims in restored beds are
   bit-identical; a damaged archive is refused; granular temperature survives;
 - --only runs the runs a pattern picks (and their beds) and nothing else;
+- --archive restores the archive first and packs every run as it finishes;
 - the same study submitted to Slurm (a job array per stage, afterok, an
   aggregating job) gives bit-identical run results and the same study.h5
   numbers.
@@ -223,6 +224,20 @@ p = sandfish("study", study, "-o", f"{out}/beds-only", "--jobs", "2", "--no-plot
 expect(p.returncode == 0 and "2 run(s) to do" in p.stdout and
        swim_values(f"{out}/beds-only") == local,
        "swims run in the restored beds are bit-identical to the original swims")
+# --archive: the study packs each run as it finishes and restores first.
+p = sandfish("study", study, "-o", f"{out}/keeps", "--only", "beds/*", "--archive",
+             f"{out}/kept", "--no-plots")
+kept = sorted(os.path.relpath(os.path.dirname(x), f"{out}/kept")
+              for x in glob.glob(f"{out}/kept/*/*/*/ARCHIVED.json"))
+expect(p.returncode == 0 and kept == ["beds/base/seed1", "beds/base/seed2"],
+       f"--archive packs the beds as they finish ({kept})")
+p = sandfish("study", study, "-o", f"{out}/keeps-elsewhere", "--archive", f"{out}/kept",
+             "--jobs", "2", "--no-plots")
+kept = glob.glob(f"{out}/kept/*/*/*/ARCHIVED.json")
+expect(p.returncode == 0 and "4 run(s) to do" in p.stdout and len(kept) == 6 and
+       swim_values(f"{out}/keeps-elsewhere") == local,
+       f"and another folder restores them, runs the 4 swims bit-identically and packs them "
+       f"({len(kept)} archived)")
 bad = glob.glob(f"{out}/archive-beds/beds/base/seed2/bed.h5")[0]
 data = bytearray(open(bad, "rb").read())
 data[len(data) // 2] ^= 0xFF

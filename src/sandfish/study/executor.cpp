@@ -236,6 +236,7 @@ int run_local(Plan& plan, const ExecOptions& opt) {
     r.state = run_state(r.dir);
     if (code == 0 && r.state == RunState::Finished) {
       say(fmt::format("  [{}/{}] {} finished in {}", done, total, r.id, hms(wall)));
+      if (opt.on_finished) opt.on_finished(r);
     } else if (code == 130) {
       r.state = RunState::Partial;
       say(fmt::format("  [{}/{}] {} interrupted (checkpoint kept)", done, total, r.id));

@@ -4,6 +4,7 @@
 // stage, afterok dependencies between stages). Both start every run the
 // same way, `sandfish study-run DIR`, which resumes a run that left a
 // checkpoint and keeps one that finished (docs/studies.md).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ struct ExecOptions {
   int threads = 0;  // 0: each stage's
   bool quiet = false;
   std::vector<bool> selected;  // the runs to run (select_runs); empty: all
+  // Called after each run that finished (the study's --archive packs it).
+  std::function<void(const PlannedRun&)> on_finished;
 };
 
 // The plan as a table: stages, points, seeds, runs by state, estimated cost.
