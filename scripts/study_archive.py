@@ -88,8 +88,10 @@ def copy_attrs(src, dst):
 
 def copy_tree(src, dst, skip=(), seen=None):
     """Groups and datasets of src into dst (h5py groups), leaving out the
-    top-level names in skip; large datasets compressed, small ones copied as
-    they are, in one block (the archive is read, never appended to). A soft
+    top-level names in skip. A compressed dataset is copied as it is stored
+    (H5Ocopy); an uncompressed one is compressed in chunks of about 1 MB of
+    whole rows, or, below 64 KiB, stored in one block (the archive is read,
+    never appended to). A soft
     link stays a soft link, and an object reached a second time (a hard
     link, as H5MD's /particles/grains/box) becomes a hard link again."""
     seen = {} if seen is None else seen
@@ -108,14 +110,16 @@ def copy_tree(src, dst, skip=(), seen=None):
         seen[obj.id] = f"{dst.name.rstrip('/')}/{name}"
         if isinstance(obj, h5py.Group):
             copy_tree(obj, dst.create_group(name), seen=seen)
-        elif obj.shape == () or obj.dtype.kind in "OSUV":
-            src.copy(obj, dst, name)
+        elif obj.shape == () or obj.dtype.kind in "OSUV" or obj.compression:
+            src.copy(obj, dst, name)  # as written (sandfish compresses its series already)
         elif obj.nbytes < SMALL:  # contiguous: a chunk per appended sample costs more
             copy_attrs(obj, dst.create_dataset(name, data=obj[()], dtype=obj.dtype))
         else:
-            copy_attrs(obj, dst.create_dataset(name, data=obj[()], dtype=obj.dtype, chunks=True,
-                                               compression="gzip", compression_opts=6,
-                                               shuffle=True))
+            rows = max(1, (1 << 20) // max(1, obj.nbytes // max(1, obj.shape[0])))
+            chunks = (min(rows, obj.shape[0]),) + tuple(obj.shape[1:])
+            copy_attrs(obj, dst.create_dataset(name, data=obj[()], dtype=obj.dtype,
+                                               chunks=chunks, compression="gzip",
+                                               compression_opts=4, shuffle=True))
 
 
 def compare_tree(a, b, where="", skip=()):
