@@ -28,10 +28,17 @@ stages:
   - name: swims
     scene: ../swim_uniform.yaml
     inputs: {bed.file: beds/bed.h5}
+    # The 22-degree entry (Fig. 5C) sinks 0.37 m per metre swum: from the
+    # paper depth its snout reaches the floor of the 9.7 cm bed 0.04 s after
+    # actuation. It starts with its tail's top 1 cm deep and swims one cycle,
+    # which ends with the snout about 1.5 cm above the floor (docs/swimming.md,
+    # 'The inclined swim').
     zip:
       swimmer.body: [uniform, tapered, uniform, tapered]
       swimmer.a_over_lambda: [0.22, 0.22, 0.05, 0.16]
       swimmer.incline_deg: [0, 0, 0, 22]
+      swimmer.depth: [0.039, 0.039, 0.039, 0.01]
+      time.duration: [1.05, 1.05, 1.05, 0.56]
   # Figs. 6-7: the empirical force laws (Table 2) along each swim's own
   # kinematics, segment by segment beside the DEM's forces.
   - name: rft_along

@@ -16,7 +16,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "sandfish/errors.hpp"
 #include "sandfish/run/runner.hpp"
+#include "sandfish/run/swim_kind.hpp"
 #include "sandfish/scene/scene.hpp"
 
 using namespace sandfish;
@@ -150,4 +152,77 @@ TEST(SwimPaths, TaperedSubstepsAndActiveRegion) {
   EXPECT_LT(std::abs(get("energy_balance_residual")), 0.05);
   EXPECT_GT(get("dissipated_share_of_actuator_work"), 0.5);
   EXPECT_LT(get("dissipated_share_of_actuator_work"), 1.0);
+}
+
+// The wall check (run/swim_kind.hpp, body_at_wall): a segment's box, turned
+// by its pose, against the floor and the four side walls of the container,
+// with a clearance. Every case by hand: a 1 cm x 0.4 cm x 0.2 cm segment.
+TEST(SwimWalls, BodyAtWallFindsTheSegmentThatReachesAWall) {
+  body::Segment g;
+  g.x0 = -0.005;
+  g.x1 = 0.005;
+  g.length = 0.01;
+  g.width = 0.004;
+  g.height = 0.002;
+  const std::array<double, 3> box{0.1, 0.05, 0.04};
+  const double clear = 0.001;
+  contact::SegmentPose p;
+  p.pos = {0.05, 0.025, 0.0021};  // bottom at 1.1 mm: inside
+  std::vector<contact::SegmentPose> poses{p, p};
+  const std::vector<body::Segment> segs{g, g};
+  EXPECT_FALSE(run::body_at_wall(poses, segs, box, clear).has_value());
+  // The snout 0.2 mm lower: its bottom at 0.9 mm, within the clearance.
+  poses[1].pos[2] = 0.0019;
+  auto at = run::body_at_wall(poses, segs, box, clear);
+  ASSERT_TRUE(at.has_value());
+  EXPECT_EQ(at->wall, "floor");
+  EXPECT_NE(at->detail.find("segment 1 of 2 (the snout"), std::string::npos) << at->detail;
+  // Pitched 30 degrees about y (as swimmer.incline_deg turns the body), the
+  // half-length of 5 mm reaches 2.5 mm down and the half-height of 1 mm
+  // 0.87 mm: a centre at 4.4 mm is inside, at 4.3 mm it is not
+  // (4.3 - 2.5 - 0.866 < 1 mm).
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  for (auto& q : poses) {
+    q.R = {contact::V3{c, 0, -s}, contact::V3{0, 1, 0}, contact::V3{s, 0, c}};
+    q.pos[2] = 0.0044;
+  }
+  EXPECT_FALSE(run::body_at_wall(poses, segs, box, clear).has_value());
+  poses[0].pos[2] = 0.0043;
+  at = run::body_at_wall(poses, segs, box, clear);
+  ASSERT_TRUE(at.has_value());
+  EXPECT_NE(at->detail.find("segment 0 of 2 (the tail"), std::string::npos) << at->detail;
+  // Side walls: across (y) the half-width 2 mm counts, along (x) the length.
+  poses[0].pos[2] = 0.01;
+  poses[1].pos = {0.05, 0.05 - 0.0029, 0.01};  // 0.9 mm from y = 0.05 after its 2 mm
+  poses[1].R = {contact::V3{1, 0, 0}, contact::V3{0, 1, 0}, contact::V3{0, 0, 1}};
+  at = run::body_at_wall(poses, segs, box, clear);
+  ASSERT_TRUE(at.has_value());
+  EXPECT_EQ(at->wall, "wall at y = 0.05 m");
+  poses[1].pos = {0.0059, 0.025, 0.01};  // 0.9 mm from x = 0 after its 5 mm
+  at = run::body_at_wall(poses, segs, box, clear);
+  ASSERT_TRUE(at.has_value());
+  EXPECT_EQ(at->wall, "wall at x = 0");
+}
+
+// Placed inclined, the half-size golden body (6 cm) reaches 5 cm below its
+// tail at 60 degrees, deeper than the 3.5 cm golden bed: refused before it
+// runs, naming the key and the wall.
+TEST(SwimWalls, AnInclinedBodyThroughTheFloorIsRefusedAtPlacement) {
+  const std::string out = std::string(SANDFISH_TEST_OUT) + "/swim_walls";
+  fs::remove_all(out);
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.out_dir = out + "/bed";
+  run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
+  opt.out_dir = out + "/swim";
+  try {
+    run::run_scene(scene::load_scene(kSrc + "/tests/golden/swim.yaml",
+                                     {"bed.file=" + out + "/bed/bed.h5", "swimmer.incline_deg=60"}),
+                   opt);
+    ADD_FAILURE() << "the inclined body was placed through the floor";
+  } catch (const SceneError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("swimmer"), std::string::npos) << w;
+    EXPECT_NE(w.find("reaches the container's floor"), std::string::npos) << w;
+  }
 }

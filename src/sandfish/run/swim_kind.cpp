@@ -18,6 +18,43 @@ using nlohmann::json;
 
 using sandfish::cross;
 
+std::optional<WallReach> body_at_wall(const std::vector<contact::SegmentPose>& poses,
+                                      const std::vector<body::Segment>& segments,
+                                      const std::array<double, 3>& box, double clearance) {
+  for (size_t k = 0; k < poses.size() && k < segments.size(); ++k) {
+    const auto& p = poses[k];
+    const auto& g = segments[k];
+    // The segment's box about its centre of mass, in world axes: R[a] is its
+    // axis a (along, across, up) in the world.
+    const double half[3] = {std::max(g.x1 - g.com[0], g.com[0] - g.x0), 0.5 * g.width,
+                            0.5 * g.height};
+    double ext[3] = {0, 0, 0};
+    for (int d = 0; d < 3; ++d)
+      for (int a = 0; a < 3; ++a) ext[d] += std::abs(p.R[a][d]) * half[a];
+    const std::string who = fmt::format("segment {} of {} ({}; 0 is the tail)", k, poses.size(),
+                                        k == 0                  ? "the tail"
+                                        : k + 1 == poses.size() ? "the snout"
+                                                                : "the body");
+    const auto low = [&](int d) { return p.pos[d] - ext[d]; };
+    const auto high = [&](int d) { return p.pos[d] + ext[d]; };
+    if (low(2) < clearance)
+      return WallReach{"floor", fmt::format("{} reaches z = {:.4g} m, within {:.3g} m of the floor",
+                                            who, low(2), clearance)};
+    const char* axis[2] = {"x", "y"};
+    for (int d = 0; d < 2; ++d) {
+      if (low(d) < clearance)
+        return WallReach{fmt::format("wall at {} = 0", axis[d]),
+                         fmt::format("{} reaches {} = {:.4g} m, within {:.3g} m of the wall", who,
+                                     axis[d], low(d), clearance)};
+      if (high(d) > box[d] - clearance)
+        return WallReach{fmt::format("wall at {} = {:g} m", axis[d], box[d]),
+                         fmt::format("{} reaches {} = {:.4g} m, within {:.3g} m of the wall", who,
+                                     axis[d], high(d), clearance)};
+    }
+  }
+  return std::nullopt;
+}
+
 SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con,
                            const StateMap* restore)
     : s_(s) {
@@ -50,6 +87,7 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con,
   layer_ =
       std::make_unique<contact::BodyContactLayer>(cfg.body, e.params().material(s.material.mu_bp));
   sw_ = std::make_unique<swimmer::Swimmer>(cfg);
+  segments_ = cfg.body.segments;
   origin_ = cfg.origin;
   acc_.assign(sw_->links(), contact::SegmentLoad{});
   loads_ = acc_;
@@ -57,6 +95,16 @@ SwimCoupling::SwimCoupling(const scene::Scene& s, dem::Engine& e, Console& con,
     this->restore(*restore);
   } else {
     refresh_poses();
+    // Inclined (swimmer.incline_deg), the snout lies below the tail by
+    // L sin(incline); the check above sees only the body's height.
+    if (const auto at = body_at_wall(poses_, segments_, e.params().box, e.max_radius()))
+      throw SceneError(s.resolved.at_path("swimmer")->mark, "swimmer",
+                       fmt::format("the body as placed reaches the container's {}: {} (the body "
+                                   "meets only grains, and needs a grain radius of them between "
+                                   "it and every wall); place it higher (swimmer.depth), away "
+                                   "from the walls (swimmer.position), or less inclined "
+                                   "(swimmer.incline_deg)",
+                                   at->wall, at->detail));
     const std::size_t removed = remove_overlapping(*layer_, e, poses_);
     con.line(
         fmt::format("Swimmer placed: {} grains overlapping it removed, {} left; multibody "
@@ -227,6 +275,22 @@ void SwimCoupling::extrapolate(double dt) {
   }
 }
 
+void SwimCoupling::check_inside(const dem::Engine& e) const {
+  const auto at = body_at_wall(poses_, segments_, e.params().box, e.max_radius());
+  if (!at) return;
+  const double inc = s_.swimmer->incline_deg;
+  throw InstabilityError(fmt::format(
+      "the body reached the container's {} at t = {:.4g} s: {}. The body meets only grains, "
+      "never the walls, so it would go on through the {}; the run stops here. Keep it inside "
+      "the bed for the whole run: start it higher or farther from the wall (swimmer.depth, "
+      "swimmer.position), swim fewer cycles (time.duration), or use a larger bed{}",
+      at->wall, e.time(), at->detail, at->wall,
+      inc != 0 ? fmt::format(" (inclined by {:g} deg, the body sinks {:.2g} m for every metre "
+                             "it swims)",
+                             inc, std::sin(std::abs(inc) * M_PI / 180))
+               : std::string()));
+}
+
 void SwimCoupling::step(dem::Engine* engine) {
   dem::Engine& e = *engine;
   const double dt = e.params().dt;
@@ -259,6 +323,7 @@ void SwimCoupling::step(dem::Engine* engine) {
           !why.empty())
         throw InstabilityError(why);
     });
+    check_inside(e);
   } else {
     const double t0 = wall_seconds();
     extrapolate(dt);

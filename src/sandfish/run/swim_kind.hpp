@@ -8,9 +8,14 @@
 // steps the multibody steps once with the grain loads averaged over those
 // steps (in between the segments move with their velocities); the force pass
 // evaluates grain-grain, wall and body-grain contacts; grains kick.
+#include <array>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
+#include "sandfish/body/segments.hpp"
 #include "sandfish/contact/body_layer.hpp"
 #include "sandfish/dem/engine.hpp"
 #include "sandfish/io/h5md.hpp"
@@ -25,6 +30,19 @@ namespace sandfish::run {
 // /observables/swimmer/: com_position, com_velocity, joint_angle,
 // joint_angle_prescribed, joint_torque.
 void record_swimmer(io::H5mdFile& h5, const swimmer::Swimmer& sw, std::int64_t step, double t);
+
+// Where the body meets the grains' container: the first segment (tail k = 0
+// to snout) whose box reaches within `clearance` of the floor or a side
+// wall, said as "segment k ... reaches z = ... m, within ... of the floor"
+// and the wall's name; empty when every segment is inside. The body touches
+// only grains, never the walls, so a body there would pass through them.
+struct WallReach {
+  std::string wall;    // "floor", "wall at x = 0", ...
+  std::string detail;  // which segment, where
+};
+std::optional<WallReach> body_at_wall(const std::vector<contact::SegmentPose>& poses,
+                                      const std::vector<body::Segment>& segments,
+                                      const std::array<double, 3>& box, double clearance);
 
 class SwimCoupling : public Body {
  public:
@@ -49,6 +67,8 @@ class SwimCoupling : public Body {
 
  private:
   void refresh_poses();
+  // Stops the run (InstabilityError) once the body reaches a wall.
+  void check_inside(const dem::Engine& e) const;
   void restore(const StateMap& s);
   swimmer::V3 origin_{0, 0, 0};  // the swimmer's placement (tail tip at t = 0)
   void extrapolate(double dt);
@@ -59,6 +79,7 @@ class SwimCoupling : public Body {
   std::unique_ptr<swimmer::Swimmer> sw_;
   std::unique_ptr<contact::BodyContactLayer> layer_;
   std::vector<contact::SegmentPose> poses_;
+  std::vector<body::Segment> segments_;  // the segments' shapes (the wall check)
   std::vector<contact::SegmentLoad> loads_, acc_;
   int substeps_ = 1, count_ = 0;
   double margin_ = 0, reach_ = 0;  // active region margin; largest segment half-diagonal, m
