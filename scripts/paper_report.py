@@ -302,7 +302,8 @@ SWIMS = {
     "T16": dict(swimmer__body="tapered", swimmer__a_over_lambda=0.16, swimmer__incline_deg=22),
 }
 LABEL = {"U22": "uniform, A/λ = 0.22", "T22": "tapered, A/λ = 0.22",
-         "U05": "uniform, A/λ = 0.05", "T16": "tapered, A/λ = 0.16, 22° entry"}
+         "U05": "uniform, A/λ = 0.05",
+         "T16": "tapered, A/λ = 0.16, 22° entry (one cycle, the tail 1 cm deep)"}
 
 
 class Report:
