@@ -208,17 +208,8 @@ TEST(SwimWalls, BodyAtWallFindsTheSegmentThatReachesAWall) {
 // tail at 60 degrees, deeper than the 3.5 cm golden bed: refused before it
 // runs, naming the key and the wall.
 TEST(SwimWalls, AnInclinedBodyThroughTheFloorIsRefusedAtPlacement) {
-  const std::string out = std::string(SANDFISH_TEST_OUT) + "/swim_walls";
-  fs::remove_all(out);
-  run::RunOptions opt;
-  opt.quiet = true;
-  opt.out_dir = out + "/bed";
-  run::run_scene(scene::load_scene(kSrc + "/tests/golden/bed.yaml"), opt);
-  opt.out_dir = out + "/swim";
   try {
-    run::run_scene(scene::load_scene(kSrc + "/tests/golden/swim.yaml",
-                                     {"bed.file=" + out + "/bed/bed.h5", "swimmer.incline_deg=60"}),
-                   opt);
+    golden_bed_and_swim(std::string(SANDFISH_TEST_OUT) + "/swim_walls", {"swimmer.incline_deg=60"});
     ADD_FAILURE() << "the inclined body was placed through the floor";
   } catch (const SceneError& e) {
     const std::string w = e.what();
