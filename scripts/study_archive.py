@@ -13,8 +13,8 @@ finished run of STUDY_FOLDER (its plan.json names them) to ARCHIVE/<run id>/:
 - scene.yaml, summary.json and log.txt, with the study folder's path written
   as {study} (restore writes the new folder's path back);
 - run.h5 without the grain snapshots (/particles, and /xdmf and run.xmf, which
-  view them; hundreds of MB a paper swim), every other dataset kept exactly,
-  compressed losslessly (shuffle + gzip). A swim's granular-temperature maps,
+  view them; hundreds of MB a paper swim), every other dataset kept exactly
+  (as stored where sandfish compressed it, else with shuffle + gzip). A swim's granular-temperature maps,
   which the paper report draws from the snapshots, are computed here first and
   stored as /archive/granular_temperature (scripts/plot_swim.py reads them);
 - bed.h5 as it is (the input of later runs, compressed as written).
@@ -49,7 +49,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TOKEN = "{study}"
 TEXT = ("scene.yaml", "summary.json", "log.txt")
 DROPPED = ("particles", "xdmf")  # top-level groups of run.h5 left out
-SMALL = 64 * 1024  # datasets below this many bytes are copied as they are
+SMALL = 64 * 1024  # uncompressed datasets below this many bytes are stored in one block
 
 
 def fail(msg):
@@ -91,9 +91,9 @@ def copy_tree(src, dst, skip=(), seen=None):
     top-level names in skip. A compressed dataset is copied as it is stored
     (H5Ocopy); an uncompressed one is compressed in chunks of about 1 MB of
     whole rows, or, below 64 KiB, stored in one block (the archive is read,
-    never appended to). A soft
-    link stays a soft link, and an object reached a second time (a hard
-    link, as H5MD's /particles/grains/box) becomes a hard link again."""
+    never appended to). A soft link stays a soft link, and an object reached
+    a second time (a hard link, as H5MD's /particles/grains/box) becomes a
+    hard link again."""
     seen = {} if seen is None else seen
     copy_attrs(src, dst)
     for name in src:
@@ -205,6 +205,7 @@ def pack(study, archive):
             continue
         dst = os.path.join(archive, r["id"])
         summary_text = pat.sub(TOKEN, open(os.path.join(src, "summary.json")).read())
+        summary = json.loads(summary_text)
         old = os.path.join(dst, "summary.json")
         if os.path.exists(os.path.join(dst, "ARCHIVED.json")) and os.path.exists(old) and \
                 open(old).read() == summary_text:
@@ -220,7 +221,6 @@ def pack(study, archive):
                 with open(os.path.join(tmp, name), "w") as f:
                     f.write(pat.sub(TOKEN, open(p, errors="replace").read()))
             elif name == "run.h5":
-                summary = json.loads(open(os.path.join(src, "summary.json")).read())
                 pack_h5(p, os.path.join(tmp, name), DROPPED, temperature_maps(src, summary))
             elif name == "bed.h5":  # compressed as written; later runs read these bytes
                 shutil.copyfile(p, os.path.join(tmp, name))
@@ -231,7 +231,7 @@ def pack(study, archive):
         meta = {"id": r["id"], "study": plan.get("name"), "packed_from": root,
                 "packed": datetime.datetime.now(datetime.timezone.utc).isoformat(
                     timespec="seconds"),
-                "sandfish_version": json.loads(summary_text).get("sandfish_version"),
+                "sandfish_version": summary.get("sandfish_version"),
                 "left_out": {"run.h5": [f"/{g}" for g in DROPPED], "files": left},
                 "sha256": files}
         with open(os.path.join(tmp, "ARCHIVED.json"), "w") as f:

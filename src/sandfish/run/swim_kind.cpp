@@ -31,24 +31,27 @@ std::optional<WallReach> body_at_wall(const std::vector<contact::SegmentPose>& p
     double ext[3] = {0, 0, 0};
     for (int d = 0; d < 3; ++d)
       for (int a = 0; a < 3; ++a) ext[d] += std::abs(p.R[a][d]) * half[a];
-    const std::string who = fmt::format("segment {} of {} ({}; 0 is the tail)", k, poses.size(),
-                                        k == 0                  ? "the tail"
-                                        : k + 1 == poses.size() ? "the snout"
-                                                                : "the body");
+    // Named only when a wall is reached: this runs at every multibody step.
+    const auto who = [&] {
+      return fmt::format("segment {} of {} ({}; 0 is the tail)", k, poses.size(),
+                         k == 0                  ? "the tail"
+                         : k + 1 == poses.size() ? "the snout"
+                                                 : "the body");
+    };
     const auto low = [&](int d) { return p.pos[d] - ext[d]; };
     const auto high = [&](int d) { return p.pos[d] + ext[d]; };
     if (low(2) < clearance)
       return WallReach{"floor", fmt::format("{} reaches z = {:.4g} m, within {:.3g} m of the floor",
-                                            who, low(2), clearance)};
+                                            who(), low(2), clearance)};
     const char* axis[2] = {"x", "y"};
     for (int d = 0; d < 2; ++d) {
       if (low(d) < clearance)
         return WallReach{fmt::format("wall at {} = 0", axis[d]),
-                         fmt::format("{} reaches {} = {:.4g} m, within {:.3g} m of the wall", who,
+                         fmt::format("{} reaches {} = {:.4g} m, within {:.3g} m of the wall", who(),
                                      axis[d], low(d), clearance)};
       if (high(d) > box[d] - clearance)
         return WallReach{fmt::format("wall at {} = {:g} m", axis[d], box[d]),
-                         fmt::format("{} reaches {} = {:.4g} m, within {:.3g} m of the wall", who,
+                         fmt::format("{} reaches {} = {:.4g} m, within {:.3g} m of the wall", who(),
                                      axis[d], high(d), clearance)};
     }
   }
