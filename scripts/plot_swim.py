@@ -51,6 +51,8 @@ def granular_temperature_maps(f, t, links, w, ta, t1):
             g = f[ARCHIVED_TEMPERATURE]
             for k in sorted(g, key=int):
                 m = g[k]
+                if not (ta < float(m.attrs["time"]) <= t1 + 1e-9):
+                    continue
                 temps.append((float(m.attrs["time"]), m["ix"][:], m["iy"][:], m["T"][:],
                               m["body_xy"][:]))
         return temps
@@ -79,7 +81,10 @@ def granular_temperature_maps(f, t, links, w, ta, t1):
     return temps
 
 
-def analyse(run_dir):
+def analyse(run_dir, cycle_window=None):
+    """The swim's series and profiles over its whole cycles after actuation,
+    or over cycles c0 to c1 - 1 of them (0: the first) where cycle_window is
+    (c0, c1)."""
     h5 = os.path.join(run_dir, "run.h5")
     if not os.path.exists(h5):
         sys.exit(f"{h5}: not found (an unfinished run leaves run.h5.partial)")
@@ -94,7 +99,12 @@ def analyse(run_dir):
     cycles = int(sw["whole_cycles"])
     if cycles < 1:
         sys.exit(f"{run_dir}: no whole cycle after actuation; nothing to plot")
-    t1 = ta + cycles / freq
+    t0, t1 = ta, ta + cycles / freq
+    if cycle_window is not None:
+        c0, c1 = cycle_window
+        if not 0 <= c0 < c1 <= cycles:
+            sys.exit(f"{run_dir}: cycles {c0}..{c1} asked for; it has {cycles} whole cycle(s)")
+        t0, t1, cycles = ta + c0 / freq, ta + c1 / freq, c1 - c0
     t, com = series(f, "com_position")
     _, vcom = series(f, "com_velocity")
     _, links = series(f, "link_position")  # [T, 60, 3]
@@ -103,7 +113,7 @@ def analyse(run_dir):
     _, sp = series(f, "segment_power")  # [T, 60]
     _, drag = series(f, "head_drag")
     _, net = series(f, "net_force")
-    w = (t >= ta - 1e-9) & (t <= t1 + 1e-9)
+    w = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
     ex = np.array(sw["forward_direction"])
     nz = np.array([0, 0, 1.0])
     ey = np.cross(nz, ex)
@@ -136,7 +146,7 @@ def analyse(run_dir):
     jp_mean = jp[w].mean(axis=0)
     sp_mean = sp[w].mean(axis=0)
     prof = {
-        "run": run_dir, "body": sw["body"], "window_s": [ta, t1], "samples": int(w.sum()),
+        "run": run_dir, "body": sw["body"], "window_s": [t0, t1], "samples": int(w.sum()),
         "s_segment": s_seg.tolist(), "y_rms_m": y_rms.tolist(),
         "corr_y_com": corr_com.tolist(), "corr_y_yaw": corr_yaw.tolist(),
         "s_joint": s_joint.tolist(), "tau_rms_n_m": tau_rms.tolist(),
@@ -149,7 +159,7 @@ def analyse(run_dir):
     # Granular temperature at the body's depth from the grain snapshots, or,
     # in a run restored from a study archive (scripts/study_archive.py, which
     # keeps no snapshots), the maps the archive computed from them here.
-    temps = granular_temperature_maps(f, t, links, w, ta, t1)
+    temps = granular_temperature_maps(f, t, links, w, t0, t1)
     if temps:
         prof["granular_temperature_max_m2_s2"] = [float(x[3].max()) for x in temps]
         prof["granular_temperature_times_s"] = [x[0] for x in temps]

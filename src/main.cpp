@@ -81,6 +81,21 @@ int run_study(const std::string& path, const std::string& out, const std::string
       throw sandfish::IoError(archive + ": restoring the study's archived runs failed (above)");
   }
   st::Plan plan = st::plan_study(s);
+  if (dry_run && !archive.empty() && std::filesystem::exists(archive)) {
+    // Nothing is restored here; the runs the archive holds count as finished,
+    // as they will be once a real call has restored them.
+    int archived = 0;
+    for (auto& r : plan.runs)
+      if (r.state != st::RunState::Finished &&
+          std::filesystem::exists(std::filesystem::path(archive) / r.id / "ARCHIVED.json")) {
+        r.state = st::RunState::Finished;
+        ++archived;
+      }
+    std::printf(
+        "%d run(s) not in the study folder are in the archive %s: counted finished "
+        "(a call without --dry-run restores them first)\n",
+        archived, archive.c_str());
+  }
   if (status) {
     st::print_status(plan);
     return kOk;

@@ -12,9 +12,11 @@ Slurm (scripts/slurm-local.sh: munged, slurmctld, slurmd from slurm-wlm):
 - a changed study is refused (exit 65) naming the key;
 - scripts/study_archive.py packs the study and restores it: the restored study
   runs nothing and reports the same; swims in restored beds are
-  bit-identical; a damaged archive is refused; granular temperature survives;
+  bit-identical; a damaged archive is refused; granular temperature survives,
+  also read over one cycle of a two-cycle swim (plot_swim.analyse's window);
 - --only runs the runs a pattern picks (and their beds) and nothing else;
 - --archive restores the archive first and packs every run as it finishes;
+  a dry run with --archive counts the archived runs finished, restoring none;
 - the same study submitted to Slurm (a job array per stage, afterok, an
   aggregating job) gives bit-identical run results and the same study.h5
   numbers.
@@ -232,6 +234,11 @@ kept = sorted(os.path.relpath(os.path.dirname(x), f"{out}/kept")
 expect(p.returncode == 0 and kept == ["beds/base/seed1", "beds/base/seed2"],
        f"--archive packs the beds as they finish ({kept})")
 p = sandfish("study", study, "-o", f"{out}/keeps-elsewhere", "--archive", f"{out}/kept",
+             "--dry-run")
+expect(p.returncode == 0 and "2 run(s) not in the study folder are in the archive" in p.stdout
+       and "4 run(s) to do" in p.stdout and not os.path.exists(f"{out}/keeps-elsewhere/beds"),
+       "a dry run with --archive counts the archived beds finished and restores nothing")
+p = sandfish("study", study, "-o", f"{out}/keeps-elsewhere", "--archive", f"{out}/kept",
              "--jobs", "2", "--no-plots")
 kept = glob.glob(f"{out}/kept/*/*/*/ARCHIVED.json")
 expect(p.returncode == 0 and "4 run(s) to do" in p.stdout and len(kept) == 6 and
@@ -250,6 +257,8 @@ snap = open(study).read().replace("output.observables_interval: 0.002",
                                   "output.snapshot_interval: 0.02")
 snap = snap.replace("../golden/", os.path.join(src, "tests/golden/"))
 snap = snap.replace("seeds: [1, 2]", "seeds: [1]").replace("[uniform, tapered]", "[uniform]")
+# Two cycles (0.02 s held, 16 Hz), so that a window of one cycle can be read.
+snap = snap.replace("time.duration: 0.0835", "time.duration: 0.146")
 snap = snap[:snap.index("compare:")]
 open(f"{out}/snapshots.yaml", "w").write(snap)
 p = sandfish("study", f"{out}/snapshots.yaml", "-o", f"{out}/snap", "--no-plots")
@@ -267,6 +276,24 @@ expect(len(temps) >= 2 and temps == b.get("granular_temperature_max_m2_s2") and
        a["granular_temperature_times_s"] == b["granular_temperature_times_s"],
        f"its granular temperature at {len(temps)} snapshots is the same from the archive "
        f"({temps[:2]})")
+# plot_swim.analyse over a window of whole cycles: both cycles are the whole run; one
+# cycle's maps are those of the snapshots inside it, from the snapshots or the archive.
+whole = plot_swim.analyse(runs[0])
+both = plot_swim.analyse(runs[0], (0, 2))
+expect(whole["cycles"] == 2 and both["prof"] == whole["prof"],
+       "analyse over cycles 0..1 of a two-cycle swim is its whole-run analysis")
+times = whole["prof"]["granular_temperature_times_s"]
+split = []
+for w in ((0, 1), (1, 2)):
+    a, b = (plot_swim.analyse(r, w)["prof"] for r in runs)
+    t0, t1 = a["window_s"]
+    tw = a.get("granular_temperature_times_s", [])
+    split += tw
+    same = all(a[k] == b[k] for k in a if k != "run") and a.keys() == b.keys()
+    expect(same and abs(t1 - t0 - 1 / 16) < 1e-12 and all(t0 < t <= t1 + 1e-9 for t in tw),
+           f"cycle {w[0]}: its window {t0:.4f}..{t1:.4f} s, its maps at {tw} s, the same "
+           f"from the archive")
+expect(split == times, f"the two cycles' maps are the whole run's ({times})")
 
 # 6. Slurm: a real single-node cluster started here.
 cluster = f"{out}/slurm-cluster"
