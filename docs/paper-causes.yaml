@@ -212,3 +212,15 @@ head_1: >-
   head follow from it. Not tested further.
 head_2: >-
   See head_1.
+rise_4hz: >-
+  0.17 of a half-cycle (0.164, 0.168, 0.172 over the three half-cycles
+  after the first, bed 1) against the paper's "approximately 1/5", which is
+  one figure read off its Fig. 8C; we judge "approximately" as 10 %
+  either side, and 0.17 falls 15 % short. The threshold is not the
+  cause: re-read from the same force series at 80, 85 and 95 % of the
+  steady force the rise takes 0.16, 0.16 and 0.17 of the half-cycle (the
+  rise is steep where it crosses them; the series is sampled every 1 ms,
+  0.008 of a half-cycle). Had the paper's 1/5 been of the whole cycle, ours
+  would be 0.08, farther off, so we read it as of each stroke. Not tested:
+  the paper's rod may have been held longer before it started, or its bed
+  looser (docs/physics.md), either of which would lengthen the rise.

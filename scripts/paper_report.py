@@ -199,6 +199,15 @@ def judge_at_most(e, x):
     return "outside" if e.lo > x else "within"
 
 
+def judge_at_least(e, x):
+    """A claim that a quantity is not below x: outside only if the whole interval is."""
+    if e.n == 0:
+        return "not run"
+    if not np.isfinite(e.half):
+        return "one bed"
+    return "outside" if e.hi < x else "within"
+
+
 def judge_zero(e):
     """A claim of no significant difference: the interval holds 0."""
     if e.n == 0:
@@ -498,6 +507,38 @@ class Report:
         self.row(it, "trend_T16", "d y_RMS / d(s/L) (s from the tail), tapered 0.16 at 22°",
                  "< 0 (increasing from head to tail)", slope, judge_sign(slope, positive=False),
                  "{:.2g} mm", 1e3)
+        # The paper (Fig. 5 text): the amplitude's increase towards the tail "only appears in
+        # the simulations with entry angles of 22°": level swims have no such trend.
+        for k in ("U22", "T22"):
+            e = Est([np.polyfit(a["prof"]["s_segment"], a["prof"]["y_rms_m"], 1)[0]
+                     for a in prof[k]])
+            self.row(it, f"trend_{k}", f"d y_RMS / d(s/L) (s from the tail), {LABEL[k]}, level",
+                     "not < 0 (the increase towards the tail only at a 22° entry)", e,
+                     judge_at_least(e, 0.0), "{:.2g} mm", 1e3)
+        # Cause tests of ymin0_T16 (no paper number): the inclined swim has one cycle, the
+        # first after the hold, so the uniform body's minimum over its first cycle alone;
+        # and the tapered body at 0.16 swimming one cycle level at the paper depth
+        # (stage swims_level, one bed), between the tapered body at 0.22 level and at 0.16
+        # entering at 22 degrees.
+        first = []
+        for a in prof["U22"]:
+            p = plot_swim.analyse(a["prof"]["run"], (0, 1))["prof"]
+            first.append(local_minima(p["s_segment"], p["y_rms_m"])[0])
+        e = Est(first)
+        self.row(it, "ymin0_U22_cycle1", "cause test: the tail-half minimum of the uniform "
+                 "body at 0.22 over its first cycle alone", "— (not in the paper)", e,
+                 "no paper number" if e.n else "not run", "{:.2f}")
+        runs = self.S.select("swims_level")
+        self.count(it, runs)
+        level = [a for a in (self.S.analysed(r) for r in Study.done(runs)) if a]
+        e = Est([local_minima(a["prof"]["s_segment"], a["prof"]["y_rms_m"])[0] for a in level])
+        self.row(it, "ymin0_T16_level", "cause test: the same minimum, tapered 0.16 swimming "
+                 "one cycle level at the paper depth", "— (not in the paper)", e,
+                 "no paper number" if e.n else "not run", "{:.2f}")
+        e = Est([np.polyfit(a["prof"]["s_segment"], a["prof"]["y_rms_m"], 1)[0] for a in level])
+        self.row(it, "trend_T16_level", "d y_RMS / d(s/L), tapered 0.16 swimming one cycle "
+                 "level at the paper depth", "not < 0 (the increase towards the tail only at "
+                 "a 22° entry)", e, judge_at_least(e, 0.0), "{:.2g} mm", 1e3)
         r = Est(paired({a["summary"]["scene"]["seed"]: np.mean(a["prof"]["y_rms_m"])
                         for a in prof["T16"]},
                        {a["summary"]["scene"]["seed"]: np.mean(a["prof"]["y_rms_m"])
@@ -512,6 +553,11 @@ class Report:
                 s = np.array(prof[k][0]["prof"]["s_segment"])
                 draw_band(ax[0], [(s, np.array(a["prof"]["y_rms_m"])) for a in prof[k]], c,
                           f"{LABEL[k]} (n = {len(prof[k])})", 100)
+            if level:
+                draw_band(ax[0], [(np.array(a["prof"]["s_segment"]), np.array(a["prof"]["y_rms_m"]))
+                                  for a in level], "C1",
+                          f"tapered, A/λ = 0.16, level, one cycle (cause test, n = {len(level)})",
+                          100)
             for x in (0.2, 0.8):
                 ax[0].axvline(x, ls=":", color="k", lw=0.8)
             ax[0].set_xlabel("s / L (0 tail, 1 snout)")

@@ -100,6 +100,17 @@ stages:
   - name: swims_dense
     scene: ../swim_uniform.yaml
     inputs: {bed.file: beds_dense/bed.h5}
+  # A cause test (docs/paper.md, Fig. 5, row ymin0_T16): the tapered body at
+  # A/lambda = 0.16 swimming one cycle in the horizontal plane at the paper
+  # depth, in one bed. Beside the tapered body at 0.22 (level, three cycles)
+  # and at 0.16 entering at 22 degrees (one cycle), it splits the inclined
+  # swim's tail-half y_RMS minimum into what the amplitude and what the
+  # incline move.
+  - name: swims_level
+    scene: ../swim_uniform.yaml
+    inputs: {bed.file: beds/bed.h5}
+    seeds: [1]
+    set: {swimmer.body: tapered, swimmer.a_over_lambda: 0.16, time.duration: 0.56}
 compare:
   - {stage: swims, key: swimmer.body, a: tapered, b: uniform, paired: true}
   - {stage: swims, key: swimmer.a_over_lambda, a: 0.05, b: 0.22, paired: true}
