@@ -388,6 +388,45 @@ TEST(StudyPlan, OnlyPicksTheMatchingRunsAndWhatTheyRead) {
   }
 }
 
+// The cost estimates: a stage with finished runs is scaled by what they took
+// against the model; a stage of the same kind with none, by the study's
+// finished runs of that kind; a stage of another kind keeps the model.
+TEST(StudyPlan, EstimatesScaleByTheStagesFinishedRunsThenByTheKinds) {
+  const std::string out = out_dir("estimates");
+  const std::string text = two_stage_text(out) + "  - name: more\n    scene: " + kGolden +
+                           "swim.yaml\n    inputs: {bed.file: beds/bed.h5}\n";
+  const Plan model = plan_study(study_from_text(text, "t.yaml"));
+  ASSERT_EQ(model.runs.size(), 2u + 16u + 2u);
+  for (const auto& r : model.runs) {
+    ASSERT_GT(r.est_seconds, 0) << r.id;
+    EXPECT_FALSE(r.est_measured || r.est_by_kind) << r.id;
+  }
+  // Two swims of stage `swims` finished, in 3 and 5 times the model's seconds.
+  const auto swims = model.of_stage(1);
+  const double m0 = model.runs[swims[0]].est_seconds, m1 = model.runs[swims[1]].est_seconds;
+  for (int k : {0, 1})
+    write(fs::path(model.runs[swims[k]].dir) / "summary.json",
+          "{\"performance\": {\"wall_s\": " + std::to_string(k == 0 ? 3 * m0 : 5 * m1) + "}}");
+  const double ratio = (3 * m0 + 5 * m1) / (m0 + m1);
+  const Plan p = plan_study(study_from_text(text, "t.yaml"));
+  for (size_t i = 0; i < p.runs.size(); ++i) {
+    const auto& r = p.runs[i];
+    const double scale = r.est_seconds / model.runs[i].est_seconds;
+    if (r.stage == 0) {  // the beds: another kind, the model
+      EXPECT_FALSE(r.est_measured || r.est_by_kind) << r.id;
+      EXPECT_DOUBLE_EQ(scale, 1.0) << r.id;
+    } else if (r.stage == 1) {
+      EXPECT_TRUE(r.est_measured) << r.id;
+      EXPECT_NEAR(scale, ratio, 1e-5 * ratio) << r.id;  // to_string's six decimals
+    } else {
+      EXPECT_TRUE(r.est_by_kind && !r.est_measured) << r.id;
+      EXPECT_NEAR(scale, ratio, 1e-5 * ratio) << r.id;
+    }
+  }
+  EXPECT_GT(ratio, 3.0);
+  EXPECT_LT(ratio, 5.0);
+}
+
 // Aggregation of hand-written summaries: the mean, the interval with
 // t_{0.975,3} = 3.1824463 (four seeds) and Welch's difference, computed here.
 TEST(StudyAggregate, MeansIntervalsAndDifferences) {

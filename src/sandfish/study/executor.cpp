@@ -103,7 +103,7 @@ void print_plan(const Plan& plan, int jobs, int cores) {
     const auto runs = plan.of_stage(static_cast<int>(si));
     std::map<RunState, int> by;
     double cost = 0, grains = 0, steps = 0;
-    bool measured = false;
+    bool measured = false, by_kind = false;
     std::string kind;
     for (int q : runs) {
       const auto& r = plan.runs[q];
@@ -111,6 +111,7 @@ void print_plan(const Plan& plan, int jobs, int cores) {
       grains = std::max(grains, r.est_grains);
       steps = std::max(steps, r.est_steps);
       measured = measured || r.est_measured;
+      by_kind = by_kind || r.est_by_kind;
       kind = r.kind;
       total += r.est_seconds;
       if (r.state != RunState::Finished) {
@@ -127,7 +128,10 @@ void print_plan(const Plan& plan, int jobs, int cores) {
             ? fmt::format("{} seeds", (sg.seeds.empty() ? st.seeds : sg.seeds).size()).c_str()
             : "1",
         runs.size(), by[RunState::Finished], by[RunState::Partial], by[RunState::New], grains,
-        steps, hms(cost).c_str(), measured ? "scaled by its finished runs" : "rough model");
+        steps, hms(cost).c_str(),
+        measured  ? "scaled by its finished runs"
+        : by_kind ? fmt::format("scaled by the study's finished {} runs", kind).c_str()
+                  : "rough model");
     for (size_t pi = 0; pi < sg.points.size() && pi < 12; ++pi)
       std::printf("      %s\n", sg.points[pi].describe().c_str());
     if (sg.points.size() > 12) std::printf("      ... %zu more\n", sg.points.size() - 12);

@@ -735,25 +735,35 @@ Plan plan_study(const Study& st) {
       }
     }
   }
-  // Where a stage has finished runs, scale its model by what they took.
-  for (size_t si = 0; si < st.stages.size(); ++si) {
-    double measured = 0, model = 0;
-    for (int q : plan.of_stage(static_cast<int>(si))) {
-      const auto& r = plan.runs[q];
-      if (r.state != RunState::Finished) continue;
-      std::ifstream in(fs::path(r.dir) / "summary.json");
-      try {
-        const auto j = nlohmann::json::parse(in);
-        measured += j.at("performance").at("wall_s").get<double>();
-        model += r.est_seconds;
-      } catch (const std::exception&) {
+  // Where a stage has finished runs, scale its model by what they took; a
+  // stage with none, by what the study's finished runs of its kind took
+  // against the model (the model's error is mostly the kind's: the rod's
+  // active region, the multibody's cost on this host).
+  std::map<std::string, std::pair<double, double>> by_kind;  // kind -> (measured, model)
+  std::vector<std::pair<double, double>> by_stage(st.stages.size(), {0.0, 0.0});
+  for (const auto& r : plan.runs) {
+    if (r.state != RunState::Finished) continue;
+    std::ifstream in(fs::path(r.dir) / "summary.json");
+    try {
+      const auto j = nlohmann::json::parse(in);
+      const double wall = j.at("performance").at("wall_s").get<double>();
+      for (auto* sum : {&by_stage[r.stage], &by_kind[r.kind]}) {
+        sum->first += wall;
+        sum->second += r.est_seconds;
       }
+    } catch (const std::exception&) {
     }
-    if (model <= 0 || measured <= 0) continue;
-    for (int q : plan.of_stage(static_cast<int>(si))) {
-      auto& r = plan.runs[q];
-      r.est_seconds *= measured / model;
+  }
+  const auto usable = [](const std::pair<double, double>& m) {
+    return m.first > 0 && m.second > 0;
+  };
+  for (auto& r : plan.runs) {
+    if (usable(by_stage[r.stage])) {
+      r.est_seconds *= by_stage[r.stage].first / by_stage[r.stage].second;
       r.est_measured = true;
+    } else if (usable(by_kind[r.kind])) {
+      r.est_seconds *= by_kind[r.kind].first / by_kind[r.kind].second;
+      r.est_by_kind = true;
     }
   }
   return plan;

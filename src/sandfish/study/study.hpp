@@ -92,6 +92,7 @@ struct PlannedRun {
   int threads = 1;
   double est_grains = 0, est_steps = 0, est_seconds = 0;
   bool est_measured = false;  // from finished runs of its stage
+  bool est_by_kind = false;   // from the study's finished runs of its kind (its stage has none)
   std::string kind;
 };
 
