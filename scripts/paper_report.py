@@ -516,18 +516,19 @@ class Report:
                      "not < 0 (the increase towards the tail only at a 22° entry)", e,
                      judge_at_least(e, 0.0), "{:.2g} mm", 1e3)
         # Cause tests of ymin0_T16 (no paper number): the inclined swim has one cycle, the
-        # first after the hold, so the uniform body's minimum over its first cycle alone;
+        # first after the hold, so each level body's minimum over its first cycle alone;
         # and the tapered body at 0.16 swimming one cycle level at the paper depth
         # (stage swims_level, one bed), between the tapered body at 0.22 level and at 0.16
         # entering at 22 degrees.
-        first = []
-        for a in prof["U22"]:
-            p = plot_swim.analyse(a["prof"]["run"], (0, 1))["prof"]
-            first.append(local_minima(p["s_segment"], p["y_rms_m"])[0])
-        e = Est(first)
-        self.row(it, "ymin0_U22_cycle1", "cause test: the tail-half minimum of the uniform "
-                 "body at 0.22 over its first cycle alone", "— (not in the paper)", e,
-                 "no paper number" if e.n else "not run", "{:.2f}")
+        for k in ("U22", "T22"):
+            first = []
+            for a in prof[k]:
+                p = plot_swim.analyse(a["prof"]["run"], (0, 1))["prof"]
+                first.append(local_minima(p["s_segment"], p["y_rms_m"])[0])
+            e = Est(first)
+            self.row(it, f"ymin0_{k}_cycle1", "cause test: the tail-half minimum, "
+                     f"{LABEL[k]}, over its first cycle alone", "— (not in the paper)", e,
+                     "no paper number" if e.n else "not run", "{:.2f}")
         runs = self.S.select("swims_level")
         self.count(it, runs)
         level = [a for a in (self.S.analysed(r) for r in Study.done(runs)) if a]
