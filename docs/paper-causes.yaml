@@ -224,3 +224,20 @@ rise_4hz: >-
   would be 0.08, farther off, so we read it as of each stroke. Not tested:
   the paper's rod may have been held longer before it started, or its bed
   looser (docs/physics.md), either of which would lengthen the rise.
+ymin0_T16: >-
+  Most likely the one-cycle window, not the body or the incline. The
+  inclined swim can swim one cycle before its snout nears the floor
+  (docs/swimming.md, 'The inclined swim'), and y_RMS is taken about the
+  least-squares straight line of the CoM's path over the window. Over one
+  cycle that line takes up part of the CoM's own lateral swing (in bed 1
+  the level tapered body's path heading over single cycles is 13-14
+  degrees), and the tapered body swings more than the uniform one (row
+  lat_taper). The level tapered body at 0.22 measured over one cycle at a
+  time puts its tail-half minimum at 0.38 in every one of its three cycles,
+  the first as the later ones (row ymin0_T22_one_cycle); over all three
+  cycles at 0.29 (row ymin0_T22). The uniform body moves less: 0.25 over
+  single cycles, 0.23 over three (rows ymin0_U22_one_cycle, ymin0_U22). So
+  the inclined swim's 0.39 is about what any one-cycle window gives the
+  tapered body. The level one-cycle swim at 0.16 (stage swims_level, row
+  ymin0_T16_level) separates what the amplitude and the incline add; an
+  inclined swim of three cycles needs a bed about twice as deep (not run).

@@ -515,19 +515,23 @@ class Report:
             self.row(it, f"trend_{k}", f"d y_RMS / d(s/L) (s from the tail), {LABEL[k]}, level",
                      "not < 0 (the increase towards the tail only at a 22° entry)", e,
                      judge_at_least(e, 0.0), "{:.2g} mm", 1e3)
-        # Cause tests of ymin0_T16 (no paper number): the inclined swim has one cycle, the
-        # first after the hold, so each level body's minimum over its first cycle alone;
-        # and the tapered body at 0.16 swimming one cycle level at the paper depth
-        # (stage swims_level, one bed), between the tapered body at 0.22 level and at 0.16
-        # entering at 22 degrees.
+        # Cause tests of ymin0_T16 (no paper number): the inclined swim is measured over
+        # one cycle, so each level body's minimum measured over one cycle at a time (per
+        # bed the mean over its cycles); and the tapered body at 0.16 swimming one cycle
+        # level at the paper depth (stage swims_level, one bed), between the tapered body
+        # at 0.22 level and at 0.16 entering at 22 degrees.
         for k in ("U22", "T22"):
-            first = []
+            single = []
             for a in prof[k]:
-                p = plot_swim.analyse(a["prof"]["run"], (0, 1))["prof"]
-                first.append(local_minima(p["s_segment"], p["y_rms_m"])[0])
-            e = Est(first)
-            self.row(it, f"ymin0_{k}_cycle1", "cause test: the tail-half minimum, "
-                     f"{LABEL[k]}, over its first cycle alone", "— (not in the paper)", e,
+                m = []
+                for c in range(int(a["cycles"])):
+                    p = plot_swim.analyse(a["prof"]["run"], (c, c + 1))["prof"]
+                    m.append(local_minima(p["s_segment"], p["y_rms_m"])[0])
+                single.append(np.mean(m))
+            e = Est(single)
+            self.row(it, f"ymin0_{k}_one_cycle", "cause test: the tail-half minimum, "
+                     f"{LABEL[k]}, measured over one cycle at a time (per bed the mean over "
+                     "its cycles)", "— (not in the paper)", e,
                      "no paper number" if e.n else "not run", "{:.2f}")
         runs = self.S.select("swims_level")
         self.count(it, runs)

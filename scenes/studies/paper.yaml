@@ -6,7 +6,7 @@
 # Fig. 12, error bars from the fluctuations within a run). Plan it first, run
 # it in pieces (it resumes), or submit it to Slurm:
 #   build/sandfish study scenes/studies/paper.yaml --dry-run
-# (119 runs, about 18 hours on 2 cores of the AVX2 host of docs/benchmark.md,
+# (120 runs, about 18 hours on 2 cores of the AVX2 host of docs/benchmark.md,
 # 22 minutes a paper swim). Then the figure-by-figure comparison,
 # docs/paper.md (the paper's value, ours as mean and 95 % interval over the
 # beds, a verdict, the figures), at any point of the study (items not yet
