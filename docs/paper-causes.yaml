@@ -239,5 +239,6 @@ ymin0_T16: >-
   single cycles, 0.23 over three (rows ymin0_U22_one_cycle, ymin0_U22). So
   the inclined swim's 0.39 is about what any one-cycle window gives the
   tapered body. The level one-cycle swim at 0.16 (stage swims_level, row
-  ymin0_T16_level) separates what the amplitude and the incline add; an
+  ymin0_T16_level; 11 min, not yet run) will separate what the amplitude
+  and the incline add to that; an
   inclined swim of three cycles needs a bed about twice as deep (not run).
