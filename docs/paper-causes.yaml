@@ -240,5 +240,6 @@ ymin0_T16: >-
   the inclined swim's 0.39 is about what any one-cycle window gives the
   tapered body. The level one-cycle swim at 0.16 (stage swims_level, row
   ymin0_T16_level; 11 min, not yet run) will separate what the amplitude
-  and the incline add to that; an
-  inclined swim of three cycles needs a bed about twice as deep (not run).
+  and the incline add to that. An inclined swim of three cycles sinks
+  about 4.2 cm, the snout's whole clearance in the 9.7 cm bed, so it needs
+  a deeper bed (not run).
