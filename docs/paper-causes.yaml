@@ -243,3 +243,17 @@ ymin0_T16: >-
   and the incline add to that. An inclined swim of three cycles sinks
   about 4.2 cm, the snout's whole clearance in the 9.7 cm bed, so it needs
   a deeper bed (not run).
+trend_U22: >-
+  Level, our uniform body's y_RMS is larger at the tail than at the snout
+  (bed 1: 14.5 against 10.3 mm), a slope of -2.6 mm per body length in
+  every bed, where the paper finds the increase towards the tail only at a
+  22-degree entry (its Fig. 5D looks symmetric about mid-body). The
+  paper's reason for the inclined trend, resistance falling towards the
+  tail, has a level counterpart here that we have not tested: the snout
+  pushes into grains nobody has moved, and the tail swings through grains
+  the body ahead of it has already sheared. A per-segment broadside force
+  read from the DEM over the swim would test it; the quick reading tried
+  (the force across the axis where the segment moves more across than
+  along) was too noisy to decide.
+trend_T22: >-
+  As trend_U22 (the level tapered body: -3.4 mm per body length in bed 1).
