@@ -239,8 +239,15 @@ ymin0_T16: >-
   single cycles, 0.23 over three (rows ymin0_U22_one_cycle, ymin0_U22). So
   the inclined swim's 0.39 is about what any one-cycle window gives the
   tapered body. The level one-cycle swim at 0.16 (stage swims_level, row
-  ymin0_T16_level; 11 min, not yet run) will separate what the amplitude
-  and the incline add to that. An inclined swim of three cycles sinks
+  ymin0_T16_level, bed 1) separates the rest: 0.36 level against 0.39
+  inclined, so of the 0.19 between the paper's 0.2 and ours the window
+  makes about 0.08 (0.29 to 0.37 at 0.22), the amplitude -0.01 and the
+  incline +0.03; the remaining 0.09 is the tapered body's own (0.29 over
+  three cycles, row ymin0_T22), where the paper's Fig. 5C tapered curve
+  has its minimum near 0.2. The same swim shows the incline's effect on
+  the trend the paper explains by depth: -1.5 mm per body length level
+  against -6.8 inclined (rows trend_T16_level, trend_T16). An inclined
+  swim of three cycles sinks
   about 4.2 cm, the snout's whole clearance in the 9.7 cm bed, so it needs
   a deeper bed (not run).
 trend_U22: >-
