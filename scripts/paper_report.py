@@ -155,6 +155,11 @@ def local_minima(s, y):
     return out
 
 
+def y_rms_slope(a):
+    """d y_RMS / d(s/L) along the body of an analysed swim (least squares; s from the tail)."""
+    return np.polyfit(a["prof"]["s_segment"], a["prof"]["y_rms_m"], 1)[0]
+
+
 # ------------------------------------------------------------------ verdicts
 
 def about(x):
@@ -502,16 +507,14 @@ class Report:
                    for a in prof["U22"]])
         self.row(it, "corr_yaw_min", "⟨y y_yaw⟩ / y_RMS² at the two minima, uniform 0.22",
                  "< 0 (the yaw makes the minima)", yaw, judge_sign(yaw, positive=False), "{:.2f}")
-        slope = Est([np.polyfit(a["prof"]["s_segment"], a["prof"]["y_rms_m"], 1)[0]
-                     for a in prof["T16"]])
+        slope = Est([y_rms_slope(a) for a in prof["T16"]])
         self.row(it, "trend_T16", "d y_RMS / d(s/L) (s from the tail), tapered 0.16 at 22°",
                  "< 0 (increasing from head to tail)", slope, judge_sign(slope, positive=False),
                  "{:.2g} mm", 1e3)
         # The paper (Fig. 5 text): the amplitude's increase towards the tail "only appears in
         # the simulations with entry angles of 22°": level swims have no such trend.
         for k in ("U22", "T22"):
-            e = Est([np.polyfit(a["prof"]["s_segment"], a["prof"]["y_rms_m"], 1)[0]
-                     for a in prof[k]])
+            e = Est([y_rms_slope(a) for a in prof[k]])
             self.row(it, f"trend_{k}", f"d y_RMS / d(s/L) (s from the tail), {LABEL[k]}, level",
                      "not < 0 (the increase towards the tail only at a 22° entry)", e,
                      judge_at_least(e, 0.0), "{:.2g} mm", 1e3)
@@ -525,7 +528,7 @@ class Report:
             for a in prof[k]:
                 m = []
                 for c in range(int(a["cycles"])):
-                    p = plot_swim.analyse(a["prof"]["run"], (c, c + 1))["prof"]
+                    p = plot_swim.analyse(a["prof"]["run"], (c, c + 1), temperature=False)["prof"]
                     m.append(local_minima(p["s_segment"], p["y_rms_m"])[0])
                 single.append(np.mean(m))
             e = Est(single)
@@ -540,7 +543,7 @@ class Report:
         self.row(it, "ymin0_T16_level", "cause test: the same minimum, tapered 0.16 swimming "
                  "one cycle level at the paper depth", "— (not in the paper)", e,
                  "no paper number" if e.n else "not run", "{:.2f}")
-        e = Est([np.polyfit(a["prof"]["s_segment"], a["prof"]["y_rms_m"], 1)[0] for a in level])
+        e = Est([y_rms_slope(a) for a in level])
         self.row(it, "trend_T16_level", "d y_RMS / d(s/L), tapered 0.16 swimming one cycle "
                  "level at the paper depth", "not < 0 (the increase towards the tail only at "
                  "a 22° entry)", e, judge_at_least(e, 0.0), "{:.2g} mm", 1e3)

@@ -81,10 +81,11 @@ def granular_temperature_maps(f, t, links, w, ta, t1):
     return temps
 
 
-def analyse(run_dir, cycle_window=None):
+def analyse(run_dir, cycle_window=None, temperature=True):
     """The swim's series and profiles over its whole cycles after actuation,
     or over cycles c0 to c1 - 1 of them (0: the first) where cycle_window is
-    (c0, c1)."""
+    (c0, c1); without the granular-temperature maps (read from the grain
+    snapshots, the costly part) where temperature is False."""
     h5 = os.path.join(run_dir, "run.h5")
     if not os.path.exists(h5):
         sys.exit(f"{h5}: not found (an unfinished run leaves run.h5.partial)")
@@ -159,7 +160,7 @@ def analyse(run_dir, cycle_window=None):
     # Granular temperature at the body's depth from the grain snapshots, or,
     # in a run restored from a study archive (scripts/study_archive.py, which
     # keeps no snapshots), the maps the archive computed from them here.
-    temps = granular_temperature_maps(f, t, links, w, t0, t1)
+    temps = granular_temperature_maps(f, t, links, w, t0, t1) if temperature else []
     if temps:
         prof["granular_temperature_max_m2_s2"] = [float(x[3].max()) for x in temps]
         prof["granular_temperature_times_s"] = [x[0] for x in temps]
