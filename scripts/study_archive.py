@@ -14,9 +14,10 @@ finished run of STUDY_FOLDER (its plan.json names them) to ARCHIVE/<run id>/:
   as {study} (restore writes the new folder's path back);
 - run.h5 without the grain snapshots (/particles, and /xdmf and run.xmf, which
   view them; hundreds of MB a paper swim), every other dataset kept exactly
-  (as stored where sandfish compressed it, else with shuffle + gzip). A swim's granular-temperature maps,
-  which the paper report draws from the snapshots, are computed here first and
-  stored as /archive/granular_temperature (scripts/plot_swim.py reads them);
+  (as stored where sandfish compressed it, else with shuffle + gzip). A swim's
+  granular-temperature maps, which the paper report draws from the snapshots,
+  are computed here first and stored as /archive/granular_temperature
+  (scripts/plot_swim.py reads them);
 - bed.h5 as it is (the input of later runs, compressed as written).
 
 Every dataset written is read back and compared with the original's before
