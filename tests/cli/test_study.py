@@ -6,6 +6,9 @@ Slurm (scripts/slurm-local.sh: munged, slurmctld, slurmd from slurm-wlm):
 - the local run finishes; study.h5's means and 95 % intervals equal those
   computed here from the runs' summary.json files (scipy's t quantiles), and
   the tapered - uniform difference its Welch interval computed here;
+- scripts/settings_verdict.py's paired differences, "inside today's interval"
+  verdicts and y_RMS count equal those computed here; a copy of the
+  reference passes with no difference;
 - a second call runs nothing and keeps every result;
 - Ctrl-C in the middle leaves checkpoints, exit 130; the next call resumes
   and its results are bit-identical to the uninterrupted run's;
@@ -133,6 +136,54 @@ if p.returncode == 0:
     expect(rows["ymin0_U22"]["n"] == 2 and rows["tau_max_T22"]["n"] == 2,
            "profile rows from both beds' run.h5")
     expect(len(glob.glob(f"{out}/paper/img/*.png")) >= 5, "paper figures written")
+
+# The settings verdict (scripts/settings_verdict.py, the performance issue's
+# criterion) with the uniform body as "today's" and the tapered as the other
+# setting: its paired differences and "inside" verdicts are those computed
+# here from the summaries (scipy's t), its y_RMS count the one computed here
+# from the profiles; and a hard-linked copy of the reference passes with no
+# difference at all.
+sys.path.insert(0, os.path.join(src, "scripts"))
+import plot_swim  # noqa: E402
+
+shutil.copytree(f"{out}/local/swims", f"{out}/verdict/swims", copy_function=os.link)
+ref_label = [lab for lab in labels if "uniform" in lab][0]
+arm_label = [lab for lab in labels if "tapered" in lab][0]
+shutil.copytree(f"{out}/verdict/swims/{ref_label}", f"{out}/verdict/swims/zz_copy",
+                copy_function=os.link)
+p = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts/settings_verdict.py"),
+                    f"{out}/verdict", "--reference", ref_label, "--json", f"{out}/verdict.json",
+                    "--out", f"{out}/verdict.md"], capture_output=True, text=True)
+expect(p.returncode == 0, f"settings_verdict.py on the study (exit {p.returncode}: "
+       f"{p.stderr[-1500:]})")
+if p.returncode == 0:
+    v = json.load(open(f"{out}/verdict.json"))["settings"]
+
+    def per_seed(label, key):
+        return np.array([local[f"swims/{label}/seed{s}"][key] for s in (1, 2)])
+
+    for key in KEYS[:3]:
+        r, a = per_seed(ref_label, key), per_seed(arm_label, key)
+        d = a - r
+        dh = stats.t.ppf(0.975, 1) * d.std(ddof=1) / np.sqrt(2)
+        rh = stats.t.ppf(0.975, 1) * r.std(ddof=1) / np.sqrt(2)
+        got = v[arm_label][key.split(".")[1]]
+        expect(np.isclose(got["d"], d.mean(), rtol=1e-12) and
+               np.isclose(got["d_half"], dh, rtol=1e-9) and
+               got["inside"] == bool(abs(a.mean() - r.mean()) <= rh),
+               f"verdict {key}: paired {got['d']:.4g} +- {got['d_half']:.3g}, inside "
+               f"{got['inside']} = here {d.mean():.4g} +- {dh:.3g}")
+        same = v["zz_copy"][key.split(".")[1]]
+        expect(same["d"] == 0 and same["inside"], f"the reference's copy: {key} difference 0")
+    prof = {lab: np.array([plot_swim.analyse(f"{out}/local/swims/{lab}/seed{s}",
+                                             temperature=False)["prof"]["y_rms_m"]
+                           for s in (1, 2)]) for lab in (ref_label, arm_label)}
+    rh = stats.t.ppf(0.975, 1) * prof[ref_label].std(axis=0, ddof=1) / np.sqrt(2)
+    n_out = int((np.abs(prof[arm_label].mean(axis=0) - prof[ref_label].mean(axis=0)) > rh).sum())
+    expect(v[arm_label]["y_rms"]["outside"] == n_out,
+           f"verdict y_RMS: {v[arm_label]['y_rms']['outside']} segments outside = here {n_out}")
+    expect(v["zz_copy"]["y_rms"]["outside"] == 0 and v["zz_copy"]["passes"],
+           "the reference's copy passes, no segment outside")
 
 # 2. Again: nothing runs, nothing changes.
 mt = {f: os.path.getmtime(f) for f in glob.glob(f"{out}/local/*/*/seed*/summary.json")}
