@@ -117,9 +117,13 @@ def judge(ref, arm):
     ry = np.array([ref[s]["y_rms"] for s in sorted(ref)])
     ay = np.array([arm[s]["y_rms"] for s in sorted(arm)])
     rh = half_width(ry)
-    dev = np.abs(ay.mean(axis=0) - ry.mean(axis=0)) / rh
+    diff = np.abs(ay.mean(axis=0) - ry.mean(axis=0))
+    dev = diff / rh
+    i = int(dev.argmax())
     out["y_rms"] = {"outside": int((dev > 1).sum()), "segments": len(dev),
-                    "worst": float(dev.max()), "worst_s": float(ref[sorted(ref)[0]]["s"][dev.argmax()]),
+                    "worst": float(dev[i]), "worst_s": float(ref[sorted(ref)[0]]["s"][i]),
+                    "worst_m": float(diff[i]), "worst_relative": float(diff[i] / ry.mean(axis=0)[i]),
+                    "largest_relative": float((diff / ry.mean(axis=0)).max()),
                     "inside": bool((dev <= 1).all())}
     return out
 
@@ -128,7 +132,8 @@ def table(points, reference):
     ref = points[reference]
     head = ("| setting | n | wall per run (min) | " +
             " | ".join(f"{lab}: mean ± 95 %; paired Δ [95 %]; in today's interval" for _, lab in KEYS) +
-            " | y_RMS: segments outside today's interval; worst (× half-width) | passes |")
+            " | y_RMS: segments outside today's interval; worst (× half-width, its difference, "
+            "% of today's there; the largest % anywhere) | passes |")
     out = [head, "|---|---|---|" + "---|" * len(KEYS) + "---|---|"]
     verdicts = {}
     for label, rows in points.items():
@@ -154,7 +159,9 @@ def table(points, reference):
                 cells.append(f"{c['mean']:.4g} ± {c['half']:.2g}; {rel:+.1f} % {iv}; "
                              f"{'yes' if c['inside'] else 'no'}")
             y = j["y_rms"]
-            cells.append(f"{y['outside']} of {y['segments']}; {y['worst']:.2f} at s = {y['worst_s']:.2f}")
+            cells.append(f"{y['outside']} of {y['segments']}; {y['worst']:.2f} at s = "
+                         f"{y['worst_s']:.2f} ({1e3 * y['worst_m']:.2f} mm, "
+                         f"{100 * y['worst_relative']:.1f} %; largest {100 * y['largest_relative']:.1f} %)")
             ok = all(j[k]["inside"] for k, _ in KEYS) and y["inside"]
             j["passes"] = ok
             cells.append("yes" if ok else "no")
