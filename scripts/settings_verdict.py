@@ -207,6 +207,9 @@ def main():
     points = load(a.folder, a.stage)
     if not points:
         sys.exit(f"{a.folder}/{a.stage}: no finished run (a summary.json beside a run.h5)")
+    if a.reference is None and not os.path.exists(os.path.join(a.folder, "plan.json")):
+        sys.exit(f"{a.folder}: no plan.json (an archive keeps none), so the first point is not "
+                 "known; name today's settings with --reference, one of: " + ", ".join(points))
     reference = a.reference or next(iter(points))
     if reference not in points:
         sys.exit(f"--reference {reference}: not a point with finished runs; those are: "
