@@ -128,6 +128,11 @@ def judge(ref, arm):
     return out
 
 
+def pm(mean, half, digits=".4g", hdigits=".2g"):
+    """mean ± half, or the mean alone where one bed gives no interval."""
+    return f"{mean:{digits}} ± {half:{hdigits}}" if np.isfinite(half) else f"{mean:{digits}}"
+
+
 def table(points, reference):
     ref = points[reference]
     head = ("| setting | n | wall per run (min) | " +
@@ -156,7 +161,7 @@ def table(points, reference):
                 iv = f"[{lo:+.1f}, {hi:+.1f}]" if np.isfinite(c["d_half"]) else "(one bed)"
                 if c["n_paired"] != len(rows):
                     iv += f" over the {c['n_paired']} beds both ran"
-                cells.append(f"{c['mean']:.4g} ± {c['half']:.2g}; {rel:+.1f} % {iv}; "
+                cells.append(f"{pm(c['mean'], c['half'])}; {rel:+.1f} % {iv}; "
                              f"{'yes' if c['inside'] else 'no'}")
             y = j["y_rms"]
             cells.append(f"{y['outside']} of {y['segments']}; {y['worst']:.2f} at s = "
@@ -165,7 +170,7 @@ def table(points, reference):
             ok = all(j[k]["inside"] for k, _ in KEYS) and y["inside"]
             j["passes"] = ok
             cells.append("yes" if ok else "no")
-        out.append(f"| {label} | {len(rows)} | {wall.mean():.1f} ± {float(half_width(wall)):.1f} | "
+        out.append(f"| {label} | {len(rows)} | {pm(wall.mean(), float(half_width(wall)), '.1f', '.1f')} | "
                    + " | ".join(cells) + " |")
     return "\n".join(out), verdicts
 
