@@ -32,12 +32,12 @@ import sys
 
 import matplotlib
 import numpy as np
-from scipy import stats
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_study  # noqa: E402  (interval: the study figures' mean and t interval)
 import plot_swim  # noqa: E402
 
 KEYS = [("mean_forward_speed_m_s", "speed (m/s)"), ("mean_head_drag_n", "head drag (N)"),
@@ -46,11 +46,8 @@ KEYS = [("mean_forward_speed_m_s", "speed (m/s)"), ("mean_head_drag_n", "head dr
 
 def half_width(x):
     """The 95 % Student-t half-width of the mean of the rows of x (NaN for n < 2)."""
-    x = np.asarray(x, float)
-    n = x.shape[0]
-    if n < 2:
-        return np.full(x.shape[1:], np.nan)
-    return stats.t.ppf(0.975, n - 1) * x.std(axis=0, ddof=1) / np.sqrt(n)
+    m, _, _, hi = plot_study.interval(x)
+    return hi - m if len(x) >= 2 else np.full(np.shape(m), np.nan)
 
 
 def finished_runs(point_dir):
@@ -87,8 +84,8 @@ def load(folder, stage):
             continue
         rows = {}
         for seed, d in runs.items():
-            sw = json.load(open(os.path.join(d, "summary.json")))
             an = plot_swim.analyse(d, temperature=False)
+            sw = an["summary"]
             rows[seed] = {
                 "wall": float(sw["performance"]["wall_s"]),
                 **{k: float(sw["swim"][k]) for k, _ in KEYS},
