@@ -34,6 +34,7 @@ def main():
     ap.add_argument("--steps", type=int, default=300)
     a = ap.parse_args()
     best = {}
+    host = {}
     with tempfile.TemporaryDirectory() as work:
         scene = os.path.join(work, "scene.yaml")
         with open(scene, "w") as f:
@@ -53,9 +54,13 @@ def main():
                 perf, scale = s["performance"], 1e9 / (s["grains"] * s["time"]["steps"])
                 row = {"total": perf["loop_s"] * scale,
                        **{q: v * scale for q, v in perf["phases_s"].items() if v > 0}}
+                host[k] = (perf.get("cpu", "?"), perf.get("pair_kernel", "?"))
                 if k not in best or row["total"] < best[k]["total"]:
                     best[k] = row
     print(f"ns per grain-step, fastest of {a.rounds} rounds, {a.threads} threads, {a.steps} steps")
+    cpus = sorted({c for c, _ in host.values()})
+    print("host: " + ", ".join(cpus) + " (pair kernel: " +
+          ", ".join(f"{a.exe[k]} {isa}" for k, (_, isa) in sorted(host.items())) + ")")
     for k, exe in enumerate(a.exe):
         r = best[k]
         print(f"{exe}: total {r['total']:.1f}  " +

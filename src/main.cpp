@@ -9,7 +9,9 @@
 #include <iostream>
 #include <thread>
 
+#include "sandfish/dem/engine.hpp"
 #include "sandfish/errors.hpp"
+#include "sandfish/host.hpp"
 #include "sandfish/io/interchange.hpp"
 #include "sandfish/io/vtk.hpp"
 #include "sandfish/run/console.hpp"
@@ -317,6 +319,8 @@ int main(int argc, char** argv) {
       std::printf("sandfish %s (%s)\nbuild: %s, %s, C++20, OpenMP, Bullet double precision\n",
                   sandfish::kVersion, sandfish::kGitVersion, sandfish::kBuildType,
                   sandfish::kCompiler);
+      std::printf("pair kernel: %s\nhost: %s, %u logical CPUs\n", sandfish::dem::pair_kernel_isa(),
+                  sandfish::host_cpu().c_str(), sandfish::host_logical_cpus());
       std::printf("scene kinds:\n");
       for (const auto& f : sandfish::scene::scene_schema().fields)
         if (f.key == "kind")

@@ -21,6 +21,7 @@ set(SANDFISH_TEST_SOURCES
   run/test_drag.cpp
   run/test_resume.cpp
   run/test_snapshot_fields.cpp
+  run/test_provenance.cpp
   study/test_stats.cpp
   study/test_plan.cpp
 )

@@ -37,6 +37,10 @@
 
 namespace sandfish::dem {
 
+// The instruction set the grain-pair kernel was compiled for: "AVX-512",
+// "AVX2" (with FMA) or "scalar" (-DSANDFISH_NATIVE=OFF, or neither).
+const char* pair_kernel_isa();
+
 struct EngineParams {
   double density = defaults::density;   // kg/m^3
   double k = defaults::k;               // kg s^-2 m^-1/2

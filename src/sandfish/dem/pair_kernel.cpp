@@ -140,6 +140,16 @@ inline bool pair_contact(const S* sph, const M* mot, const Law& law, std::uint32
 }
 }  // namespace
 
+const char* pair_kernel_isa() {
+#if defined(__AVX512F__)
+  return "AVX-512";
+#elif defined(__AVX__) && defined(__FMA__)
+  return "AVX2";
+#else
+  return "scalar";
+#endif
+}
+
 void Engine::for_each_contact_impl(
     const std::function<void(std::uint32_t, std::uint32_t, const double*, const double*)>& fn) {
   if (dirty_) rebuild();

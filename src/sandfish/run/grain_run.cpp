@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <memory>
 
+#include "sandfish/dem/engine.hpp"
 #include "sandfish/errors.hpp"
+#include "sandfish/host.hpp"
 #include "sandfish/io/grainfile.hpp"
 #include "sandfish/run/bed_kind.hpp"
 #include "sandfish/run/drag_kind.hpp"
@@ -148,7 +150,10 @@ void common_summary(RunContext& ctx, const dem::Engine& e, const Loop& loop, con
       {"neighbor_rebuilds", e.rebuilds()},
       {"checkpoints", loop.checkpoints()},
       {"checkpoint_s", loop.checkpoint_seconds()},
-      {"phases_s", phase_json(e.times())}};
+      {"phases_s", phase_json(e.times())},
+      {"cpu", host_cpu()},
+      {"logical_cpus", host_logical_cpus()},
+      {"pair_kernel", dem::pair_kernel_isa()}};
   summary["error"] = {{"max_overlap_over_diameter", loop.max_overlap()},
                       {"steps_per_contact", ts.steps_per_contact},
                       {"energy_balance_residual", summary["energy"]["residual"]},
