@@ -13,12 +13,16 @@ inline void Engine::pack_one(std::int64_t i) {
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
   const double m = mass[i];
 #if defined(__AVX512F__)
-  // Streaming stores: the force pass reads these only after the whole sweep,
-  // long after they would have left the cache, so they need not be read first.
+  // Streaming stores for the sphere and motion copies: the force pass reads
+  // them only after the whole sweep, long after they would have left the
+  // cache, so they need not be read first. The wrench, which the force pass
+  // reads and writes, takes an ordinary full-line store: measured faster
+  // (docs/benchmark.md, 'This host'; 19.0 -> 12.5 ns per grain-step for the
+  // sweep on 1 thread, 9.8 -> 8.0 on 2), with the pair phase unchanged.
   _mm256_stream_pd(&sph_[i].x, _mm256_set_pd(g_.r[i], g_.z[i], g_.y[i], g_.x[i]));
   _mm512_stream_pd(&mot_[i].vx,
                    _mm512_set_pd(0, g_.wz[i], g_.wy[i], g_.wx[i], m, g_.vz[i], g_.vy[i], g_.vx[i]));
-  _mm512_stream_pd(wrench[i].f, _mm512_set_pd(0, 0, 0, 0, 0, m * gz, m * gy, m * gx));
+  _mm512_store_pd(wrench[i].f, _mm512_set_pd(0, 0, 0, 0, 0, m * gz, m * gy, m * gx));
 #else
   sph_[i] = {g_.x[i], g_.y[i], g_.z[i], g_.r[i]};
   mot_[i] = {g_.vx[i], g_.vy[i], g_.vz[i], m, g_.wx[i], g_.wy[i], g_.wz[i]};
