@@ -93,13 +93,28 @@ ymin0_U22: >-
   degrees here against the paper's 9); not tested.
 rft_net_U22: >-
   Along the DEM's own kinematics the empirical relations' body thrust is
-  the DEM's to 2 % (1.39-1.43 N against 1.41-1.43 N in beds 1-3): they do
+  the DEM's to 2 % (1.39-1.43 N against 1.40-1.43 N in beds 1-4): they do
   not overestimate thrust here, where the paper found they did; the net is
-  negative because their head drag is 13 % above the DEM head's (1.59
-  against 1.41 N, row rft_head_U22), which is about the whole deficit. The
-  paper puts its thrust overestimate down to the slow rise of drag after a
-  segment reverses (Fig. 8); the oscillate stage measures that rise in our
-  beds (not run yet).
+  negative because their head drag is 12-14 % above the DEM head's (1.59
+  against 1.39-1.42 N, row rft_head_U22), which is about the whole deficit.
+  The paper puts its thrust overestimate down to the slow rise of drag
+  after a segment reverses (Fig. 8); in our bed that rise takes 0.17 of a
+  half-cycle at 4 Hz (row rise_4hz), and the laws' thrust still matches.
+rft_net_U05: >-
+  At A/lambda = 0.05 the sign has another cause than at 0.22. Along the
+  DEM's own kinematics the empirical relations give 34-44 % less body
+  thrust than the DEM in the four beds (0.35-0.41 N against 0.62-0.64 N)
+  and 3-12 % less head drag (0.56-0.60 against 0.62-0.64 N, row
+  rft_head_U05, within): the net is negative because they underestimate
+  the thrust, where at 0.22 they match it and overestimate the head's drag
+  (row rft_net_U22). The paper's explanation of its overestimate, the slow
+  rise of drag after a reversal (Fig. 8), would make steady laws
+  overestimate the thrust more at a small amplitude, whose rise takes a
+  larger fraction of the stroke (row rise_amp), not less; so it is not what
+  sets the sign here. What makes the DEM body's thrust at 0.05 exceed the
+  laws' is not tested: at this amplitude the segments move almost
+  broadside to their axis and the thrust is a small difference of the
+  body law's perpendicular and parallel parts.
 rft_head_U22: >-
   Table 2's head law describes a rigid head, and along the swim's path it
   gives what a rigid head drags there. A 2 cm block replaying the uniform
@@ -122,9 +137,11 @@ rft_over_dem_forward: >-
   A/lambda = 0.22 ours is +21 %, within the first (row eta_rft_forward_U22)
   and 1.5 points below the second's band. At 0.05 (bed 1) the forward RFT
   is 21 % below the DEM, 0.0090 against 0.0115 m/s: both swims move about
-  1 cm/s, and the difference is of two small numbers. There the laws along
-  the DEM's own kinematics give 34 % less body thrust than the DEM (0.41
-  against 0.63 N) and 11 % less head drag (rows rft_net_U05, rft_head_U05).
+  1 cm/s, and the difference is of two small numbers (the DEM's 0.05 swim
+  over the four beds: 0.0115-0.0135 m/s). There the laws along the DEM's
+  own kinematics give 34 % less body thrust than the DEM (0.41 against
+  0.63 N; 34-44 % in the four beds) and 11 % less head drag (3-12 %; rows
+  rft_net_U05, rft_head_U05).
   So at a small amplitude they underestimate the thrust, where the paper
   finds they overestimate it at 0.22 (our 0.22: equal to 2 %). The mean
   over these two amplitudes is -0 %; the amplitude stage (0.1-0.4, not run
