@@ -33,7 +33,7 @@ TEST(Provenance, SummaryNamesTheHostAndThePairKernelBuilt) {
 #elif defined(__AVX__) && defined(__FMA__)
   const std::string isa = "AVX2";
 #else
-  const std::string isa = "scalar";
+  const std::string isa = "generic";
 #endif
   EXPECT_EQ(dem::pair_kernel_isa(), isa);
   const auto s = scene::scene_from_text(R"(

@@ -37,8 +37,10 @@
 
 namespace sandfish::dem {
 
-// The instruction set the grain-pair kernel was compiled for: "AVX-512",
-// "AVX2" (with FMA) or "scalar" (-DSANDFISH_NATIVE=OFF, or neither).
+// Which hand-written path of the grain-pair kernel was compiled: "AVX-512",
+// "AVX2" (with FMA) or "generic" (neither, e.g. -DSANDFISH_NATIVE=OFF: the
+// same arithmetic as plain loops, vectorised only as far as the compiler
+// does it for the target).
 const char* pair_kernel_isa();
 
 struct EngineParams {

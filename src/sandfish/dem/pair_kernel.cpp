@@ -146,7 +146,7 @@ const char* pair_kernel_isa() {
 #elif defined(__AVX__) && defined(__FMA__)
   return "AVX2";
 #else
-  return "scalar";
+  return "generic";
 #endif
 }
 
