@@ -241,6 +241,36 @@ rise_4hz: >-
   would be 0.08, farther off, so we read it as of each stroke. Not tested:
   the paper's rod may have been held longer before it started, or its bed
   looser (docs/physics.md), either of which would lengthen the rise.
+rise_freq: >-
+  The 4 Hz rod is not quasi-static, and its rise is the quick one. Bed 1,
+  the three half-cycles after the first, read from run.h5's rod force and
+  position. At 1 Hz the rise takes 0.30, 0.31 and 0.35 of the half-cycle,
+  6.6 to 8.8 mm of travel. At 4 Hz it takes 0.16 to 0.17, 2.1 to 2.4 mm.
+  The threshold is not the cause: at 50, 80 and 95 % of the steady force
+  the 1 Hz rise takes 0.17-0.19, 0.26-0.29 and 0.31-0.37, the 4 Hz rise
+  0.09-0.10, 0.15-0.16 and 0.17-0.18, about half at every level.
+  Three signs of inertia at 4 Hz, where the rod peaks at 0.40 m/s and
+  decelerates at up to 10 m/s2 (about g; 1 Hz: 0.10 m/s, 0.63 m/s2).
+  (1) Before the reversal: 1 mm before it, the force on the old side is
+  already down to 0.71-0.76 of the steady force at 4 Hz, while at 1 Hz it
+  is 0.96-0.99. The decelerating rod leaves the grains ahead of it.
+  (2) After the reversal: 1 mm into the new stroke the rod feels 4.1-4.3 N
+  at 4 Hz against 1.9-2.0 N at 1 Hz, 2.1 times as much. (3) Mid-stroke
+  (16 mm): 10.4-11.5 N against 7.6-8.4 N, 1.37 times as much. The rate
+  law measured at constant speed predicts (3) but not (2). Broadside drag
+  is 1.065 times as large at 0.1 as at 0.05 m/s (docs/drag.md, 'Speed'),
+  that is F proportional to 1 + 1.39 s/m times v. That predicts 1.35 for
+  (3). For (2), at 0.14 against 0.035 m/s, it predicts 1.14. Dividing the
+  force series by that law leaves the rises at 0.15-0.16 and 0.30-0.36, so
+  the rate law does not make the difference. What is left is most likely
+  the grains' own momentum: at 4 Hz the grains behind the rod are still
+  moving when it turns into them. We have not measured that. The test is
+  the grains' velocities beside the rod at a reversal (a snapshot there),
+  and a 2 Hz rod (about 20 minutes) to see where between 1 and 4 Hz the
+  rise changes. The paper's claim assumes forces independent of speed.
+  Our 4 Hz rod is 37 % above the 1 Hz rod mid-stroke, so in this bed they
+  are not, at 0.4 m/s. The paper's own curves are one figure (Fig. 8C),
+  read by eye.
 ymin0_T16: >-
   Most likely the one-cycle window, not the body or the incline. The
   inclined swim can swim one cycle before its snout nears the floor
