@@ -259,7 +259,7 @@ rise_freq: >-
   (16 mm): 10.4-11.5 N against 7.6-8.4 N, 1.37 times as much. The rate
   law measured at constant speed predicts (3) but not (2). Broadside drag
   is 1.065 times as large at 0.1 as at 0.05 m/s (docs/drag.md, 'Speed'),
-  that is F proportional to 1 + 1.39 s/m times v. That predicts 1.35 for
+  that is F proportional to 1 + 1.39 s/m times v. That predicts 1.37 for
   (3). For (2), at 0.14 against 0.035 m/s, it predicts 1.14. Dividing the
   force series by that law leaves the rises at 0.15-0.16 and 0.30-0.36, so
   the rate law does not make the difference. What is left is most likely
