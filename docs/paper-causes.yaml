@@ -143,9 +143,31 @@ rft_over_dem_forward: >-
   0.63 N; 34-44 % in the four beds) and 11 % less head drag (3-12 %; rows
   rft_net_U05, rft_head_U05).
   So at a small amplitude they underestimate the thrust, where the paper
-  finds they overestimate it at 0.22 (our 0.22: equal to 2 %). The mean
-  over these two amplitudes is -0 %; the amplitude stage (0.1-0.4, not run
-  yet) gives the rest.
+  finds they overestimate it at 0.22 (our 0.22: equal to 2 %). With the
+  amplitude stage (bed 1) the forward RFT against the DEM is -21, +19,
+  +33, +21, +22 and +46 % at A/lambda 0.05, 0.1, 0.16, 0.22, 0.3 and 0.4
+  (DEM 0.0115, 0.0757, 0.164, 0.199, 0.186, 0.136 m/s): a mean of +20 %
+  over six, +28 % without 0.05, either side of the paper's 25 % read as
+  22.5-27.5. The overestimate is not one number here: it is 19-33 % from
+  0.1 to 0.3, the range of the paper's own comparison, and it grows at
+  0.4, where the DEM body slows faster than the laws' (the DEM's optimum
+  lies near 0.23, row opt_dem, the forward laws' at 0.222). One bed; the
+  four beds' spread at 0.22 is 1.2 % of the speed.
+opt_dem: >-
+  Our DEM speed curve has a flat, skewed top: 0.164, 0.199 and 0.186 m/s
+  at A/lambda 0.16, 0.22 and 0.30 (bed 1), so the parabola through those
+  three puts the vertex right of 0.22, at 0.244. Part of that is the
+  estimator on a coarse grid. On the same six amplitudes the RFT curves'
+  vertex is 0.015 (forward: 0.237) and 0.012 (3-DOF: 0.249) above their
+  optimum on the finer grid (0.222, 0.238). Cubic fits through four or
+  five of our points give 0.238-0.240. Less that bias, the DEM swims
+  fastest near 0.23, 5 % past the edge of "about 0.2" read as 0.18-0.22.
+  One bed is not the cause: each speed perturbed by the four beds' spread
+  at 0.22 (0.76 % standard deviation) keeps the vertex within 0.242-0.248
+  (95 %).
+  The paper's "about 0.2" is from its previous DEM study [21], whose grid
+  it does not give. The test is DEM swims at 0.2 and 0.25 (bed 1, about
+  40 minutes), which would remove the estimator's part.
 rft_over_dem_3dof: >-
   As eta_rft_3dof_U22: the paper's RFT is the forward balance; the 3-DOF
   model's recoil and yaw cost it 23 % of the speed.
