@@ -1,0 +1,113 @@
+#!/usr/bin/python3
+"""The oscillating rod around its reversals, from a drag run's run.h5.
+
+    /usr/bin/python3 scripts/rod_reversal.py RUN.h5 [RUN.h5 ...] [--rate 1.39]
+
+For each run (a `drag` scene with `motion: oscillate`), per half-cycle after
+the first, between velocity reversals:
+- the rise: the fraction of the half-cycle, and the travel, before the lateral
+  force first reaches 50, 80, 90 and 95 % of its steady value (the mean over
+  the half-cycle's second half, as `summary.json`'s `rise_fraction_of_half_cycle`
+  takes it at 90 %);
+- the force (N, positive in the new direction) 1 mm before the reversal,
+  0.5, 1, 2 and 4 mm after it, and mid-stroke (16 mm);
+- with --rate C: the 90 % rise again after dividing the force by 1 + C |v|
+  (the constant-speed rate law, C in s/m; docs/drag.md, 'Speed').
+Then, from the last grain snapshot (stop a run at a reversal with
+`--set time.duration=...`): the grains' mean velocity along the rod's motion
+and their packing fraction in slabs out from each long face, over the rod's
+length and height; "+" is the direction the rod moved in before the snapshot.
+docs/paper-causes.yaml (`rise_freq`) quotes these numbers.
+"""
+import argparse
+
+import h5py
+import numpy as np
+
+
+def half_cycles(v):
+    """Index ranges [a, b) between sign changes of the rod's lateral velocity."""
+    k = np.where(np.sign(v[1:]) != np.sign(v[:-1]))[0]
+    return [(k[i] + 1, k[i + 1]) for i in range(1, len(k) - 1) if k[i + 1] - k[i] > 10]
+
+
+def series(h, rate):
+    t = h["observables/rod/lateral_force/time"][:]
+    F = h["observables/rod/lateral_force/value"][:]
+    P = h["observables/rod/position/value"][:]
+    V = h["observables/rod/velocity/value"][:]
+    ax = int(np.argmax(P.std(0)))  # the axis the rod oscillates along
+    x, v = P[:, ax], V[:, ax]
+    print(f"  peak rod speed {np.abs(v).max():.3f} m/s")
+    for a, b in half_cycles(v):
+        half = t[b] - t[a]
+        sgn = np.sign(F[a + (b - a) // 2:b].mean())
+        G = F * sgn
+        level = G[a + (b - a) // 2:b].mean()
+        travel = np.abs(x[a:b] - x[a])
+        rise = []
+        for thr in (0.5, 0.8, 0.9, 0.95):
+            j = int(np.argmax(G[a:b] >= thr * level))
+            rise.append(f"{100 * thr:.0f} %: {(t[a + j] - t[a]) / half:.3f} ({1000 * travel[j]:.1f} mm)")
+        before = a - 1 - int(np.argmax(np.abs(x[a - 1::-1] - x[a - 1]) >= 0.001))
+        after = [G[a + min(int(np.searchsorted(travel, d)), b - a - 1)] for d in (0.0005, 0.001, 0.002, 0.004, 0.016)]
+        line = (f"  t {t[a]:.4f} s, steady {level:.2f} N; rise to {'; '.join(rise)}\n"
+                f"    force 1 mm before {G[before]:+.2f} N; after 0.5, 1, 2, 4, 16 mm: "
+                + ", ".join(f"{f:+.2f}" for f in after) + " N")
+        if rate:
+            Gc = G / (1 + rate * np.abs(v))
+            lc = Gc[a + (b - a) // 2:b].mean()
+            j = int(np.argmax(Gc[a:b] >= 0.9 * lc))
+            line += f"\n    divided by 1 + {rate} |v|: 90 % rise {(t[a + j] - t[a]) / half:.3f}"
+        print(line)
+    return ax
+
+
+def beside(h, ax):
+    if "particles/grains/position" not in h:
+        print("  no grain snapshot (an archived run keeps only its observables)")
+        return
+    P = h["particles/grains/position/value"][-1]
+    V = h["particles/grains/velocity/value"][-1]
+    R = h["particles/grains/radius"][:]
+    tt = h["particles/grains/position/time"][-1]
+    vert = h["visual/rod/vertices/value"][-1]
+    lo, hi = vert.min(0), vert.max(0)
+    tr = h["observables/rod/velocity/time"][:]
+    vr = h["observables/rod/velocity/value"][:, ax]
+    s_old = np.sign(vr[np.searchsorted(tr, tt - 0.01)])
+    other = [k for k in range(3) if k != ax]
+    inside = np.ones(len(P), bool)
+    area = 1.0
+    for k in other:
+        inside &= (P[:, k] > lo[k]) & (P[:, k] < hi[k])
+        area *= hi[k] - lo[k]
+    print(f"  last snapshot t = {tt:.4f} s, rod velocity {vr[-1]:+.4f} m/s")
+    for name, side in (("ahead (the old front)", s_old), ("behind (the new front)", -s_old)):
+        face = hi[ax] if side > 0 else lo[ax]
+        d = (P[:, ax] - face) * side
+        vel, phi = [], []
+        for a, b in ((0.0, 0.003), (0.003, 0.006), (0.006, 0.01), (0.01, 0.02)):
+            m = inside & (d > a) & (d <= b)
+            vel.append(f"{1000 * a:.0f}-{1000 * b:.0f} mm {100 * (V[m, ax] * s_old).mean():+.2f}")
+        for a, b in ((0.0015, 0.006), (0.006, 0.012), (0.012, 0.024)):
+            m = inside & (d > a) & (d <= b)
+            phi.append(f"{1000 * a:.1f}-{1000 * b:.0f} mm {(4 / 3 * np.pi * R[m] ** 3).sum() / (area * (b - a)):.3f}")
+        print(f"    {name}: velocity (cm/s) {'; '.join(vel)}\n      packing {'; '.join(phi)}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+", help="run.h5 of oscillating drag runs")
+    ap.add_argument("--rate", type=float, default=0.0,
+                    help="also the rise with the force divided by 1 + RATE |v| (s/m)")
+    a = ap.parse_args()
+    for path in a.runs:
+        print(path)
+        with h5py.File(path, "r") as h:
+            ax = series(h, a.rate)
+            beside(h, ax)
+
+
+if __name__ == "__main__":
+    main()
