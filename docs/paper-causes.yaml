@@ -271,11 +271,11 @@ rise_freq: >-
   The threshold is not the cause: at 50, 80 and 95 % of the steady force
   the 1 Hz rise takes 0.17-0.19, 0.26-0.29 and 0.31-0.37, the 4 Hz rise
   0.09-0.10, 0.15-0.16 and 0.17-0.18, about half at every level.
-  Three signs of inertia at 4 Hz, where the rod peaks at 0.40 m/s and
+  Three differences at 4 Hz, where the rod peaks at 0.40 m/s and
   decelerates at up to 10 m/s2 (about g; 1 Hz: 0.10 m/s, 0.63 m/s2).
   (1) Before the reversal: 1 mm before it, the force on the old side is
   already down to 0.71-0.76 of the steady force at 4 Hz, while at 1 Hz it
-  is 0.96-0.99. The decelerating rod leaves the grains ahead of it.
+  is 0.96-0.99.
   (2) After the reversal: 1 mm into the new stroke the rod feels 4.1-4.3 N
   at 4 Hz against 1.9-2.0 N at 1 Hz, 2.1 times as much. (3) Mid-stroke
   (16 mm): 10.4-11.5 N against 7.6-8.4 N, 1.37 times as much. The rate
@@ -284,15 +284,26 @@ rise_freq: >-
   that is F proportional to 1 + 1.39 s/m times v. That predicts 1.37 for
   (3). For (2), at 0.14 against 0.035 m/s, it predicts 1.14. Dividing the
   force series by that law leaves the rises at 0.15-0.16 and 0.30-0.36, so
-  the rate law does not make the difference. What is left is most likely
-  the grains' own momentum: at 4 Hz the grains behind the rod are still
-  moving when it turns into them. We have not measured that. The test is
-  the grains' velocities beside the rod at a reversal (a snapshot there),
-  and a 2 Hz rod (about 20 minutes) to see where between 1 and 4 Hz the
-  rise changes. The paper's claim assumes forces independent of speed.
-  Our 4 Hz rod is 37 % above the 1 Hz rod mid-stroke, so in this bed they
-  are not, at 0.4 m/s. The paper's own curves are one figure (Fig. 8C),
-  read by eye.
+  the rate law does not make the difference. Two causes are ruled out by
+  runs stopped at a reversal (4 Hz at t = 0.3325 s, 1 Hz at 0.77 s, bed 1;
+  `sandfish run <the study run's scene.yaml> --set time.duration=...`,
+  read with scripts/rod_reversal.py). (a) The grains' momentum: within
+  2 cm of either face the grains move at most 1.2 cm/s at 4 Hz (those
+  behind the rod toward it) and below 0.06 cm/s at 1 Hz. Grains met at the
+  rod's 0.14 m/s, 1 mm into the stroke, carry a momentum flux of 0.05 N
+  (rho phi v2 over the face), nothing near the 2 N between the rises.
+  (b) The contact damping: the 4 Hz rod with G_n = 1.5 instead of 15
+  rises over 0.16-0.18 of the half-cycle and feels 4.2-4.6 N 1 mm after a
+  reversal, as with 15. Damping does carry part of the mid-stroke excess
+  (9.5-10.5 N against 10.4-11.5 N) and of (1) (0.81-0.85 with G_n = 1.5). The packing beside the rod at the
+  reversal differs little: behind it 0.618 at 4 Hz (1.5-12 mm out), 0.637
+  and 0.597 at 1 Hz; ahead of it 0.675 at 4 Hz next to the face, 0.629 at
+  1 Hz. Not traced. Untested: whether the back face is already loaded at
+  the reversal at 4 Hz, the grains behind pressing on it while the rod
+  decelerates. The two faces' forces recorded apart would show it. The
+  paper's claim assumes forces independent of speed. Our 4 Hz rod is 37 %
+  above the 1 Hz rod mid-stroke, so in this bed they are not, at
+  0.4 m/s. The paper's own curves are one figure (Fig. 8C), read by eye.
 ymin0_T16: >-
   Most likely the one-cycle window, not the body or the incline. The
   inclined swim can swim one cycle before its snout nears the floor
