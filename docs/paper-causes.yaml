@@ -295,8 +295,8 @@ rise_freq: >-
   (b) The contact damping: the 4 Hz rod with G_n = 1.5 instead of 15
   rises over 0.16-0.18 of the half-cycle and feels 4.2-4.6 N 1 mm after a
   reversal, as with 15. Damping does carry part of the mid-stroke excess
-  (9.5-10.5 N against 10.4-11.5 N) and of (1) (0.81-0.85 with G_n = 1.5). The packing beside the rod at the
-  reversal differs little: behind it 0.618 at 4 Hz (1.5-12 mm out), 0.637
+  (9.5-10.5 N against 10.4-11.5 N) and of (1) (0.81-0.85 with
+  G_n = 1.5). The packing beside the rod at the reversal differs little: behind it 0.618 at 4 Hz (1.5-12 mm out), 0.637
   and 0.597 at 1 Hz; ahead of it 0.675 at 4 Hz next to the face, 0.629 at
   1 Hz. Not traced. Untested: whether the back face is already loaded at
   the reversal at 4 Hz, the grains behind pressing on it while the rod
