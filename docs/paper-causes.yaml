@@ -163,8 +163,8 @@ opt_dem: >-
   five of our points give 0.238-0.240. Less that bias, the DEM swims
   fastest near 0.23, 5 % past the edge of "about 0.2" read as 0.18-0.22.
   One bed is not the cause: each speed perturbed by the four beds' spread
-  at 0.22 (0.76 % standard deviation) keeps the vertex within 0.242-0.248
-  (95 %).
+  at 0.22 (0.75 % standard deviation) keeps the vertex within 0.242-0.248
+  (95 %). These numbers: scripts/amplitude_optimum.py.
   The paper's "about 0.2" is from its previous DEM study [21], whose grid
   it does not give. The test is DEM swims at 0.2 and 0.25 (bed 1, about
   40 minutes), which would remove the estimator's part.
