@@ -296,11 +296,32 @@ rise_freq: >-
   rises over 0.16-0.18 of the half-cycle and feels 4.2-4.6 N 1 mm after a
   reversal, as with 15. Damping does carry part of the mid-stroke excess
   (9.5-10.5 N against 10.4-11.5 N) and of (1) (0.81-0.85 with
-  G_n = 1.5). The packing beside the rod at the reversal differs little: behind it 0.618 at 4 Hz (1.5-12 mm out), 0.637
-  and 0.597 at 1 Hz; ahead of it 0.675 at 4 Hz next to the face, 0.629 at
-  1 Hz. Not traced. Untested: whether the back face is already loaded at
-  the reversal at 4 Hz, the grains behind pressing on it while the rod
-  decelerates. The two faces' forces recorded apart would show it. The
+  G_n = 1.5). The packing beside the rod at the reversal differs little:
+  behind it 0.618 at 4 Hz (1.5-12 mm out), 0.637 and 0.597 at 1 Hz; ahead of it 0.675 at 4 Hz next to the face, 0.629 at
+  1 Hz. What differs is how each face is loaded when the stroke turns.
+  The force on each face, rebuilt from the same reversal snapshots with the
+  run's contact law (normal, damping and friction; the rebuilt total
+  matches the recorded one to 0.2 %, -1.004 against -1.002 N and 3.950
+  against 3.950 N; scripts/rod_reversal.py), is at 4 Hz 2.45 N on the old
+  front (34 % of the full run's steady 7.26 N) and already 1.35 N on the
+  new front (19 %); at 1 Hz 4.25 N on the old front (53 % of 7.98 N) and
+  0.46 N on the new (6 %) (`--steady 7.257` and `--steady 7.981` give
+  these fractions). The net force starts the new stroke at -0.14 of the
+  steady force at 4 Hz and at -0.49 at 1 Hz, so the 1 Hz rod has 1.39
+  steady forces to climb to 90 % and the 4 Hz rod 1.04. Mid-stroke at
+  4 Hz (the G_n = 1.5 run's last snapshot, 0.40 m/s) the back face
+  carries 0.11 N from 6 grains, the packing within 6 mm behind it is 0.53, and the
+  grains there move with the rod at 0.39 m/s, as do those within 3 mm
+  ahead of it (the 1 Hz rod peaks at a quarter of that speed; no
+  mid-stroke snapshot of it was taken). Our reading, from these
+  snapshots: at 4 Hz the grains that fill the rod's wake and those it pushes ahead both carry
+  the rod's speed, so while it decelerates at about g the ones ahead run
+  on off the old front and the ones behind close on the back face; at
+  1 Hz neither happens. The damping is not what loads the back face (its
+  share of the rebuilt force is below 0.003 N on every face): it is
+  elastic contact with grains already arrived. Snapshots during the
+  deceleration (say 4, 2 and 1 mm before the reversal, three runs of
+  about 6 min) would show the two faces change over; not run. The
   paper's claim assumes forces independent of speed. Our 4 Hz rod is 37 %
   above the 1 Hz rod mid-stroke, so in this bed they are not, at
   0.4 m/s. The paper's own curves are one figure (Fig. 8C), read by eye.

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The oscillating rod around its reversals, from a drag run's run.h5.
 
-    /usr/bin/python3 scripts/rod_reversal.py RUN.h5 [RUN.h5 ...] [--rate 1.39]
+    /usr/bin/python3 scripts/rod_reversal.py RUN.h5 [RUN.h5 ...] [--rate 1.39] [--steady N]
 
 For each run (a `drag` scene with `motion: oscillate`), per half-cycle after
 the first, between velocity reversals:
@@ -16,7 +16,10 @@ the first, between velocity reversals:
 Then, from the last grain snapshot (stop a run at a reversal with
 `--set time.duration=...`): the grains' mean velocity along the rod's motion
 and their packing fraction in slabs out from each long face, over the rod's
-length and height; "+" is the direction the rod moved in before the snapshot.
+length and height; "+" is the direction the rod moved in before the snapshot;
+and the force the grains put on each face of the rod, rebuilt from that
+snapshot with the run's own contact law (normal, damping and friction:
+docs/physics.md), checked against the force the run recorded at that step.
 docs/paper-causes.yaml (`rise_freq`) quotes these numbers.
 """
 import argparse
@@ -96,17 +99,107 @@ def beside(h, ax):
         print(f"    {name}: velocity (cm/s) {'; '.join(vel)}\n      packing {'; '.join(phi)}")
 
 
+FACES = ("-x end cap", "+x end cap", "-y face", "+y face", "bottom", "top")
+
+
+def faces(h, ax, steady_given):
+    """Each face's share of the grains' force on the rod, from the last snapshot.
+
+    The rod is the box of its eight vertices; each grain's contact is with its
+    nearest point on the box (a centre inside leaves through the nearest face),
+    overlap d = r - distance, and the law is the run's (docs/physics.md):
+    F_n = k d^1.5 - G_n v_n d^0.5, friction mu_bp F_n against the slip of the
+    grain's contact point, capped at kappa (2/7) m / dt below the slip speed
+    where that is smaller. A contact on an edge counts for the face whose
+    normal is nearest its own."""
+    if "particles/grains/position" not in h:
+        return
+    import json
+    s = json.loads(h["parameters/summary"][()])
+    m = s["scene"]["material"]
+    k, G, mu, kappa, rho = (float(m[q]) for q in ("k", "G_n", "mu_bp", "slip_kappa", "density"))
+    dt = float(s["time"]["dt_s"])
+    P = h["particles/grains/position/value"][-1]
+    V = h["particles/grains/velocity/value"][-1]
+    W = h["particles/grains/angular_velocity/value"][-1]
+    R = h["particles/grains/radius"][:]
+    vert = h["visual/rod/vertices/value"][-1]
+    vrod = h["particles/rod/velocity/value"][-1, 0]
+    frec = h["particles/rod/force/value"][-1, 0]
+    o = vert[0]
+    E = np.array([vert[4] - o, vert[1] - o, vert[3] - o])  # the box's three edges from vertex 0
+    L = np.linalg.norm(E, axis=1)
+    U = E / L[:, None]
+    if abs(U @ U.T - np.eye(3)).max() > 1e-9:
+        print("  the rod is not a box: no face forces")
+        return
+    c = o + E.sum(0) / 2
+    q = (P - c) @ U.T  # local coordinates
+    half = L / 2
+    near = np.all(np.abs(q) < half + R[:, None], axis=1)
+    q, Vn, Wn, Rn = q[near], V[near], W[near], R[near]
+    cl = np.clip(q, -half, half)
+    out = np.any(np.abs(q) > half, axis=1)
+    dvec = q - cl
+    dist = np.linalg.norm(dvec, axis=1)
+    nl = np.zeros_like(q)
+    nl[out] = dvec[out] / dist[out, None]
+    # a centre inside the box leaves through its nearest face
+    ins = ~out
+    gap = half - np.abs(q[ins])
+    j = np.argmin(gap, axis=1)
+    nl[ins, j] = np.sign(q[ins, j])
+    dist[ins] = -gap[np.arange(len(j)), j]
+    d = Rn - dist
+    touch = d > 0
+    nl, d, Vn, Wn, Rn = nl[touch], d[touch], Vn[touch], Wn[touch], Rn[touch]
+    n = nl @ U  # world normal, from the rod towards the grain
+    a = Rn - d / 2
+    vc = Vn + np.cross(Wn, -a[:, None] * n) - vrod  # grain's contact point relative to the rod
+    vn = (vc * n).sum(1)
+    fn = np.maximum(0.0, (k * d - G * vn) * np.sqrt(d))
+    vt = vc - vn[:, None] * n
+    vts = np.linalg.norm(vt, axis=1)
+    cmax = kappa * (2 / 7) * rho * 4 / 3 * np.pi * Rn ** 3 / dt
+    cf = np.where(vts * cmax > mu * fn, mu * fn / np.maximum(vts, 1e-300), cmax)
+    f_grain = fn[:, None] * n - cf[:, None] * vt
+    f_rod = -f_grain
+    lab = np.argmax(np.abs(nl), axis=1) * 2 + (nl[np.arange(len(nl)), np.argmax(np.abs(nl), axis=1)] > 0)
+    total = f_rod.sum(0)
+    print(f"  face forces at t = {h['particles/grains/position/time'][-1]:.4f} s "
+          f"({touch.sum()} contacts; rebuilt total along the motion {total[ax]:+.3f} N, "
+          f"recorded {frec[ax]:+.3f} N; normal part of it {(-(fn[:, None] * n).sum(0))[ax]:+.3f} N)")
+    own = s["drag"].get("steady_lateral_force_n")
+    steady = steady_given or (np.mean(own) if own else np.nan)
+    src = "given" if steady_given else ("its half-cycles' mean" if own else "none: give --steady")
+    print(f"    the steady force {steady:.3f} N ({src}); the total is "
+          f"{abs(total[ax]) / steady:.3f} of it")
+    for i, name in enumerate(FACES):
+        mm = lab == i
+        if mm.any():
+            print(f"    {name}: {mm.sum():5d} contacts, force along the motion {f_rod[mm, ax].sum():+.3f} N "
+                  f"({abs(f_rod[mm, ax].sum()) / steady:.3f} of steady) "
+                  f"(normal {(-(fn[mm, None] * n[mm]).sum(0))[ax]:+.3f}, friction "
+                  f"{(cf[mm, None] * vt[mm]).sum(0)[ax]:+.3f}); normal force {fn[mm].sum():.3f} N, "
+                  f"damping share {(G * vn[mm] * np.sqrt(d[mm])).sum():+.3f} N")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("runs", nargs="+", help="run.h5 of oscillating drag runs")
     ap.add_argument("--rate", type=float, default=0.0,
                     help="also the rise with the force divided by 1 + RATE |v| (s/m)")
+    ap.add_argument("--steady", type=float, default=0.0,
+                    help="the steady force (N) the face forces are given as fractions of; "
+                    "default the run's own (a run stopped at its first reversals has none: "
+                    "take the full run's steady_lateral_force_n mean)")
     a = ap.parse_args()
     for path in a.runs:
         print(path)
         with h5py.File(path, "r") as h:
             ax = series(h, a.rate)
             beside(h, ax)
+            faces(h, ax, a.steady)
 
 
 if __name__ == "__main__":
