@@ -19,7 +19,9 @@ and their packing fraction in slabs out from each long face, over the rod's
 length and height; "+" is the direction the rod moved in before the snapshot;
 and the force the grains put on each face of the rod, rebuilt from that
 snapshot with the run's own contact law (normal, damping and friction:
-docs/physics.md), checked against the force the run recorded at that step.
+docs/physics.md), checked against the force the run recorded at that step;
+with --series T0 T1, the same for every snapshot in that window (a run with
+`--set output.snapshot_interval=...`).
 docs/paper-causes.yaml (`rise_freq`) quotes these numbers.
 """
 import argparse
@@ -102,8 +104,8 @@ def beside(h, ax):
 FACES = ("-x end cap", "+x end cap", "-y face", "+y face", "bottom", "top")
 
 
-def faces(h, ax, steady_given):
-    """Each face's share of the grains' force on the rod, from the last snapshot.
+def rebuild(h, i):
+    """The grains' contacts with the rod in snapshot i, with the run's law.
 
     The rod is the box of its eight vertices; each grain's contact is with its
     nearest point on the box (a centre inside leaves through the nearest face),
@@ -111,28 +113,23 @@ def faces(h, ax, steady_given):
     F_n = k d^1.5 - G_n v_n d^0.5, friction mu_bp F_n against the slip of the
     grain's contact point, capped at kappa (2/7) m / dt below the slip speed
     where that is smaller. A contact on an edge counts for the face whose
-    normal is nearest its own."""
-    if "particles/grains/position" not in h:
-        return
+    normal is nearest its own. Returns None where the rod is not a box."""
     import json
     s = json.loads(h["parameters/summary"][()])
     m = s["scene"]["material"]
     k, G, mu, kappa, rho = (float(m[q]) for q in ("k", "G_n", "mu_bp", "slip_kappa", "density"))
     dt = float(s["time"]["dt_s"])
-    P = h["particles/grains/position/value"][-1]
-    V = h["particles/grains/velocity/value"][-1]
-    W = h["particles/grains/angular_velocity/value"][-1]
+    P = h["particles/grains/position/value"][i]
+    V = h["particles/grains/velocity/value"][i]
+    W = h["particles/grains/angular_velocity/value"][i]
     R = h["particles/grains/radius"][:]
-    vert = h["visual/rod/vertices/value"][-1]
-    vrod = h["particles/rod/velocity/value"][-1, 0]
-    frec = h["particles/rod/force/value"][-1, 0]
+    vert = h["visual/rod/vertices/value"][i]
     o = vert[0]
     E = np.array([vert[4] - o, vert[1] - o, vert[3] - o])  # the box's three edges from vertex 0
     L = np.linalg.norm(E, axis=1)
     U = E / L[:, None]
     if abs(U @ U.T - np.eye(3)).max() > 1e-9:
-        print("  the rod is not a box: no face forces")
-        return
+        return None
     c = o + E.sum(0) / 2
     q = (P - c) @ U.T  # local coordinates
     half = L / 2
@@ -155,6 +152,7 @@ def faces(h, ax, steady_given):
     nl, d, Vn, Wn, Rn = nl[touch], d[touch], Vn[touch], Wn[touch], Rn[touch]
     n = nl @ U  # world normal, from the rod towards the grain
     a = Rn - d / 2
+    vrod = h["particles/rod/velocity/value"][i, 0]
     vc = Vn + np.cross(Wn, -a[:, None] * n) - vrod  # grain's contact point relative to the rod
     vn = (vc * n).sum(1)
     fn = np.maximum(0.0, (k * d - G * vn) * np.sqrt(d))
@@ -162,14 +160,27 @@ def faces(h, ax, steady_given):
     vts = np.linalg.norm(vt, axis=1)
     cmax = kappa * (2 / 7) * rho * 4 / 3 * np.pi * Rn ** 3 / dt
     cf = np.where(vts * cmax > mu * fn, mu * fn / np.maximum(vts, 1e-300), cmax)
-    f_grain = fn[:, None] * n - cf[:, None] * vt
-    f_rod = -f_grain
-    lab = np.argmax(np.abs(nl), axis=1) * 2 + (nl[np.arange(len(nl)), np.argmax(np.abs(nl), axis=1)] > 0)
+    ka = np.argmax(np.abs(nl), axis=1)
+    return dict(lab=ka * 2 + (nl[np.arange(len(nl)), ka] > 0), f_rod=cf[:, None] * vt - fn[:, None] * n,
+                f_normal=-fn[:, None] * n, f_friction=cf[:, None] * vt, fn=fn,
+                damping=G * vn * np.sqrt(d), recorded=h["particles/rod/force/value"][i, 0],
+                t=h["particles/grains/position/time"][i], summary=s, axes=U)
+
+
+def faces(h, ax, steady_given):
+    """Each face's share of the grains' force on the rod, from the last snapshot."""
+    if "particles/grains/position" not in h:
+        return
+    r = rebuild(h, -1)
+    if r is None:
+        print("  the rod is not a box: no face forces")
+        return
+    lab, f_rod = r["lab"], r["f_rod"]
     total = f_rod.sum(0)
-    print(f"  face forces at t = {h['particles/grains/position/time'][-1]:.4f} s "
-          f"({touch.sum()} contacts; rebuilt total along the motion {total[ax]:+.3f} N, "
-          f"recorded {frec[ax]:+.3f} N; normal part of it {(-(fn[:, None] * n).sum(0))[ax]:+.3f} N)")
-    own = s["drag"].get("steady_lateral_force_n")
+    print(f"  face forces at t = {r['t']:.4f} s "
+          f"({len(lab)} contacts; rebuilt total along the motion {total[ax]:+.3f} N, "
+          f"recorded {r['recorded'][ax]:+.3f} N; normal part of it {r['f_normal'].sum(0)[ax]:+.3f} N)")
+    own = r["summary"]["drag"].get("steady_lateral_force_n")
     steady = steady_given or (np.mean(own) if own else np.nan)
     src = "given" if steady_given else ("its half-cycles' mean" if own else "none: give --steady")
     print(f"    the steady force {steady:.3f} N ({src}); the total is "
@@ -179,9 +190,35 @@ def faces(h, ax, steady_given):
         if mm.any():
             print(f"    {name}: {mm.sum():5d} contacts, force along the motion {f_rod[mm, ax].sum():+.3f} N "
                   f"({abs(f_rod[mm, ax].sum()) / steady:.3f} of steady) "
-                  f"(normal {(-(fn[mm, None] * n[mm]).sum(0))[ax]:+.3f}, friction "
-                  f"{(cf[mm, None] * vt[mm]).sum(0)[ax]:+.3f}); normal force {fn[mm].sum():.3f} N, "
-                  f"damping share {(G * vn[mm] * np.sqrt(d[mm])).sum():+.3f} N")
+                  f"(normal {r['f_normal'][mm].sum(0)[ax]:+.3f}, friction "
+                  f"{r['f_friction'][mm].sum(0)[ax]:+.3f}); normal force {r['fn'][mm].sum():.3f} N, "
+                  f"damping share {r['damping'][mm].sum():+.3f} N")
+
+
+def face_series(h, ax, t0, t1):
+    """The two faces across the motion, snapshot by snapshot between t0 and t1."""
+    if "particles/grains/position" not in h:
+        return
+    T = h["particles/grains/position/time"][:]
+    x = h["particles/rod/position/value"][:, 0, ax]
+    v = h["particles/rod/velocity/value"][:, 0, ax]
+    first = rebuild(h, 0)
+    if first is None:
+        print("  the rod is not a box: no face forces")
+        return
+    kk = int(np.argmax(np.abs(first["axes"][:, ax])))  # the rod's own axis nearest the motion
+    if first["axes"][kk, ax] < 0:
+        print("  the rod's axes point against the world's: the faces' signs are swapped")
+    lo, hi = FACES[2 * kk], FACES[2 * kk + 1]
+    print(f"  face by face along axis {'xyz'[ax]}, force on the rod along it (N):\n"
+          f"    {'t (s)':>8} {'x (mm)':>7} {'v (m/s)':>8} {lo:>9} {hi:>9} {'others':>7} "
+          f"{'total':>7} {'recorded':>8}")
+    for i in np.where((T >= t0) & (T <= t1))[0]:
+        r = rebuild(h, i)
+        F = r["f_rod"][:, ax]
+        a, b = F[r["lab"] == 2 * kk].sum(), F[r["lab"] == 2 * kk + 1].sum()
+        print(f"    {T[i]:8.4f} {1000 * x[i]:7.2f} {v[i]:+8.4f} {a:+9.3f} {b:+9.3f} "
+              f"{F.sum() - a - b:+7.3f} {F.sum():+7.3f} {r['recorded'][ax]:+8.3f}")
 
 
 def main():
@@ -193,6 +230,9 @@ def main():
                     help="the steady force (N) the face forces are given as fractions of; "
                     "default the run's own (a run stopped at its first reversals has none: "
                     "take the full run's steady_lateral_force_n mean)")
+    ap.add_argument("--series", type=float, nargs=2, metavar=("T0", "T1"),
+                    help="also the two faces across the motion in every snapshot from T0 to T1 "
+                    "(s): run with output.snapshot_interval set")
     a = ap.parse_args()
     for path in a.runs:
         print(path)
@@ -200,6 +240,8 @@ def main():
             ax = series(h, a.rate)
             beside(h, ax)
             faces(h, ax, a.steady)
+            if a.series:
+                face_series(h, ax, *a.series)
 
 
 if __name__ == "__main__":
