@@ -319,9 +319,24 @@ rise_freq: >-
   on off the old front and the ones behind close on the back face; at
   1 Hz neither happens. The damping is not what loads the back face (its
   share of the rebuilt force is below 0.003 N on every face): it is
-  elastic contact with grains already arrived. Snapshots during the
-  deceleration (say 4, 2 and 1 mm before the reversal, three runs of
-  about 6 min) would show the two faces change over; not run. The
+  elastic contact with grains already arrived. The test, a 4 Hz run to
+  t = 0.345 s with a grain snapshot every 2.5 ms (bed 1, 7.9 min, not
+  archived; `--set time.duration=0.345 --set
+  output.snapshot_interval=0.0025`, read with `--series 0.19 0.345`),
+  watched the faces through a whole stroke and two reversals; the rebuilt
+  total matches the recorded force within 0.0016 N in all 62 snapshots.
+  It bears the reading out. At both reversals (t = 0.2075 and 0.3325 s)
+  the back face already carries 1.60 and 1.35 N (22 and 19 % of steady)
+  and the old front 2.55 and 2.48 N (35 and 34 %). Between them, the
+  back face carries 0.01-0.11 N mid-stroke (t = 0.245-0.280 s) and is
+  loaded over the last 8 mm of the stroke, as the rod decelerates: 0.24 N
+  7.4 mm before the reversal, 0.47 N 2 mm before, 0.61 N 1.1 mm before,
+  1.35 N at it. Meanwhile the old front falls from 8.0-10.6 N mid-stroke to
+  6.1 N 2 mm before the reversal and 5.0 N 1.1 mm before; it sheds the
+  last 1.5 N in the final 0.13 mm, as the rod's speed falls from 0.05 m/s
+  to 0. The same run at 1 Hz (about 16 min to its reversal at 0.77 s) is
+  not run; its one reversal snapshot above holds 0.46 N on the back face.
+  The
   paper's claim assumes forces independent of speed. Our 4 Hz rod is 37 %
   above the 1 Hz rod mid-stroke, so in this bed they are not, at
   0.4 m/s. The paper's own curves are one figure (Fig. 8C), read by eye.

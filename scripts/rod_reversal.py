@@ -213,12 +213,15 @@ def face_series(h, ax, t0, t1):
     print(f"  face by face along axis {'xyz'[ax]}, force on the rod along it (N):\n"
           f"    {'t (s)':>8} {'x (mm)':>7} {'v (m/s)':>8} {lo:>9} {hi:>9} {'others':>7} "
           f"{'total':>7} {'recorded':>8}")
+    worst, count = 0.0, 0
     for i in np.where((T >= t0) & (T <= t1))[0]:
         r = rebuild(h, i)
         F = r["f_rod"][:, ax]
         a, b = F[r["lab"] == 2 * kk].sum(), F[r["lab"] == 2 * kk + 1].sum()
         print(f"    {T[i]:8.4f} {1000 * x[i]:7.2f} {v[i]:+8.4f} {a:+9.3f} {b:+9.3f} "
               f"{F.sum() - a - b:+7.3f} {F.sum():+7.3f} {r['recorded'][ax]:+8.3f}")
+        worst, count = max(worst, abs(F.sum() - r["recorded"][ax])), count + 1
+    print(f"  {count} snapshots; the rebuilt total is within {worst:.4f} N of the recorded force")
 
 
 def main():
