@@ -287,7 +287,7 @@ rise_freq: >-
   the rate law does not make the difference. Two causes are ruled out by
   runs stopped at a reversal (4 Hz at t = 0.3325 s, 1 Hz at 0.77 s, bed 1;
   `sandfish run <the study run's scene.yaml> --set time.duration=...`,
-  read with scripts/rod_reversal.py). (a) The grains' momentum: within
+  read with scripts/rod_reversal.py). (a) The grains' momentum after the reversal: within
   2 cm of either face the grains move at most 1.2 cm/s at 4 Hz (those
   behind the rod toward it) and below 0.06 cm/s at 1 Hz. Grains met at the
   rod's 0.14 m/s, 1 mm into the stroke, carry a momentum flux of 0.05 N
