@@ -195,7 +195,7 @@ def faces(h, ax, steady_given):
                   f"damping share {r['damping'][mm].sum():+.3f} N")
 
 
-def face_series(h, ax, t0, t1):
+def face_series(h, ax, t0, t1, figure=None):
     """The two faces across the motion, snapshot by snapshot between t0 and t1."""
     if "particles/grains/position" not in h:
         return
@@ -213,7 +213,7 @@ def face_series(h, ax, t0, t1):
     print(f"  face by face along axis {'xyz'[ax]}, force on the rod along it (N):\n"
           f"    {'t (s)':>8} {'x (mm)':>7} {'v (m/s)':>8} {lo:>9} {hi:>9} {'others':>7} "
           f"{'total':>7} {'recorded':>8}")
-    worst, count = 0.0, 0
+    worst, count, rows = 0.0, 0, []
     for i in np.where((T >= t0) & (T <= t1))[0]:
         r = rebuild(h, i)
         F = r["f_rod"][:, ax]
@@ -221,7 +221,33 @@ def face_series(h, ax, t0, t1):
         print(f"    {T[i]:8.4f} {1000 * x[i]:7.2f} {v[i]:+8.4f} {a:+9.3f} {b:+9.3f} "
               f"{F.sum() - a - b:+7.3f} {F.sum():+7.3f} {r['recorded'][ax]:+8.3f}")
         worst, count = max(worst, abs(F.sum() - r["recorded"][ax])), count + 1
+        rows.append((T[i], x[i], a, b, F.sum(), r["recorded"][ax]))
     print(f"  {count} snapshots; the rebuilt total is within {worst:.4f} N of the recorded force")
+    if figure and rows:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        Rw = np.array(rows)
+        t = h["observables/rod/lateral_force/time"][:]
+        keep = (t >= t0) & (t <= t1)
+        fig, (top, bot) = plt.subplots(2, 1, figsize=(6, 4.6), sharex=True,
+                                       gridspec_kw={"height_ratios": [1, 2.2]})
+        top.plot(t[keep], 1000 * h["observables/rod/position/value"][:, ax][keep], "k", lw=0.8)
+        top.set_ylabel(f"rod {'xyz'[ax]} (mm)")
+        bot.plot(t[keep], h["observables/rod/force/value"][:, ax][keep], color="0.7", lw=0.8,
+                 label="recorded total")
+        bot.plot(Rw[:, 0], Rw[:, 4], "k.", ms=3, label="rebuilt total (snapshots)")
+        bot.plot(Rw[:, 0], Rw[:, 2], "o-", color="C0", ms=2.5, lw=0.8, label=lo)
+        bot.plot(Rw[:, 0], Rw[:, 3], "s-", color="C3", ms=2.5, lw=0.8, label=hi)
+        bot.axhline(0, color="0.5", lw=0.5)
+        bot.set_xlabel("t (s)")
+        bot.set_ylabel(f"force on the rod along {'xyz'[ax]} (N)")
+        bot.legend(fontsize=7)
+        top.set_title("The rod's two faces across the motion, rebuilt from grain snapshots",
+                      fontsize=9)
+        fig.tight_layout()
+        fig.savefig(figure, dpi=130)
+        print(f"  figure: {figure}")
 
 
 def main():
@@ -236,6 +262,7 @@ def main():
     ap.add_argument("--series", type=float, nargs=2, metavar=("T0", "T1"),
                     help="also the two faces across the motion in every snapshot from T0 to T1 "
                     "(s): run with output.snapshot_interval set")
+    ap.add_argument("--figure", help="with --series: plot the faces and the totals into this file")
     a = ap.parse_args()
     for path in a.runs:
         print(path)
@@ -244,7 +271,7 @@ def main():
             beside(h, ax)
             faces(h, ax, a.steady)
             if a.series:
-                face_series(h, ax, *a.series)
+                face_series(h, ax, *a.series, figure=a.figure)
 
 
 if __name__ == "__main__":
