@@ -2,6 +2,7 @@
 """The oscillating rod around its reversals, from a drag run's run.h5.
 
     /usr/bin/python3 scripts/rod_reversal.py RUN.h5 [RUN.h5 ...] [--rate 1.39] [--steady N]
+        [--series T0 T1 [--figure F.png]]
 
 For each run (a `drag` scene with `motion: oscillate`), per half-cycle after
 the first, between velocity reversals:
@@ -25,6 +26,7 @@ with --series T0 T1, the same for every snapshot in that window (a run with
 docs/paper-causes.yaml (`rise_freq`) quotes these numbers.
 """
 import argparse
+import json
 
 import h5py
 import numpy as np
@@ -113,9 +115,15 @@ def rebuild(h, i):
     F_n = k d^1.5 - G_n v_n d^0.5, friction mu_bp F_n against the slip of the
     grain's contact point, capped at kappa (2/7) m / dt below the slip speed
     where that is smaller. A contact on an edge counts for the face whose
-    normal is nearest its own. Returns None where the rod is not a box."""
-    import json
+    normal is nearest its own. The faces are named in the rod's own frame
+    (x along the edge from vertex 0 to vertex 4, its axis; for the oscillating
+    rod at heading 90 degrees that frame is the world's). The rod is taken to
+    translate only, as every drag motion but `replay` does. Returns None where
+    the rod is not a box."""
     s = json.loads(h["parameters/summary"][()])
+    if s["drag"].get("motion") == "replay":
+        raise SystemExit(f"{h.filename}: a replayed rod turns; the face rebuild takes a rod "
+                         "that only translates (motion constant or oscillate)")
     m = s["scene"]["material"]
     k, G, mu, kappa, rho = (float(m[q]) for q in ("k", "G_n", "mu_bp", "slip_kappa", "density"))
     dt = float(s["time"]["dt_s"])
