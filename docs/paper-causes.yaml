@@ -33,6 +33,29 @@ speed_taper: >-
 power_taper: >-
   The lower head drag and the thin tail both cut the tapered body's power
   more than in the paper (docs/swimming.md); the same cause as speed_taper.
+cot_f_uniform: >-
+  The work per cycle grows with f and the stride shrinks (bed 1,
+  scripts/frequency_work.py). At 1, 2, 3 and 4 Hz the work per cycle is
+  0.288, 0.317, 0.337 and 0.357 J, +24 % from 1 to 4 Hz, and the distance
+  per cycle 54.0, 52.7, 51.0 and 49.9 mm, -7.7 % (the wave efficiency falls
+  from 0.619 to 0.572), so the cost of transport rises 34 %, from 38.9 to
+  52.2. The work is the bed's rate law. Drag measured at constant speed
+  grows as 1 + c v, with c = 0.855 s/m at 45 degrees and 1.39 s/m broadside
+  (docs/drag.md, 'Speed'). Weighting the medium's power, segment by segment
+  and sample by sample, by 1 + c |v| gives the factor by which such a law
+  raises the work above its rate-independent part. With c = 0.855 that
+  factor grows 22.0 % from 1 to 4 Hz, and the work per cycle divided by it
+  is 0.266, 0.272, 0.271 and 0.270 J, constant to 2.2 %; the broadside
+  slope over-corrects (-7.3 %). The segments sweep the bed at power-weighted
+  RMS speeds of 0.10 m/s at 1 Hz to 0.40 m/s at 4 Hz, where the law adds
+  8 to 32 %. The paper's statement holds for a rate-independent medium,
+  which its RFT is and our bed is not (row rise_freq: the 4 Hz rod feels
+  1.37 times the 1 Hz rod's force mid-stroke). The shrinking stride is not
+  explained. The head drag grows 28 % from 1 to 4 Hz (1.10 to 1.41 N) while
+  the forward speed grows 3.7 times; a drag that grows with speed faster
+  than the thrust would make the body slip more, as it does. A test: RFT
+  along these swims with the laws multiplied by 1 + c |v|, which would
+  predict the stride's change if that is all.
 slope_tapered: >-
   The 4 Hz point alone puts the tapered work per cycle 21 % below the
   paper's 0.32 J in one bed (docs/swimming.md); the cause is that of

@@ -82,6 +82,9 @@ def main():
                   f"stride {100 * (hi[2] / lo[2] - 1):+.1f} %, CoT {100 * (hi[3] / lo[3] - 1):+.1f} %; "
                   f"the rate law's factor {100 * (hi[4] / lo[4] - 1):+.1f} %, work per cycle "
                   f"divided by it {100 * (hi[1] / hi[4] / (lo[1] / lo[4]) - 1):+.1f} %")
+            q = R[:, 1] / R[:, 4]
+            print(f"  work per cycle over the factor: spread (max - min) / min {100 * (q.max() / q.min() - 1):.1f} % "
+                  f"(the work per cycle itself: {100 * (R[:, 1].max() / R[:, 1].min() - 1):.1f} %)")
     print("speed*: the power-weighted RMS segment speed")
 
 
