@@ -57,23 +57,22 @@ cot_f_uniform: >-
   along these swims with the laws multiplied by 1 + c |v|, which would
   predict the stride's change if that is all.
 slope_tapered: >-
-  The fit through the origin over 2, 3 and 4 Hz (bed 1) gives
-  0.247 +- 0.033 J, 23 % below the paper's 0.32 J; the work per cycle is
-  0.226, 0.242 and 0.256 J. The tapered body does less work per cycle than
-  the uniform one (0.256 against 0.357 J at 4 Hz), for the cause of
-  power_taper: its lower head drag and its thin tail. The paper's slopes
-  are in the ratio 0.82 (0.32 / 0.39), ours 0.72 (0.247 / 0.343).
+  The fit through the origin over 1, 2, 3 and 4 Hz (bed 1) gives
+  0.246 +- 0.023 J, 23 % below the paper's 0.32 J; the work per cycle is
+  0.207, 0.226, 0.242 and 0.256 J. The tapered body does less work per
+  cycle than the uniform one (0.256 against 0.357 J at 4 Hz), for the
+  cause of power_taper: its lower head drag and its thin tail. The paper's
+  slopes are in the ratio 0.82 (0.32 / 0.39), ours 0.72 (0.246 / 0.343).
 cot_f_tapered: >-
-  As for the uniform body (cot_f_uniform), the bed's rate law. From 2 to
-  4 Hz the work per cycle grows 13.3 % (0.226, 0.242, 0.256 J); divided by
-  the rate law's factor with c = 0.855 s/m it is 0.1938, 0.1937 and
-  0.1927 J, constant to 0.6 % (scripts/frequency_work.py --rate 0.855).
-  Unlike the uniform body's, the tapered body's stride hardly changes
-  (51.4, 50.9 and 50.9 mm, -0.9 %), so its cost of transport grows by the
-  work alone (+14.3 %). Its head drag grows 14 % from 2 to 4 Hz against
-  the blunt head's 16 %. That the stride falls only behind the blunt head
-  fits the reading in cot_f_uniform (a head-on drag that grows with speed
-  faster than the thrust); untested.
+  As for the uniform body (cot_f_uniform), the bed's rate law. From 1 to
+  4 Hz the work per cycle grows 23.6 % (0.207, 0.226, 0.242, 0.256 J);
+  divided by the rate law's factor with c = 0.855 s/m it is 0.191, 0.194,
+  0.194 and 0.193 J, constant to 1.5 % (scripts/frequency_work.py --rate
+  0.855). The stride falls 5.3 % (53.7, 51.4, 50.9 and 50.9 mm), most of it
+  between 1 and 2 Hz, against the uniform body's 7.7 %, so the cost of
+  transport rises 30.5 %, from 28.1 to 36.6. The head drag grows 24 % from
+  1 to 4 Hz (0.77 to 0.96 N) against the blunt head's 28 %. The stride's
+  fall is not explained (see cot_f_uniform).
 head_share_T22: >-
   For the tapered body the "head" is the last sixth of the segments
   (DESIGN.md), which also does lateral work; the paper's tapered head is
