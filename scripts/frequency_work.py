@@ -27,19 +27,11 @@ import os
 import h5py
 import numpy as np
 
-from paper_report import SWIMS, Study
-
-
-def window(r):
-    s = r["summary"]
-    sw = s["scene"]["swimmer"]
-    f = float(sw["frequency"])
-    ta = float(sw["actuation_start"])
-    return f, ta, ta + s["swim"]["whole_cycles"] / f
+from paper_report import SWIMS, Study, swim_window
 
 
 def rate_factor(r, rate):
-    f, t0, t1 = window(r)
+    _, t0, t1 = swim_window(r["summary"])
     with h5py.File(os.path.join(r["dir"], "run.h5"), "r") as h:
         t = h["observables/swimmer/segment_power/time"][:]
         P = h["observables/swimmer/segment_power/value"][:]
@@ -58,7 +50,7 @@ def main():
     for body, key in (("uniform", "U22"), ("tapered", "T22")):
         runs = S.select("frequency", swimmer__body=body) + \
             [r for r in S.select("swims", **SWIMS[key]) if r.get("seed") == 1]
-        runs = sorted(Study.done(runs), key=lambda r: window(r)[0])
+        runs = sorted(Study.done(runs), key=lambda r: swim_window(r["summary"])[0])
         print(f"{body} body, bed 1, A/lambda = 0.22: {len(runs)} frequencies")
         if not runs:
             continue
@@ -67,7 +59,7 @@ def main():
               f"{'W/factor':>8}")
         rows = []
         for r in runs:
-            f = window(r)[0]
+            f = swim_window(r["summary"])[0]
             s = r["summary"]["swim"]
             P, v = s["mean_actuator_power_w"], s["mean_forward_speed_m_s"]
             k, vs = rate_factor(r, a.rate)

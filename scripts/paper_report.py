@@ -1068,14 +1068,20 @@ def along_series(r):
             "rft": rft, "dem": dem, "links": links[idx]}
 
 
+def swim_window(summary):
+    """A swim's frequency and the window its summary averages over: from the
+    actuation's start over its whole cycles."""
+    sw = summary["scene"]["swimmer"]
+    f, ta = float(sw["frequency"]), float(sw["actuation_start"])
+    return f, ta, ta + summary["swim"]["whole_cycles"] / f
+
+
 def power_sd(r):
     """The SD of the total actuator power over the summary's window (the paper's Fig. 12 bars)."""
     p = os.path.join(r["dir"], "run.h5")
     if not os.path.exists(p):
         return 0.0
-    s = r["summary"]
-    ta = float(s["scene"]["swimmer"]["actuation_start"])
-    t1 = ta + s["swim"]["whole_cycles"] / float(s["scene"]["swimmer"]["frequency"])
+    _, ta, t1 = swim_window(r["summary"])
     with h5py.File(p, "r") as f:
         t = f["observables/swimmer/joint_power/time"][:]
         P = f["observables/swimmer/joint_power/value"][:].sum(axis=1)

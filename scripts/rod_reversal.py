@@ -106,8 +106,32 @@ def beside(h, ax):
 FACES = ("-x end cap", "+x end cap", "-y face", "+y face", "bottom", "top")
 
 
-def rebuild(h, i):
-    """The grains' contacts with the rod in snapshot i, with the run's law.
+def law(h):
+    """The run's summary, contact law and grain radii, read once per file."""
+    s = json.loads(h["parameters/summary"][()])
+    if s["drag"].get("motion") == "replay":
+        raise SystemExit(f"{h.filename}: a replayed rod turns; the face rebuild takes a rod "
+                         "that only translates (motion constant or oscillate)")
+    m = s["scene"]["material"]
+    k, G, mu, kappa, rho = (float(m[q]) for q in ("k", "G_n", "mu_bp", "slip_kappa", "density"))
+    return dict(summary=s, k=k, G=G, mu=mu, kappa=kappa, rho=rho, dt=float(s["time"]["dt_s"]),
+                R=h["particles/grains/radius"][:])
+
+
+def box(vert):
+    """The rod's box from its eight vertices: centre, unit axes (rows), half-sizes;
+    None where the vertices are not a box."""
+    o = vert[0]
+    E = np.array([vert[4] - o, vert[1] - o, vert[3] - o])  # the box's three edges from vertex 0
+    L = np.linalg.norm(E, axis=1)
+    U = E / L[:, None]
+    if abs(U @ U.T - np.eye(3)).max() > 1e-9:
+        return None
+    return o + E.sum(0) / 2, U, L / 2
+
+
+def rebuild(h, i, lw):
+    """The grains' contacts with the rod in snapshot i, with the run's law lw (law()).
 
     The rod is the box of its eight vertices; each grain's contact is with its
     nearest point on the box (a centre inside leaves through the nearest face),
@@ -120,27 +144,15 @@ def rebuild(h, i):
     rod at heading 90 degrees that frame is the world's). The rod is taken to
     translate only, as every drag motion but `replay` does. Returns None where
     the rod is not a box."""
-    s = json.loads(h["parameters/summary"][()])
-    if s["drag"].get("motion") == "replay":
-        raise SystemExit(f"{h.filename}: a replayed rod turns; the face rebuild takes a rod "
-                         "that only translates (motion constant or oscillate)")
-    m = s["scene"]["material"]
-    k, G, mu, kappa, rho = (float(m[q]) for q in ("k", "G_n", "mu_bp", "slip_kappa", "density"))
-    dt = float(s["time"]["dt_s"])
+    frame = box(h["visual/rod/vertices/value"][i])
+    if frame is None:
+        return None
+    c, U, half = frame
+    k, G, mu, kappa, rho, dt, R = (lw[q] for q in ("k", "G", "mu", "kappa", "rho", "dt", "R"))
     P = h["particles/grains/position/value"][i]
     V = h["particles/grains/velocity/value"][i]
     W = h["particles/grains/angular_velocity/value"][i]
-    R = h["particles/grains/radius"][:]
-    vert = h["visual/rod/vertices/value"][i]
-    o = vert[0]
-    E = np.array([vert[4] - o, vert[1] - o, vert[3] - o])  # the box's three edges from vertex 0
-    L = np.linalg.norm(E, axis=1)
-    U = E / L[:, None]
-    if abs(U @ U.T - np.eye(3)).max() > 1e-9:
-        return None
-    c = o + E.sum(0) / 2
     q = (P - c) @ U.T  # local coordinates
-    half = L / 2
     near = np.all(np.abs(q) < half + R[:, None], axis=1)
     q, Vn, Wn, Rn = q[near], V[near], W[near], R[near]
     cl = np.clip(q, -half, half)
@@ -172,14 +184,15 @@ def rebuild(h, i):
     return dict(lab=ka * 2 + (nl[np.arange(len(nl)), ka] > 0), f_rod=cf[:, None] * vt - fn[:, None] * n,
                 f_normal=-fn[:, None] * n, f_friction=cf[:, None] * vt, fn=fn,
                 damping=G * vn * np.sqrt(d), recorded=h["particles/rod/force/value"][i, 0],
-                t=h["particles/grains/position/time"][i], summary=s, axes=U)
+                t=h["particles/grains/position/time"][i])
 
 
 def faces(h, ax, steady_given):
     """Each face's share of the grains' force on the rod, from the last snapshot."""
     if "particles/grains/position" not in h:
         return
-    r = rebuild(h, -1)
+    lw = law(h)
+    r = rebuild(h, -1, lw)
     if r is None:
         print("  the rod is not a box: no face forces")
         return
@@ -188,7 +201,7 @@ def faces(h, ax, steady_given):
     print(f"  face forces at t = {r['t']:.4f} s "
           f"({len(lab)} contacts; rebuilt total along the motion {total[ax]:+.3f} N, "
           f"recorded {r['recorded'][ax]:+.3f} N; normal part of it {r['f_normal'].sum(0)[ax]:+.3f} N)")
-    own = r["summary"]["drag"].get("steady_lateral_force_n")
+    own = lw["summary"]["drag"].get("steady_lateral_force_n")
     steady = steady_given or (np.mean(own) if own else np.nan)
     src = "given" if steady_given else ("its half-cycles' mean" if own else "none: give --steady")
     print(f"    the steady force {steady:.3f} N ({src}); the total is "
@@ -210,20 +223,22 @@ def face_series(h, ax, t0, t1, figure=None):
     T = h["particles/grains/position/time"][:]
     x = h["particles/rod/position/value"][:, 0, ax]
     v = h["particles/rod/velocity/value"][:, 0, ax]
-    first = rebuild(h, 0)
-    if first is None:
+    frame = box(h["visual/rod/vertices/value"][0])
+    if frame is None:
         print("  the rod is not a box: no face forces")
         return
-    kk = int(np.argmax(np.abs(first["axes"][:, ax])))  # the rod's own axis nearest the motion
-    if first["axes"][kk, ax] < 0:
+    U = frame[1]
+    kk = int(np.argmax(np.abs(U[:, ax])))  # the rod's own axis nearest the motion
+    if U[kk, ax] < 0:
         print("  the rod's axes point against the world's: the faces' signs are swapped")
     lo, hi = FACES[2 * kk], FACES[2 * kk + 1]
     print(f"  face by face along axis {'xyz'[ax]}, force on the rod along it (N):\n"
           f"    {'t (s)':>8} {'x (mm)':>7} {'v (m/s)':>8} {lo:>9} {hi:>9} {'others':>7} "
           f"{'total':>7} {'recorded':>8}")
+    lw = law(h)
     worst, count, rows = 0.0, 0, []
     for i in np.where((T >= t0) & (T <= t1))[0]:
-        r = rebuild(h, i)
+        r = rebuild(h, i, lw)
         F = r["f_rod"][:, ax]
         a, b = F[r["lab"] == 2 * kk].sum(), F[r["lab"] == 2 * kk + 1].sum()
         print(f"    {T[i]:8.4f} {1000 * x[i]:7.2f} {v[i]:+8.4f} {a:+9.3f} {b:+9.3f} "
