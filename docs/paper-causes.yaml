@@ -50,12 +50,17 @@ cot_f_uniform: >-
   RMS speeds of 0.10 m/s at 1 Hz to 0.40 m/s at 4 Hz, where the law adds
   8 to 32 %. The paper's statement holds for a rate-independent medium,
   which its RFT is and our bed is not (row rise_freq: the 4 Hz rod feels
-  1.37 times the 1 Hz rod's force mid-stroke). The shrinking stride is not
-  explained. The head drag grows 28 % from 1 to 4 Hz (1.10 to 1.41 N) while
-  the forward speed grows 3.7 times; a drag that grows with speed faster
-  than the thrust would make the body slip more, as it does. A test: RFT
-  along these swims with the laws multiplied by 1 + c |v|, which would
-  predict the stride's change if that is all.
+  1.37 times the 1 Hz rod's force mid-stroke). The shrinking stride is the
+  head's rate law. The head drag grows 28.5 % from 1 to 4 Hz (1.10 to
+  1.41 N) while the forward speed grows 3.7 times, as 1 + c v with
+  c = 2.19 s/m (scripts/frequency_work.py --from 1). RFT with rate laws
+  (docs/rft.md, 'A rate law'; scripts/rft_sweep.py) shows the sign comes
+  from the head: a rate on the long faces alone (0.855 s/m) raises the
+  efficiency from 1 to 4 Hz (+5.0 % forward, +13.2 % 3dof); adding the
+  head's 2.19 s/m makes it fall 5.6 % (forward) and 3.0 % (3dof), against
+  the DEM's 7.7 %; with the rod caps' head-on 7.07 s/m it falls 16-18 %.
+  Why the swimming head's drag is less rate-dependent than the rod's cap
+  is not explained.
 slope_tapered: >-
   The fit through the origin over 1, 2, 3 and 4 Hz (bed 1) gives
   0.246 +- 0.023 J, 23 % below the paper's 0.32 J; the work per cycle is
@@ -70,9 +75,13 @@ cot_f_tapered: >-
   0.194 and 0.193 J, constant to 1.5 % (scripts/frequency_work.py --rate
   0.855). The stride falls 5.3 % (53.7, 51.4, 50.9 and 50.9 mm), most of it
   between 1 and 2 Hz, against the uniform body's 7.7 %, so the cost of
-  transport rises 30.5 %, from 28.1 to 36.6. The head drag grows 24 % from
-  1 to 4 Hz (0.77 to 0.96 N) against the blunt head's 28 %. The stride's
-  fall is not explained (see cot_f_uniform).
+  transport rises 30.5 %, from 28.1 to 36.6. The head drag grows 24.6 %
+  from 1 to 4 Hz (0.77 to 0.96 N) against the blunt head's 28.5 %, as
+  1 + c v with c = 1.80 s/m; as for the uniform body the stride's fall is
+  the head's rate law: RFT with the long faces' 0.855 s/m and the head's
+  1.80 s/m gives -4.1 % (forward) and -1.0 % (3dof) against the DEM's
+  -5.3 %. The RFT bodies differ by 0.1 points at most; RFT tells the two
+  bodies apart only through the head rate each swim shows.
 head_share_T22: >-
   For the tapered body the "head" is the last sixth of the segments
   (DESIGN.md), which also does lateral work; the paper's tapered head is

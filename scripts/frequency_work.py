@@ -18,7 +18,11 @@ prints, over the summary's whole cycles:
   would make the work per cycle proportional to the factor
   <P> / <P / (1 + RATE |v|)>: the work per cycle divided by it is then
   what a rate-independent medium would need, and constant in f if the rate
-  law is the whole story.
+  law is the whole story;
+- the head's rate: the c for which 1 + c v, v the forward speed, carries the
+  head drag from the lowest frequency to the highest (the rate an RFT head
+  law needs to match it: scenes/studies/rft_sweep.yaml, stage rate).
+The changes are quoted from the lowest frequency (or --from F) to the highest.
 docs/paper-causes.yaml (`cot_f_uniform`) quotes these numbers.
 """
 import argparse
@@ -45,6 +49,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("folder", nargs="?", default="runs/studies/paper")
     ap.add_argument("--rate", type=float, default=1.39, help="the rate law's slope (s/m)")
+    ap.add_argument("--from", dest="start", type=float, default=None,
+                    help="quote the changes from this frequency (Hz; default the lowest)")
     a = ap.parse_args()
     S = Study(a.folder)
     for body, key in (("uniform", "U22"), ("tapered", "T22")):
@@ -63,17 +69,23 @@ def main():
             s = r["summary"]["swim"]
             P, v = s["mean_actuator_power_w"], s["mean_forward_speed_m_s"]
             k, vs = rate_factor(r, a.rate)
-            rows.append((f, P / f, v / f, s["cost_of_transport_dimensionless"], k))
+            rows.append((f, P / f, v / f, s["cost_of_transport_dimensionless"], k, v,
+                         s["mean_head_drag_n"]))
             print(f"  {f:6g} {P:7.4f} {v:8.4f} {P / f:9.4f} {1000 * v / f:11.2f} "
                   f"{s['wave_efficiency']:6.3f} {s['cost_of_transport_dimensionless']:6.1f} "
                   f"{s['mean_head_drag_n']:8.3f} {vs:12.3f} {k:7.3f} {P / f / k:8.4f}")
         if len(rows) >= 2:
             R = np.array(rows)
             lo, hi = R[0], R[-1]
+            if a.start is not None:
+                lo = R[np.argmin(np.abs(R[:, 0] - a.start))]
             print(f"  from {lo[0]:g} to {hi[0]:g} Hz: work per cycle {100 * (hi[1] / lo[1] - 1):+.1f} %, "
                   f"stride {100 * (hi[2] / lo[2] - 1):+.1f} %, CoT {100 * (hi[3] / lo[3] - 1):+.1f} %; "
                   f"the rate law's factor {100 * (hi[4] / lo[4] - 1):+.1f} %, work per cycle "
                   f"divided by it {100 * (hi[1] / hi[4] / (lo[1] / lo[4]) - 1):+.1f} %")
+            r = hi[6] / lo[6]
+            print(f"  head drag {lo[6]:.3f} to {hi[6]:.3f} N ({100 * (r - 1):+.1f} %) while the speed "
+                  f"grows {hi[5] / lo[5]:.2f} times: 1 + c v with c = {(r - 1) / (hi[5] - r * lo[5]):.2f} s/m")
             q = R[:, 1] / R[:, 4]
             print(f"  work per cycle over the factor: spread (max - min) / min {100 * (q.max() / q.min() - 1):.1f} % "
                   f"(the work per cycle itself: {100 * (R[:, 1].max() / R[:, 1].min() - 1):.1f} %)")

@@ -1,6 +1,7 @@
 // Resistive force theory: eq. 3 at chosen angles, exact area and depth
 // scaling, pure drag on a straight body, no lateral drift for a symmetric
-// gait, wave efficiency independent of frequency, and the optimum amplitude.
+// gait, wave efficiency independent of frequency, the rate law's scaling, and
+// the optimum amplitude.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,6 +73,26 @@ TEST(RftLaw, AreaAndDepthScalingIsExact) {
               -19.52 * std::sin(std::atan(0.14)), 1e-12);
 }
 
+TEST(RftLaw, RateLawScalesFromTheLawsSpeed) {
+  // At speed |v| a law with rate c gives (1 + c |v|) / (1 + c v_ref) of its
+  // rate-independent force, v_ref = ref.law_speed: exactly the law at v_ref.
+  rft::Reference ref;
+  auto body = rft::kBodyLaw, head = rft::kHeadLaw;
+  body.rate = 2;
+  head.rate = 7;
+  std::vector<rft::Element> e = {{{0, 0}, {0, 0.1}, {1, 0}, ref.body_area, ref.depth, false},
+                                 {{0, 0}, {0.3, 0}, {1, 0}, ref.head_area, ref.depth, true}};
+  const double fb = -5.57 * std::sin(std::atan(1.93)), fh = -19.52 * std::sin(std::atan(0.14));
+  auto F = rft::forces(e, ref, body, head, {0, 0});
+  EXPECT_NEAR(F.f[0][1], fb, 1e-12);  // at the laws' own 0.1 m/s
+  EXPECT_NEAR(F.f[1][0], fh * 3.1 / 1.7, 1e-12);
+  e[0].vel = {0, 0.025};
+  ref.law_speed = 0.05;
+  F = rft::forces(e, ref, body, head, {0, 0});
+  EXPECT_NEAR(F.f[0][1], fb * 1.05 / 1.1, 1e-12);
+  EXPECT_NEAR(F.f[1][0], fh * 3.1 / 1.35, 1e-12);
+}
+
 TEST(RftSwim, StraightBodyFeelsPureDrag) {
   // 60 segments 1.6 x 0.2 cm in a line plus the 1.6 x 1.6 cm head, moving along the axis.
   rft::Reference ref;
@@ -103,6 +124,30 @@ TEST(RftSwim, EfficiencyDoesNotDependOnFrequency) {
     const auto b = rft::swim(paper_config(model, 0.22, 8));
     EXPECT_NEAR(a.efficiency, b.efficiency, 1e-9 * a.efficiency) << model;
     EXPECT_NEAR(b.speed / a.speed, 4.0, 4e-9) << model;  // speed proportional to f
+  }
+}
+
+TEST(RftSwim, RateLawDependsOnRateTimesFrequency) {
+  // Every speed is proportional to f, so with rate laws the efficiency
+  // depends on c f and v_ref / f alone: (f, c, v_ref) and (4 f, c / 4,
+  // 4 v_ref) swim alike. Unlike the rate-independent laws', the efficiency
+  // then changes with f when the head's rate differs from the body's.
+  for (const char* model : {"forward", "3dof"}) {
+    auto a = paper_config(model, 0.22, 2), b = paper_config(model, 0.22, 8);
+    a.body_law.rate = 0.855;
+    a.head_law.rate = 7.07;
+    b.body_law.rate = 0.855 / 4;
+    b.head_law.rate = 7.07 / 4;
+    b.ref.law_speed = 4 * a.ref.law_speed;
+    const auto ra = rft::swim(a), rb = rft::swim(b);
+    EXPECT_NEAR(ra.efficiency, rb.efficiency, 1e-9 * ra.efficiency) << model;
+    b = paper_config(model, 0.22, 8);
+    b.body_law = a.body_law;
+    b.head_law = a.head_law;
+    const auto rc = rft::swim(b);
+    EXPECT_GT(std::abs(rc.efficiency - ra.efficiency), 1e-3 * ra.efficiency) << model;
+    std::cout << model << ": efficiency with body/head rates 0.855/7.07 s/m at 2 Hz "
+              << ra.efficiency << ", at 8 Hz " << rc.efficiency << "\n";
   }
 }
 

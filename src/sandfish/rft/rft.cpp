@@ -23,6 +23,14 @@ V2 element_force(const ForceLaw& law, const V2& a, const V2& v, double scale) {
   return {fpar * a[0] - fperp * a[1], fpar * a[1] + fperp * a[0]};
 }
 
+namespace {
+// The rate law's factor at speed |v| (ForceLaw::rate); exactly 1 for rate 0.
+double rate_factor(const ForceLaw& law, const Reference& ref, const V2& v) {
+  if (law.rate == 0) return 1;
+  return (1 + law.rate * std::hypot(v[0], v[1])) / (1 + law.rate * ref.law_speed);
+}
+}  // namespace
+
 Forces forces(const std::vector<Element>& els, const Reference& ref, const ForceLaw& body,
               const ForceLaw& head, const V2& about) {
   Forces out;
@@ -33,9 +41,13 @@ Forces forces(const std::vector<Element>& els, const Reference& ref, const Force
     if (e.head) {
       // The cap's own axis is lateral: its "perpendicular" is the body axis.
       const V2 lateral{-e.axis[1], e.axis[0]};
-      f = element_force(head, lateral, e.vel, e.area / ref.head_area * e.depth / ref.depth);
+      f = element_force(
+          head, lateral, e.vel,
+          e.area / ref.head_area * e.depth / ref.depth * rate_factor(head, ref, e.vel));
     } else {
-      f = element_force(body, e.axis, e.vel, e.area / ref.body_area * e.depth / ref.depth);
+      f = element_force(
+          body, e.axis, e.vel,
+          e.area / ref.body_area * e.depth / ref.depth * rate_factor(body, ref, e.vel));
     }
     out.f[i] = f;
     out.total[0] += f[0];

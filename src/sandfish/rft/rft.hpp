@@ -21,6 +21,11 @@ using V2 = std::array<double, 2>;
 
 struct ForceLaw {
   double C_S, C_F, C_L, gamma;  // N, N, N, dimensionless
+  // Rate law (s/m): the force at speed |v| is the law's times
+  // (1 + rate |v|) / (1 + rate law_speed), so the law holds as given at the
+  // speed it was measured at (Reference::law_speed). 0: the paper's
+  // rate-independent law (docs/rft.md, 'A rate law').
+  double rate = 0;
 };
 
 // Table 2, 3 mm particles.
@@ -31,6 +36,7 @@ struct Reference {
   double body_area = 0.016 * 0.04;   // m^2, the rod's long face (height x length)
   double head_area = 0.016 * 0.016;  // m^2, the rod's end cap
   double depth = 0.076;              // m
+  double law_speed = 0.1;            // m/s, the drag speed the laws hold at (ForceLaw::rate)
 };
 
 // Eq. 3 magnitudes at angle psi in [0, pi/2] (rad), reference area and depth.
@@ -38,7 +44,8 @@ double f_perp(const ForceLaw& law, double psi);
 double f_par(const ForceLaw& law, double psi);
 
 // Force (in-plane, N) on an element with unit axis `axis`, moving at velocity
-// v, scaled by area/ref_area * depth/ref_depth. Zero velocity: zero force.
+// v, scaled by area/ref_area * depth/ref_depth (forces() also applies the
+// laws' rate factors). Zero velocity: zero force.
 V2 element_force(const ForceLaw& law, const V2& axis, const V2& v, double scale);
 
 struct Element {

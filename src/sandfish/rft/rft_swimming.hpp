@@ -6,9 +6,11 @@
 //   the wave axis at constant speed U; U solves <F_x(U)> = 0 averaged over a
 //   cycle (bisection).
 // 3dof: at every instant the in-plane velocity V of the centre of mass and
-//   the rotation rate Omega solve F_x = F_y = T_z = 0 (the laws are
-//   rate-independent, inertia is neglected: quasi-static), and the pose is
-//   integrated: recoil and yaw emerge.
+//   the rotation rate Omega solve F_x = F_y = T_z = 0 (inertia is
+//   neglected: quasi-static), and the pose is integrated: recoil and yaw
+//   emerge.
+// With the paper's rate-independent laws (Reference::rate = 0) the wave
+// efficiency does not depend on the frequency; a rate law makes it.
 #include <string>
 #include <vector>
 

@@ -71,8 +71,9 @@ struct RftCfg {
   std::string model{};
   double depth{};
   int cycles{}, steps_per_cycle{};
-  std::string kinematics;  // a swim run's run.h5: RFT along its kinematics
-  std::array<double, 4> body_law{}, head_law{};
+  std::string kinematics;                        // a swim run's run.h5: RFT along its kinematics
+  std::array<double, 5> body_law{}, head_law{};  // C_S, C_F, C_L, gamma, rate
+  double law_speed{};                            // m/s, the speed the laws hold at
 };
 
 struct DragCfg {

@@ -72,7 +72,8 @@ std::string text(const std::array<double, 2>& v) {
   return fmt::format("[{}, {}]", text(v[0]), text(v[1]));
 }
 
-// The four coefficients of an RFT force law (rft/rft.hpp holds Table 2's).
+// The four coefficients of an RFT force law (rft/rft.hpp holds Table 2's)
+// and its rate.
 std::vector<Field> law_fields(const rft::ForceLaw& l) {
   // Table 2's are 0.01-2 N and gamma 1.2-9.5; the bounds keep a typo from
   // giving speeds of 1e7 m/s.
@@ -83,11 +84,16 @@ std::vector<Field> law_fields(const rft::ForceLaw& l) {
         .because(lo < 0 ? "a force coefficient of a few newtons at most"
                         : "a drag coefficient of a few newtons at most, not negative");
   };
-  return {coefficient("C_S", l.C_S, 0), coefficient("C_F", l.C_F, 0),
-          coefficient("C_L", l.C_L, -1e3),
-          num("gamma", text(l.gamma), "", "gamma.")
-              .range(0, 1e3)
-              .because("Table 2's gamma is 1.2-9.5")};
+  return {
+      coefficient("C_S", l.C_S, 0), coefficient("C_F", l.C_F, 0), coefficient("C_L", l.C_L, -1e3),
+      num("gamma", text(l.gamma), "", "gamma.").range(0, 1e3).because("Table 2's gamma is 1.2-9.5"),
+      num("rate", "0", "s/m",
+          "Rate law: at speed v the force is the law's times (1 + rate v) / (1 + rate "
+          "rft.law_speed). 0 is the paper's rate-independent law; our bed's drag gives "
+          "about 0.86 s/m for the long faces (1.39 broadside) and 7.1 s/m for the end "
+          "caps head-on (docs/drag.md, 'Speed'; docs/rft.md, 'A rate law').")
+          .range(0, 100)
+          .because("the bed's own rates are 1-7 s/m")};
 }
 
 Field build_schema() {
@@ -404,6 +410,11 @@ Field build_schema() {
                   "A swim run's run.h5: instead of swimming, evaluate the RFT forces segment by "
                   "segment along that run's recorded kinematics and compare them with its DEM "
                   "forces (paper Figs. 6-7; docs/rft.md)."),
+              num("law_speed", "0.1", "m/s",
+                  "The drag speed at which the laws hold as given; a law with a `rate` is "
+                  "scaled from there (our drag experiments measure at 0.1 m/s).")
+                  .range(0, 10, true)
+                  .because("a drag speed of a few cm/s to m/s"),
               sec("body_law", "Body (long-face) coefficients; default Table 2 'body'.",
                   law_fields(rft::kBodyLaw), false),
               sec("head_law", "Head (end-cap) coefficients; default Table 2 'head'.",
