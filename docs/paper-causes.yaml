@@ -35,51 +35,61 @@ power_taper: >-
   more than in the paper (docs/swimming.md); the same cause as speed_taper.
 cot_f_uniform: >-
   The work per cycle grows with f and the stride shrinks (bed 1,
-  scripts/frequency_work.py). At 1, 2, 3 and 4 Hz the work per cycle is
-  0.288, 0.317, 0.337 and 0.357 J, +24 % from 1 to 4 Hz, and the distance
-  per cycle 54.0, 52.7, 51.0 and 49.9 mm, -7.7 % (the wave efficiency falls
-  from 0.619 to 0.572), so the cost of transport rises 34 %, from 38.9 to
-  52.2. The work is the bed's rate law. Drag measured at constant speed
-  grows as 1 + c v, with c = 0.855 s/m at 45 degrees and 1.39 s/m broadside
-  (docs/drag.md, 'Speed'). Weighting the medium's power, segment by segment
-  and sample by sample, by 1 + c |v| gives the factor by which such a law
-  raises the work above its rate-independent part. With c = 0.855 that
-  factor grows 22.0 % from 1 to 4 Hz, and the work per cycle divided by it
-  is 0.266, 0.272, 0.271 and 0.270 J, constant to 2.2 %; the broadside
-  slope over-corrects (-7.3 %). The segments sweep the bed at power-weighted
-  RMS speeds of 0.10 m/s at 1 Hz to 0.40 m/s at 4 Hz, where the law adds
-  8 to 32 %. The paper's statement holds for a rate-independent medium,
-  which its RFT is and our bed is not (row rise_freq: the 4 Hz rod feels
-  1.37 times the 1 Hz rod's force mid-stroke). The shrinking stride is the
-  head's rate law. The head drag grows 28.5 % from 1 to 4 Hz (1.10 to
-  1.41 N) while the forward speed grows 3.7 times, as 1 + c v with
-  c = 2.19 s/m (scripts/frequency_work.py --from 1). RFT with rate laws
+  scripts/frequency_work.py --rate 0.855). At 0.5, 1, 2, 3 and 4 Hz the
+  work per cycle is 0.266, 0.288, 0.317, 0.337 and 0.357 J, +35 % from 0.5
+  to 4 Hz, and the distance per cycle 55.7, 54.0, 52.7, 51.0 and 49.9 mm,
+  -10.4 % (the wave efficiency falls from 0.638 to 0.572), so the cost of
+  transport rises 50 %, from 34.7 to 52.2. The work is mostly the bed's
+  rate law. Drag measured at constant speed grows as 1 + c v, with
+  c = 0.855 s/m at 45 degrees and 1.39 s/m broadside (docs/drag.md,
+  'Speed'). Weighting the medium's power, segment by segment and sample by
+  sample, by 1 + c |v| gives the factor by which such a law raises the work
+  above its rate-independent part. With c = 0.855 that factor grows 26.8 %
+  from 0.5 to 4 Hz, and the work per cycle divided by it is 0.255, 0.266,
+  0.272, 0.271 and 0.270 J: constant to 2.2 % from 1 to 4 Hz, with the
+  0.5 Hz point 4.2 % below; the broadside slope over-corrects (-5.3 % from
+  0.5 to 4 Hz). The segments sweep the bed at power-weighted RMS speeds of
+  0.052 m/s at 0.5 Hz to 0.40 m/s at 4 Hz, where the law adds 4 to 32 %.
+  Below 0.05 m/s the bed's law is steeper than its linear fit (the long
+  faces' axial drag rises 14 % from 0.025 to 0.05 m/s and 4 % from 0.05 to
+  0.1, docs/drag.md, 'Speed'), which would lower the 0.5 Hz work further
+  than the fit does; that is our reading of the 4 %, not a test. The
+  paper's statement holds for a rate-independent medium, which its RFT is
+  and our bed is not (row rise_freq: the 4 Hz rod feels 1.37 times the 1 Hz
+  rod's force mid-stroke). The shrinking stride is the head's rate law.
+  The head drag grows 39.5 % from 0.5 to 4 Hz (1.01 to 1.41 N) while the
+  forward speed grows 7.2 times, as 1 + c v with c = 2.46 s/m (2.19 s/m
+  from 1 to 4 Hz, scripts/frequency_work.py --from 1). RFT with rate laws
   (docs/rft.md, 'A rate law'; scripts/rft_sweep.py) shows the sign comes
   from the head: a rate on the long faces alone (0.855 s/m) raises the
-  efficiency from 1 to 4 Hz (+5.0 % forward, +13.2 % 3dof); adding the
-  head's 2.19 s/m makes it fall 5.6 % (forward) and 3.0 % (3dof), against
-  the DEM's 7.7 %; with the rod caps' head-on 7.07 s/m it falls 16-18 %.
-  Why the swimming head's drag is less rate-dependent than the rod's cap
-  is not explained.
+  efficiency from 1 to 4 Hz (+5.0 % forward, +13.2 % 3dof); adding a head
+  rate of 2.19 s/m makes it fall 5.6 % (forward) and 3.0 % (3dof), against
+  the DEM's 7.7 % (from 0.5 Hz: 6.8 % and 3.7 % against 10.4 %); with the
+  rod caps' head-on 7.07 s/m it falls 16-18 %. Why the swimming head's
+  drag is less rate-dependent than the rod's cap is not explained, and
+  RFT with the swim's own head rate gives 39-73 % of the stride's fall
+  (3.0 and 5.6 of 7.7 %).
 slope_tapered: >-
-  The fit through the origin over 1, 2, 3 and 4 Hz (bed 1) gives
-  0.246 +- 0.023 J, 23 % below the paper's 0.32 J; the work per cycle is
-  0.207, 0.226, 0.242 and 0.256 J. The tapered body does less work per
+  The fit through the origin over 0.5, 1, 2, 3 and 4 Hz (bed 1) gives
+  0.246 +- 0.019 J, 23 % below the paper's 0.32 J; the work per cycle is
+  0.189, 0.207, 0.226, 0.242 and 0.256 J. The tapered body does less work per
   cycle than the uniform one (0.256 against 0.357 J at 4 Hz), for the
   cause of power_taper: its lower head drag and its thin tail. The paper's
   slopes are in the ratio 0.82 (0.32 / 0.39), ours 0.72 (0.246 / 0.343).
 cot_f_tapered: >-
-  As for the uniform body (cot_f_uniform), the bed's rate law. From 1 to
-  4 Hz the work per cycle grows 23.6 % (0.207, 0.226, 0.242, 0.256 J);
-  divided by the rate law's factor with c = 0.855 s/m it is 0.191, 0.194,
-  0.194 and 0.193 J, constant to 1.5 % (scripts/frequency_work.py --rate
-  0.855). The stride falls 5.3 % (53.7, 51.4, 50.9 and 50.9 mm), most of it
-  between 1 and 2 Hz, against the uniform body's 7.7 %, so the cost of
-  transport rises 30.5 %, from 28.1 to 36.6. The head drag grows 24.6 %
-  from 1 to 4 Hz (0.77 to 0.96 N) against the blunt head's 28.5 %, as
-  1 + c v with c = 1.80 s/m; as for the uniform body the stride's fall is
-  the head's rate law: RFT with the long faces' 0.855 s/m and the head's
-  1.80 s/m gives -4.1 % (forward) and -1.0 % (3dof) against the DEM's
+  As for the uniform body (cot_f_uniform), the bed's rate law. From 0.5 to
+  4 Hz the work per cycle grows 35.2 % (0.189, 0.207, 0.226, 0.242,
+  0.256 J); divided by the rate law's factor with c = 0.855 s/m it is
+  0.182, 0.191, 0.194, 0.194 and 0.193 J, constant to 1.5 % from 1 to
+  4 Hz, with the 0.5 Hz point 4.8 % below (scripts/frequency_work.py
+  --rate 0.855). The stride falls 6.0 % (54.2, 53.7, 51.4, 50.9 and
+  50.9 mm), most of it between 1 and 2 Hz, against the uniform body's
+  10.4 %, so the cost of transport rises 43.8 %, from 25.5 to 36.6. The
+  head drag grows 35.0 % from 0.5 to 4 Hz (0.71 to 0.96 N) against the
+  blunt head's 39.5 %, as 1 + c v with c = 2.09 s/m (1.80 s/m from 1 to
+  4 Hz); as for the uniform body the stride's fall is the head's rate law:
+  RFT with the long faces' 0.855 s/m and a head rate of 1.80 s/m gives
+  -4.1 % (forward) and -1.0 % (3dof) from 1 to 4 Hz against the DEM's
   -5.3 %. The RFT bodies differ by 0.1 points at most; RFT tells the two
   bodies apart only through the head rate each swim shows.
 head_share_T22: >-

@@ -32,7 +32,8 @@ def stage(f, name):
 
 def rate_table(f):
     """Wave efficiency against f for every pair of body and head rates, and
-    its change from 1 to 4 Hz (the DEM's frequency stage spans 1-4 Hz)."""
+    its change from 1 and from the lowest frequency to 4 Hz (the DEM's
+    frequency sweep spans 0.5-4 Hz)."""
     p, v = stage(f, "rate")
     keys = ("swimmer.body", "rft.model", "swimmer.frequency", "rft.body_law.rate",
             "rft.head_law.rate")
@@ -44,7 +45,7 @@ def rate_table(f):
     print("\nwave efficiency against f at A/lambda = 0.22 with rate laws (s/m; the laws "
           "hold as given at 0.1 m/s)")
     print(f"{'body':>8} {'model':>8} {'c_body':>6} {'c_head':>6} "
-          + " ".join(f"{x:>6g} Hz" for x in freqs) + "   1->4 Hz")
+          + " ".join(f"{x:>6g} Hz" for x in freqs) + f"   1->4 Hz {freqs[0]:g}->4 Hz")
     for b in ("uniform", "tapered"):
         for m in ("forward", "3dof"):
             for cb in body_rates:
@@ -52,7 +53,7 @@ def rate_table(f):
                     e = [v["wave_efficiency"][idx[(b, m, x, cb, ch)]] for x in freqs]
                     e1, e4 = e[freqs.index(1.0)], e[freqs.index(4.0)]
                     print(f"{b:>8} {m:>8} {cb:6g} {ch:6g} " + " ".join(f"{x:9.4f}" for x in e)
-                          + f"   {100 * (e4 / e1 - 1):+6.1f} %")
+                          + f"   {100 * (e4 / e1 - 1):+6.1f} %  {100 * (e4 / e[0] - 1):+6.1f} %")
 
 
 def main(out):
