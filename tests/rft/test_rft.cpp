@@ -131,7 +131,7 @@ TEST(RftSwim, RateLawDependsOnRateTimesFrequency) {
   // Every speed is proportional to f, so with rate laws the efficiency
   // depends on c f and v_ref / f alone: (f, c, v_ref) and (4 f, c / 4,
   // 4 v_ref) swim alike. Unlike the rate-independent laws', the efficiency
-  // then changes with f when the head's rate differs from the body's.
+  // then changes with f.
   for (const char* model : {"forward", "3dof"}) {
     auto a = paper_config(model, 0.22, 2), b = paper_config(model, 0.22, 8);
     a.body_law.rate = 0.855;

@@ -9,7 +9,7 @@
 //   the rotation rate Omega solve F_x = F_y = T_z = 0 (inertia is
 //   neglected: quasi-static), and the pose is integrated: recoil and yaw
 //   emerge.
-// With the paper's rate-independent laws (Reference::rate = 0) the wave
+// With the paper's rate-independent laws (ForceLaw::rate = 0) the wave
 // efficiency does not depend on the frequency; a rate law makes it.
 #include <string>
 #include <vector>

@@ -171,6 +171,7 @@ RunResult run_rft(RunContext& ctx) {
                     {"depth_m", c.depth},
                     {"incline_deg", w.incline_deg},
                     {"rate_s_m", {{"body", c.body_law[4]}, {"head", c.head_law[4]}}},
+                    {"law_speed_m_s", c.law_speed},
                     {"wavelength_m", r.wavelength},
                     {"amplitude_m", r.amplitude},
                     {"speed_m_s", r.speed},
