@@ -136,8 +136,8 @@ RunResult run_rft(RunContext& ctx) {
   cfg.incline_deg = w.incline_deg;
   cfg.cycles = c.cycles;
   cfg.steps_per_cycle = c.steps_per_cycle;
-  cfg.body_law = {c.body_law[0], c.body_law[1], c.body_law[2], c.body_law[3], c.body_law[4]};
-  cfg.head_law = {c.head_law[0], c.head_law[1], c.head_law[2], c.head_law[3], c.head_law[4]};
+  cfg.body_law = c.body_law;
+  cfg.head_law = c.head_law;
   cfg.ref.law_speed = c.law_speed;
   if (!c.kinematics.empty()) return rft_along(ctx, cfg);
   const rft::SwimResult r = rft::swim(cfg);
@@ -170,7 +170,7 @@ RunResult run_rft(RunContext& ctx) {
                     {"frequency_hz", w.frequency},
                     {"depth_m", c.depth},
                     {"incline_deg", w.incline_deg},
-                    {"rate_s_m", {{"body", c.body_law[4]}, {"head", c.head_law[4]}}},
+                    {"rate_s_m", {{"body", c.body_law.rate}, {"head", c.head_law.rate}}},
                     {"law_speed_m_s", c.law_speed},
                     {"wavelength_m", r.wavelength},
                     {"amplitude_m", r.amplitude},

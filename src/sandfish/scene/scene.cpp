@@ -235,7 +235,7 @@ Scene build_scene(const Value& merged, const std::string& source) {
       const std::string key = law ? "head_law" : "body_law";
       auto& dst = law ? c.head_law : c.body_law;
       dst = {num(*f, key + ".C_S"), num(*f, key + ".C_F"), num(*f, key + ".C_L"),
-             num(*f, key + ".gamma"), num(*f, key + ".rate")};
+             num(*f, key + ".gamma"), num(*f, key + ".rate")};  // rft::ForceLaw's order
     }
     c.law_speed = num(*f, "law_speed");
     s.rft = c;

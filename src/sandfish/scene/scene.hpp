@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sandfish/rft/rft.hpp"
 #include "sandfish/scene/value.hpp"
 
 namespace sandfish::scene {
@@ -71,9 +72,9 @@ struct RftCfg {
   std::string model{};
   double depth{};
   int cycles{}, steps_per_cycle{};
-  std::string kinematics;                        // a swim run's run.h5: RFT along its kinematics
-  std::array<double, 5> body_law{}, head_law{};  // C_S, C_F, C_L, gamma, rate
-  double law_speed{};                            // m/s, the speed the laws hold at
+  std::string kinematics;                // a swim run's run.h5: RFT along its kinematics
+  rft::ForceLaw body_law{}, head_law{};  // every field, rate included, from the tree
+  double law_speed{};                    // m/s, the speed the laws hold at
 };
 
 struct DragCfg {
