@@ -3,16 +3,27 @@
 # while the row is outside). What we think, and the run that would test it;
 # docs/swimming.md has the single-bed discussion these come from.
 p2p_U22: >-
-  The forward speed swings between about 0.06 and 0.32 m/s in one bed
-  (docs/swimming.md, Fig. 4), twice the paper's relative swing, at the
-  paper's 2 f. Two candidates: the head drag, which the speed follows in
-  antiphase, swings harder in our bed (interior 0.628; the paper's 0.60 is
-  most likely the container's fill, which ours matches); and the paper's
-  curve may be smoothed (an average, or its sampling) where ours is a
-  Fourier series to 10 f of one bed. Test: the study's swims_dense, the
-  same swim in denser beds (interior 0.636), rows dense_* under Fig. 4: if
-  the oscillation grows with phi, a looser bed would swing less, but the
-  paper's law holds none looser than 0.628 (docs/physics.md).
+  Not found; the two candidates we named are ruled out. The forward speed
+  swings between about 0.06 and 0.32 m/s (docs/swimming.md, Fig. 4), at the
+  paper's 2 f, about twice the paper's relative swing. (1) Smoothing: the
+  swing is the 2 f harmonic itself, not grain noise a smoother curve would
+  lose. Bed by bed, twice the 2 f harmonic's amplitude alone is 1.20-1.27
+  of the mean speed (tapered 1.19-1.23), the Fourier series to 2 f gives
+  1.22-1.31, and the mean curve of the four beds, the average the paper
+  took of its forces, still swings 1.29 (tapered 1.26)
+  (scripts/speed_oscillation.py). (2) Packing: the same swim in the four
+  denser beds (interior 0.636 against 0.628, rows dense_*) drags 5 % more
+  at the head and swims 3 % slower, but its oscillation does not change
+  (+2 % ± 5 %; the four-bed mean curve 1.30). So a bed of another packing,
+  as the paper's might be, would not halve it. The gait itself in a smooth,
+  rate-independent medium without inertia, RFT's 3dof swim with the paper's
+  laws (stage rft), swings 0.93 for the uniform body and 1.51 for the
+  tapered one, where the two differ only in their mass distribution
+  (docs/rft.md). So the gait's own recoil exceeds 0.6 there too, though
+  RFT's recoil is not the DEM's (it yaws 14 degrees against 7.1 and 9.7).
+  Left untested: the paper's body (RFT's 0.93 against 1.51 shows how much
+  the mass distribution, which sets where the CoM sits, can matter) and
+  how the paper read its 60 % (one curve, Fig. 4A).
 p2p_T22: >-
   As for the uniform body (p2p_U22).
 speed_taper: >-
