@@ -123,7 +123,7 @@ rod_axial_faces_dense: >-
   See rod_axial_faces_natural; the denser bed is not the paper's packing.
 opt_rft_3dof: >-
   The 3-DOF model lets the body recoil and yaw (14 degrees at A/lambda 0.22
-  against the DEM's about 9), which costs more speed at small amplitudes
+  against the uniform DEM body's 7.1), which costs more speed at small amplitudes
   and moves the optimum to about 0.24 (0.25 on docs/rft.md's grid). The
   paper's RFT is the forward-only balance (its introduction: "only motion
   in the forward direction was considered"), row opt_rft_forward.
@@ -235,8 +235,9 @@ opt_dem: >-
   it does not give. The test is DEM swims at 0.2 and 0.25 (bed 1, about
   40 minutes), which would remove the estimator's part.
 rft_over_dem_3dof: >-
-  As eta_rft_3dof_U22: the paper's RFT is the forward balance; the 3-DOF
-  model's recoil and yaw cost it 23 % of the speed.
+  As eta_rft_3dof_U22: the paper's RFT is the forward balance, +20 % above
+  the DEM over the same six amplitudes (row rft_over_dem_forward); the
+  3-DOF model's recoil and yaw put it 13 % below the DEM instead.
 rod_axial_caps_dense: >-
   The denser beds' drag is higher on every face (+8 % broadside, +19 % on
   the caps; docs/physics.md, 'The four paper beds'), as granular drag grows
