@@ -401,8 +401,16 @@ rise_freq: >-
   1.35 N at it. Meanwhile the old front falls from 8.0-10.6 N mid-stroke to
   6.1 N 2 mm before the reversal and 5.0 N 1.1 mm before; it sheds the
   last 1.5 N in the final 0.13 mm, as the rod's speed falls from 0.05 m/s
-  to 0. The same run at 1 Hz (about 16 min to its reversal at 0.77 s) is
-  not run; its one reversal snapshot above holds 0.46 N on the back face.
+  to 0. The same run at 1 Hz (to t = 0.775 s with a snapshot every
+  10 ms, bed 1, 16.1 min, not archived; `--set time.duration=0.775 --set
+  output.snapshot_interval=0.01`, read with `--series 0.45 0.775 --steady
+  7.981`; rebuilt within 0.0003 N in all 34 snapshots) shows neither. Its
+  back face carries 0.13-0.26 N mid-stroke (t = 0.45-0.65 s: at 0.1 m/s
+  the wake stays filled) and gains only 0.22 N over the last 8 mm, 0.24 N
+  at 67 mm to 0.46 N at the reversal (4 Hz: 0.24 to 1.35 N over 7.4 mm).
+  The old front keeps 0.90 of the steady force 2 mm before the reversal
+  and 0.92 at 1.1 mm (4 Hz: 0.84 and 0.69) and sheds it in the last
+  millimetre, 7.35 to 4.24 N.
   The
   paper's claim assumes forces independent of speed. Our 4 Hz rod is 37 %
   above the 1 Hz rod mid-stroke, so in this bed they are not, at
