@@ -379,8 +379,8 @@ rise_freq: >-
   4 Hz (the G_n = 1.5 run's last snapshot, 0.40 m/s) the back face
   carries 0.11 N from 6 grains, the packing within 6 mm behind it is 0.53, and the
   grains there move with the rod at 0.39 m/s, as do those within 3 mm
-  ahead of it (the 1 Hz rod peaks at a quarter of that speed; no
-  mid-stroke snapshot of it was taken). Our reading, from these
+  ahead of it (the 1 Hz rod peaks at a quarter of that speed; its
+  mid-stroke snapshots are below). Our reading, from these
   snapshots: at 4 Hz the grains that fill the rod's wake and those it pushes ahead both carry
   the rod's speed, so while it decelerates at about g the ones ahead run
   on off the old front and the ones behind close on the back face; at
