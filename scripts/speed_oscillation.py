@@ -29,19 +29,16 @@ import os
 import h5py
 import numpy as np
 
-from paper_report import SWIMS, Study, swim_window
+import plot_swim
+from paper_report import SWIMS, Study
 
 HARMONICS = (2, 4, 6, 10)
 
 
 def forward_speed(r):
-    f, t0, t1 = swim_window(r["summary"])
-    ex = np.array(r["summary"]["swim"]["forward_direction"])
-    with h5py.File(os.path.join(r["dir"], "run.h5"), "r") as h:
-        t = h["observables/swimmer/com_velocity/time"][:]
-        v = h["observables/swimmer/com_velocity/value"][:]
-    w = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
-    return f, t[w] - t0, v[w] @ ex
+    """The summary's window and forward direction, as plot_swim.analyse takes them."""
+    a = plot_swim.analyse(r["dir"], temperature=False)
+    return a["freq"], a["t"], a["vx"]
 
 
 def rft_forward_speed(r):
