@@ -234,8 +234,11 @@ Scene build_scene(const Value& merged, const std::string& source) {
     for (int law = 0; law < 2; ++law) {
       const std::string key = law ? "head_law" : "body_law";
       auto& dst = law ? c.head_law : c.body_law;
-      dst = {num(*f, key + ".C_S"), num(*f, key + ".C_F"), num(*f, key + ".C_L"),
-             num(*f, key + ".gamma"), num(*f, key + ".rate")};  // rft::ForceLaw's order
+      dst = {.C_S = num(*f, key + ".C_S"),
+             .C_F = num(*f, key + ".C_F"),
+             .C_L = num(*f, key + ".C_L"),
+             .gamma = num(*f, key + ".gamma"),
+             .rate = num(*f, key + ".rate")};
     }
     c.law_speed = num(*f, "law_speed");
     s.rft = c;
