@@ -7,6 +7,7 @@
 
 #include "sandfish/dem/engine_detail.hpp"
 #include "sandfish/errors.hpp"
+#include "sandfish/parallel.hpp"
 
 namespace sandfish::dem {
 using detail::kParallelMin;
@@ -132,21 +133,39 @@ void Engine::rebuild() {
       }
     }
   };
+  // One distance pass over the grains that can own a pair (all of them, or
+  // those near the region), split evenly between the threads: each appends its
+  // grains' partners, in grain order, to its own buffer, and the buffers are
+  // then copied into place. The list is the same for any number of threads.
+  std::vector<std::uint32_t> owners;
+  if (!all)
+    for (std::size_t i = 0; i < n; ++i)
+      if (nr[i]) owners.push_back(static_cast<std::uint32_t>(i));
+  const std::int64_t no =
+      all ? static_cast<std::int64_t>(n) : static_cast<std::int64_t>(owners.size());
+  const std::uint32_t* own = owners.data();
   nbr_start_.assign(n + 1, 0);
-  const std::int64_t sn = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
-  for (std::int64_t i = 0; i < sn; ++i) {
-    std::uint32_t k = 0;
-    visit(static_cast<std::uint32_t>(i), [&k](std::uint32_t) { ++k; });
-    nbr_start_[i + 1] = k;
+  const int nt = no >= kParallelMin ? max_threads() : 1;
+  std::vector<std::vector<std::uint32_t>> part(nt);
+  std::vector<std::int64_t> first(nt, -1);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    const int t = thread_num();
+    std::vector<std::uint32_t>& out = part[t];
+#pragma omp for schedule(static)
+    for (std::int64_t q = 0; q < no; ++q) {
+      const std::uint32_t i = all ? static_cast<std::uint32_t>(q) : own[q];
+      if (first[t] < 0) first[t] = i;
+      const std::size_t k0 = out.size();
+      visit(i, [&out](std::uint32_t j) { out.push_back(j); });
+      nbr_start_[i + 1] = static_cast<std::uint32_t>(out.size() - k0);
+    }
   }
   for (std::size_t i = 0; i < n; ++i) nbr_start_[i + 1] += nbr_start_[i];
   nbr_.resize(nbr_start_[n]);
-#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
-  for (std::int64_t i = 0; i < sn; ++i) {
-    std::uint32_t k = nbr_start_[i];
-    visit(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { nbr_[k++] = j; });
-  }
+  for (int t = 0; t < nt; ++t)
+    if (first[t] >= 0)
+      std::copy(part[t].begin(), part[t].end(), nbr_.begin() + nbr_start_[first[t]]);
   near_wall_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!act[i]) continue;
@@ -156,10 +175,11 @@ void Engine::rebuild() {
       near_wall_.push_back(static_cast<std::uint32_t>(i));
   }
   owner_.resize(nbr_.size());
-#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
-  for (std::int64_t i = 0; i < sn; ++i)
-    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
-      owner_[k] = static_cast<std::uint32_t>(i);
+#pragma omp parallel for schedule(static) if (nt > 1) num_threads(nt)
+  for (std::int64_t q = 0; q < no; ++q) {
+    const std::uint32_t i = all ? static_cast<std::uint32_t>(q) : own[q];
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) owner_[k] = i;
+  }
   if (has_history()) carry_to_list(carried);
   halo_.clear();
   if (region_) {
