@@ -315,6 +315,38 @@ TEST(Determinism, EnergyAccountIsBitIdenticalAcrossThreadCounts) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(std::memcmp(&one[k], &two[k], sizeof(double)), 0) << k;
 }
 
+// With an active region the neighbour list is built by the threads sharing
+// the grains near the region: the trajectory and the energy the region's
+// changes move in or out of the account are the same bits on 1 and 2
+// threads. The region covers more grains than the count at which those loops
+// go parallel.
+TEST(Determinism, ActiveRegionIsBitIdenticalAcrossThreadCounts) {
+  struct Result {
+    std::uint64_t hash;
+    double exchanged;
+    std::uint64_t rebuilds;
+    std::size_t active;
+  };
+  auto run = [](int threads) {
+    sandfish::set_threads(threads);
+    dem::Engine e = pouring_engine();
+    for (int s = 0; s < 3000; ++s) {
+      const double x0 = 0.005 + 2.0 * s / 3000 * 0.01;
+      e.set_active_region(dem::Region{{x0, -1, -1}, {x0 + 0.035, 1, 1}});
+      e.step();
+    }
+    sandfish::set_threads(2);
+    return Result{state_hash(e.grains()), e.ledger().exchanged, e.rebuilds(), e.active_count()};
+  };
+  const Result one = run(1), two = run(2);
+  EXPECT_GT(one.rebuilds, 3u);  // the list was rebuilt as the region slid
+  EXPECT_GT(one.active, 2000u);
+  EXPECT_NE(one.exchanged, 0.0);
+  EXPECT_EQ(one.hash, two.hash);
+  EXPECT_EQ(one.rebuilds, two.rebuilds);
+  EXPECT_EQ(std::memcmp(&one.exchanged, &two.exchanged, sizeof(double)), 0);
+}
+
 // finish_step() defers its half-kick to the next begin_step()'s sweep; a
 // read of the grains applies it at once. Reading every step (the kick in its
 // own pass each time) and never reading must give the same bits, through the

@@ -44,17 +44,19 @@ void Engine::mark_active() {
   active_idx_.clear();
   if (!region_) return;
   const Region& b = *region_;
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
+  for (std::int64_t i = 0; i < sn; ++i) {
     const bool in = g_.x[i] >= b.lo[0] && g_.x[i] <= b.hi[0] && g_.y[i] >= b.lo[1] &&
                     g_.y[i] <= b.hi[1] && g_.z[i] >= b.lo[2] && g_.z[i] <= b.hi[2];
-    if (in) {
-      active_idx_.push_back(static_cast<std::uint32_t>(i));
-    } else {
+    if (!in) {
       active_[i] = 0;
       g_.vx[i] = g_.vy[i] = g_.vz[i] = 0;
       g_.wx[i] = g_.wy[i] = g_.wz[i] = 0;
     }
   }
+  for (std::size_t i = 0; i < n; ++i)
+    if (active_[i]) active_idx_.push_back(static_cast<std::uint32_t>(i));
 }
 
 }  // namespace sandfish::dem

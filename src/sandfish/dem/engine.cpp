@@ -34,17 +34,23 @@ void Engine::refresh_mass() {
   mass.resize(n);
   inv_mass.resize(n);
   inv_inertia.resize(n);
-  r_max_ = 0;
-  r_min_ = n ? 1e300 : 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  double r_max = 0, r_min = n ? 1e300 : 0;
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin) reduction(max      \
+                                                                            : r_max) \
+    reduction(min                                                                    \
+              : r_min)
+  for (std::int64_t i = 0; i < sn; ++i) {
     const double r = g_.r[i];
     const double m = p_.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     mass[i] = m;
     inv_mass[i] = 1.0 / m;
     inv_inertia[i] = 1.0 / (0.4 * m * r * r);
-    r_max_ = std::max(r_max_, r);
-    r_min_ = std::min(r_min_, r);
+    r_max = std::max(r_max, r);
+    r_min = std::min(r_min, r);
   }
+  r_max_ = r_max;
+  r_min_ = r_min;
 }
 
 void Engine::add_external_contacts(double power_in, double dissipation, double elastic) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <unordered_map>
 
 namespace sandfish::dem {
@@ -42,9 +43,12 @@ void Grains::renumber() {
 }
 
 void Grains::permute(const std::vector<std::uint32_t>& perm) {
-  each_array(*this, [&perm](auto& a) {
-    auto old = a;
-    for (std::size_t i = 0; i < perm.size(); ++i) a[i] = old[perm[i]];
+  const std::int64_t n = static_cast<std::int64_t>(perm.size());
+  each_array(*this, [&perm, n](auto& a) {
+    std::remove_reference_t<decltype(a)> out(a.size());
+#pragma omp parallel for schedule(static) if (n >= 2000)
+    for (std::int64_t i = 0; i < n; ++i) out[i] = a[perm[i]];
+    a.swap(out);
   });
 }
 

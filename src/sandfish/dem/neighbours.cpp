@@ -30,14 +30,21 @@ void Engine::rebuild() {
   // wider where the box is so large that the cells would outnumber the
   // grains by far (grains spread through a large container).
   double cell = 2.0 * r_max_ + p_.skin;
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (std::size_t i = 0; i < n; ++i) {
-    const double c[3] = {g_.x[i], g_.y[i], g_.z[i]};
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], c[d]);
-      hi[d] = std::max(hi[d], c[d]);
-    }
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+  double lx = 1e300, ly = 1e300, lz = 1e300, hx = -1e300, hy = -1e300, hz = -1e300;
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin) reduction(min           \
+                                                                            : lx, ly, lz) \
+    reduction(max                                                                         \
+              : hx, hy, hz)
+  for (std::int64_t i = 0; i < sn; ++i) {
+    lx = std::min(lx, g_.x[i]);
+    ly = std::min(ly, g_.y[i]);
+    lz = std::min(lz, g_.z[i]);
+    hx = std::max(hx, g_.x[i]);
+    hy = std::max(hy, g_.y[i]);
+    hz = std::max(hz, g_.z[i]);
   }
+  double lo[3] = {lx, ly, lz}, hi[3] = {hx, hy, hz};
   if (n == 0)
     for (int d = 0; d < 3; ++d) lo[d] = hi[d] = 0;
   const double max_cells = 8.0 * static_cast<double>(n) + 4096;
@@ -49,13 +56,14 @@ void Engine::rebuild() {
   for (int d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
   std::vector<std::uint32_t> cell_of(n), count(ncell + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
+  for (std::int64_t i = 0; i < sn; ++i) {
     const int ix = std::min(nc[0] - 1, static_cast<int>((g_.x[i] - lo[0]) / cell));
     const int iy = std::min(nc[1] - 1, static_cast<int>((g_.y[i] - lo[1]) / cell));
     const int iz = std::min(nc[2] - 1, static_cast<int>((g_.z[i] - lo[2]) / cell));
     cell_of[i] = (static_cast<std::uint32_t>(ix) * nc[1] + iy) * nc[2] + iz;
-    ++count[cell_of[i] + 1];
   }
+  for (std::size_t i = 0; i < n; ++i) ++count[cell_of[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
   // Counting sort by cell (stable: keeps the previous order inside a cell).
   std::vector<std::uint32_t> perm(n), cell_start(count.begin(), count.end());
@@ -88,15 +96,18 @@ void Engine::rebuild() {
     slab_start_[s] = cell_start[static_cast<std::size_t>(s) * nc[1] * nc[2]];
   // Half neighbour list, two passes (count, fill).
   std::vector<std::uint32_t> sorted_cell(n);
-  for (std::size_t c = 0; c < ncell; ++c)
+  const std::int64_t snc = static_cast<std::int64_t>(ncell);
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
+  for (std::int64_t c = 0; c < snc; ++c)
     for (std::uint32_t i = cell_start[c]; i < cell_start[c + 1]; ++i)
       sorted_cell[i] = static_cast<std::uint32_t>(c);
-  // Forward stencil: own cell (j > i) and the 13 cells after it in x-major order.
-  std::vector<std::array<int, 3>> stencil;
-  for (int dx = 0; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz)
-        if (dx > 0 || dy > 0 || (dy == 0 && dz >= 0)) stencil.push_back({dx, dy, dz});
+  // Forward stencil: own cell (j > i) and the 13 cells after it in x-major
+  // order. Cells are stored z fastest, so the stencil's cells of one (x, y)
+  // column are one run of grains: the own column from i + 1 to the end of the
+  // cell above, and four whole columns of three cells, (0, 1), (1, -1),
+  // (1, 0), (1, 1). Each run is visited in storage order, which is the order
+  // of the 14 cells one by one.
+  constexpr int kColumns[5][2] = {{0, 0}, {0, 1}, {1, -1}, {1, 0}, {1, 1}};
   const double* X = g_.x.data();
   const double* Y = g_.y.data();
   const double* Z = g_.z.data();
@@ -109,7 +120,8 @@ void Engine::rebuild() {
   if (region_) {
     near.assign(n, 0);
     const double c = 2 * r_max_ + skin;
-    for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin)
+    for (std::int64_t i = 0; i < sn; ++i)
       near[i] = act[i] || (X[i] > region_->lo[0] - c && X[i] < region_->hi[0] + c &&
                            Y[i] > region_->lo[1] - c && Y[i] < region_->hi[1] + c &&
                            Z[i] > region_->lo[2] - c && Z[i] < region_->hi[2] + c);
@@ -120,16 +132,19 @@ void Engine::rebuild() {
     if (!all && !nr[i]) return;
     const std::uint32_t c = sorted_cell[i];
     const int iz = c % nc[2], iy = (c / nc[2]) % nc[1], ix = c / (nc[2] * nc[1]);
-    for (const auto& s : stencil) {
-      const int jx = ix + s[0], jy = iy + s[1], jz = iz + s[2];
-      if (jx >= nc[0] || jy < 0 || jy >= nc[1] || jz < 0 || jz >= nc[2]) continue;
-      const std::uint32_t cj = (static_cast<std::uint32_t>(jx) * nc[1] + jy) * nc[2] + jz;
-      std::uint32_t j0 = cell_start[cj];
-      if (cj == c) j0 = i + 1;
-      for (std::uint32_t j = j0; j < cell_start[cj + 1]; ++j) {
-        const double dx = X[i] - X[j], dy = Y[i] - Y[j], dz = Z[i] - Z[j];
-        const double cut = R[i] + R[j] + skin;
-        if (dx * dx + dy * dy + dz * dz < cut * cut && (all || act[i] || act[j])) emit(j);
+    const int z0 = std::max(iz - 1, 0), z1 = std::min(iz + 1, nc[2] - 1);
+    const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
+    const bool any = all || act[i];
+    for (int k = 0; k < 5; ++k) {
+      const int jx = ix + kColumns[k][0], jy = iy + kColumns[k][1];
+      if (jx >= nc[0] || jy < 0 || jy >= nc[1]) continue;
+      const std::uint32_t column = (static_cast<std::uint32_t>(jx) * nc[1] + jy) * nc[2];
+      const std::uint32_t j0 = k == 0 ? i + 1 : cell_start[column + z0];
+      const std::uint32_t j1 = cell_start[column + z1 + 1];
+      for (std::uint32_t j = j0; j < j1; ++j) {
+        const double dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
+        const double cut = ri + R[j] + skin;
+        if (dx * dx + dy * dy + dz * dz < cut * cut && (any || act[j])) emit(j);
       }
     }
   };
@@ -223,6 +238,20 @@ void Engine::check_grains() const {
   // a grain or a wall.
   const double r_min = r_min_;
   const double v_max = 0.2 * r_min / p_.dt;
+  // The threads look for a grain that fails; only then does the loop below
+  // run, one grain after another, to name the first.
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+  bool bad = false;
+#pragma omp parallel for schedule(static) if (sn >= kParallelMin) reduction(|| : bad)
+  for (std::int64_t i = 0; i < sn; ++i) {
+    const double v2 = g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i];
+    const double w2 = g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i] + g_.wz[i] * g_.wz[i];
+    const double r = g_.r[i];
+    bad = bad || !std::isfinite(X[i] + Y[i] + Z[i] + v2 + w2 + r) || v2 > v_max * v_max ||
+          (p_.walls && (Z[i] > height_limit_ || Z[i] < -r || X[i] < -r || X[i] > L[0] + r ||
+                        Y[i] < -r || Y[i] > L[1] + r));
+  }
+  if (!bad) return;
   for (std::size_t i = 0; i < n; ++i) {
     const double v2 = g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i];
     const double w2 = g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i] + g_.wz[i] * g_.wz[i];
@@ -369,15 +398,20 @@ void Engine::grains_in_box(const std::array<double, 3>& lo, const std::array<dou
                  static_cast<int>(std::floor((hi[d] + 0.5 * p_.skin - grid_lo_[d]) / grid_cell_)));
     if (c1[d] < c0[d]) return;
   }
+  // Cells are stored z fastest: the box's cells of one (x, y) column are one
+  // run of grains.
+  const double* X = g_.x.data();
+  const double* Y = g_.y.data();
+  const double* Z = g_.z.data();
   for (int ix = c0[0]; ix <= c1[0]; ++ix)
-    for (int iy = c0[1]; iy <= c1[1]; ++iy)
-      for (int iz = c0[2]; iz <= c1[2]; ++iz) {
-        const std::size_t c = (static_cast<std::size_t>(ix) * grid_nc_[1] + iy) * grid_nc_[2] + iz;
-        for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i)
-          if (g_.x[i] >= lo[0] && g_.x[i] <= hi[0] && g_.y[i] >= lo[1] && g_.y[i] <= hi[1] &&
-              g_.z[i] >= lo[2] && g_.z[i] <= hi[2])
-            out.push_back(i);
-      }
+    for (int iy = c0[1]; iy <= c1[1]; ++iy) {
+      const std::size_t column = (static_cast<std::size_t>(ix) * grid_nc_[1] + iy) * grid_nc_[2];
+      const std::uint32_t i1 = cell_start_[column + c1[2] + 1];
+      for (std::uint32_t i = cell_start_[column + c0[2]]; i < i1; ++i)
+        if (X[i] >= lo[0] && X[i] <= hi[0] && Y[i] >= lo[1] && Y[i] <= hi[1] && Z[i] >= lo[2] &&
+            Z[i] <= hi[2])
+          out.push_back(i);
+    }
 }
 
 }  // namespace sandfish::dem
