@@ -316,10 +316,10 @@ TEST(Determinism, EnergyAccountIsBitIdenticalAcrossThreadCounts) {
 }
 
 // With an active region the neighbour list is built by the threads sharing
-// the grains near the region: the trajectory and the energy the region's
-// changes move in or out of the account are the same bits on 1 and 2
-// threads. The region covers more grains than the count at which those loops
-// go parallel.
+// the grains near the region, and the energy the region's changes move in or
+// out of the account is summed over fixed blocks of grains: the trajectory
+// and that exchange are the same bits on 1 and 2 threads. The region covers
+// more grains than the count at which those loops go parallel.
 TEST(Determinism, ActiveRegionIsBitIdenticalAcrossThreadCounts) {
   struct Result {
     std::uint64_t hash;

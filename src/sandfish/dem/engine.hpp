@@ -283,7 +283,8 @@ class Engine {
   void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
   // Kinetic + potential energy of all grains plus the elastic energy of the
   // listed pairs and of the active grains' wall contacts, at the current
-  // positions (serial; at active-region rebuilds).
+  // positions (summed over fixed blocks of grains on the threads; at
+  // active-region rebuilds).
   double tracked_energy() const;
   // The grain pairs, with `alongside` (or null) run by one thread of the
   // team; it must not throw (compute_forces(alongside) wraps it).
