@@ -65,8 +65,6 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
   loads.assign(ns, SegmentLoad{});
   hits_.resize(ns);
   seg_overlap_.assign(ns, 0.0);
-  // grains_mutable() applies a deferred half-kick: here, not in the threads.
-  const dem::Grains& g = e.grains_mutable();
   if constexpr (kHistory) {
     const double step = static_cast<double>(e.steps());
     if (step != next_step_) committed_.swap(next_);
@@ -77,9 +75,15 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
   // writes its own load and contact list. An out-of-date grid (grains
   // invalidated since the force pass) is rebuilt first, here: a query would
   // rebuild it, and its checks may throw, which must not happen in a thread.
+  // The grains as the force pass saw them: the engine's packed records (the
+  // current state between compute_forces() and finish_step()), not grains(),
+  // which would first copy every moving grain back; after a rebuild here the
+  // records are out of order until the next force pass, and grains() serves.
+  const dem::Grains* rebuilt = nullptr;
   if (!e.grid_current()) {
     const std::array<double, 3> none_lo{1, 1, 1}, none_hi{0, 0, 0};
     e.grains_in_box(none_lo, none_hi, candidates_);
+    rebuilt = &e.grains();
   }
   const int nt = max_threads();
   if (static_cast<int>(thread_candidates_.size()) < nt) thread_candidates_.resize(nt);
@@ -95,26 +99,36 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
     bounds(prisms_[s], p, e.max_radius(), lo, hi);
     e.grains_in_box(lo, hi, candidates);
     for (const std::uint32_t i : candidates) {
-      const double r = g.r[i];
-      const Closest c = closest(prisms_[s], to_local(p, {g.x[i], g.y[i], g.z[i]}));
+      dem::Engine::Sphere gs;
+      dem::Engine::Motion gm;
+      if (rebuilt) {
+        const dem::Grains& g = *rebuilt;
+        gs = {g.x[i], g.y[i], g.z[i], g.r[i]};
+        gm = {g.vx[i], g.vy[i], g.vz[i], e.grain_mass(i), g.wx[i], g.wy[i], g.wz[i]};
+      } else {
+        gs = e.sphere(i);
+        gm = e.motion(i);
+      }
+      const double r = gs.r;
+      const Closest c = closest(prisms_[s], to_local(p, {gs.x, gs.y, gs.z}));
       const double delta = r - c.distance;
       if (delta <= 0) continue;
       const V3 n = rotate(p, c.normal);  // from the segment towards the grain
       const double a = r - 0.5 * delta;  // grain centre to the contact point
-      const V3 P{g.x[i] - a * n[0], g.y[i] - a * n[1], g.z[i] - a * n[2]};
-      const V3 w_g{g.wx[i], g.wy[i], g.wz[i]};
+      const V3 P{gs.x - a * n[0], gs.y - a * n[1], gs.z - a * n[2]};
+      const V3 w_g{gm.wx, gm.wy, gm.wz};
       const V3 rg{-a * n[0], -a * n[1], -a * n[2]};
       const V3 rs{P[0] - p.pos[0], P[1] - p.pos[1], P[2] - p.pos[2]};
       const V3 wg_r = cross(w_g, rg), ws_r = cross(p.omega, rs);
-      const double v[3] = {g.vx[i] + wg_r[0] - p.vel[0] - ws_r[0],
-                           g.vy[i] + wg_r[1] - p.vel[1] - ws_r[1],
-                           g.vz[i] + wg_r[2] - p.vel[2] - ws_r[2]};
+      const double v[3] = {gm.vx + wg_r[0] - p.vel[0] - ws_r[0],
+                           gm.vy + wg_r[1] - p.vel[1] - ws_r[1],
+                           gm.vz + wg_r[2] - p.vel[2] - ws_r[2]};
       Hit& h = hits.emplace_back();
       h.i = i;
       double f[3], cpl[3], energy, power;
       const History* old = &none;
       if constexpr (kHistory) {
-        h.key = static_cast<std::uint64_t>(s) << 32 | g.id[i];
+        h.key = static_cast<std::uint64_t>(s) << 32 | e.grain_id(i);
         const auto it = committed_.find(h.key);
         if (it != committed_.end()) old = &it->second;
       }

@@ -20,6 +20,7 @@ void Engine::invalidate() {
   regrained_ = true;
   forces_valid_ = false;
   packed_ = false;
+  rec_valid_ = false;
   const std::size_t n = g_.size();
   wrench.assign(n, Wrench{});
   refresh_mass();
@@ -152,6 +153,8 @@ void Engine::save_state(StateMap& s) const {
 }
 
 void Engine::restore_state(const StateMap& s) {
+  sync_soa();
+  rec_valid_ = false;  // g_ is set below: the records are made from it
   const std::size_t n = g_.size();
   const std::optional<Region> now = region_from(s.vec("engine.region"));
   if (has_history())

@@ -16,10 +16,14 @@
 // contributions in a fixed order whatever the thread count, so results are
 // bit-identical run to run and across thread counts (tests/dem/test_engine).
 //
-// Speed (docs/benchmark.md): the first half-kick's sweep also writes the
-// packed copies the force kernels read (streaming stores); finish_step()'s
-// half-kick is deferred into the next sweep (apply_pending_kick() applies it first for any
-// reader); with AVX-512 the pair kernel loads eight packed records whole and
+// Speed (docs/benchmark.md): between steps the active grains are moved in
+// the packed records the force kernels read, which are then the newer copy
+// of their state; grains() copies them back for a reader (sync_soa()). When
+// the records are not current (after a rebuild, or a reader's kick) the
+// first half-kick's sweep moves the grains in their arrays and writes the
+// records from them (streaming stores). finish_step()'s half-kick is
+// deferred into the next sweep (apply_pending_kick() applies it first for
+// any reader); with AVX-512 the pair kernel loads eight packed records whole and
 // transposes them instead of gathering field by field, and adds each
 // contact's force and torque to a grain as one vector, with the scalar
 // code's roundings (same bits); a build without AVX-512 runs the scalar code.
@@ -170,6 +174,7 @@ class Engine {
   }
   Grains& grains_mutable() {
     apply_pending_kick();
+    rec_valid_ = false;  // the caller may change the grains: repack from them
     return g_;
   }
   const EngineParams& params() const { return p_; }
@@ -237,6 +242,21 @@ class Engine {
     }
   }
   double grain_mass(std::uint32_t i) const { return mass[i]; }  // kg
+  std::uint32_t grain_id(std::uint32_t i) const { return g_.id[i]; }
+
+  // The packed records the force pass reads: grain i's centre and radius, and
+  // its velocity, mass and spin. From compute_forces() to finish_step() they
+  // hold the grains' current state; between steps the sweep moves the active
+  // grains in them only, and grains() copies them back when read. A contact
+  // layer that runs every step reads them, not grains(), to spare that copy.
+  struct alignas(32) Sphere {
+    double x, y, z, r;
+  };
+  struct alignas(64) Motion {
+    double vx, vy, vz, m, wx, wy, wz;
+  };
+  const Sphere& sphere(std::uint32_t i) const { return sph_[i]; }
+  const Motion& motion(std::uint32_t i) const { return mot_[i]; }
   // Force and torque on grain i from the last force pass and the layers'.
   const Wrench& wrench_on(std::uint32_t i) const { return wrench[i]; }
 
@@ -319,16 +339,16 @@ class Engine {
   bool regrained_ = true;      // grains added, removed or moved since the last rebuild
   bool forces_valid_ = false;  // wrench holds F(t) of the current state
   PhaseTimes times_;
-  // Packed copies of the grain state read by the force kernels (one or two
-  // cache lines per grain instead of eleven arrays); refreshed every force pass.
-  struct alignas(32) Sphere {
-    double x, y, z, r;
-  };
-  struct alignas(64) Motion {
-    double vx, vy, vz, m, wx, wy, wz;
-  };
+  // The packed records read by the force kernels (one or two cache lines per
+  // grain instead of eleven arrays). The sweep of begin_step() moves the
+  // active grains in them when they hold the current state of every grain
+  // (rec_valid_); g_ then lags for the active grains (soa_stale_) until a
+  // reader's sync_soa() copies them back.
   std::vector<Sphere> sph_;
   std::vector<Motion> mot_;
+  mutable bool rec_valid_ = false;  // sph_ and mot_ hold every grain's current state
+  mutable bool soa_stale_ = false;  // the active grains' x, v, w in g_ lag the records
+  void sync_soa() const;            // copies them back (applied before any reader of g_)
   // Neighbour data.
   std::vector<double> x0_, y0_, z0_;            // positions at last build
   std::vector<std::uint32_t> nbr_start_, nbr_;  // CSR half list

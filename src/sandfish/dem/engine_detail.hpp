@@ -15,6 +15,19 @@ namespace sandfish::dem::detail {
 // Below this many grains the threads cost more than they save.
 constexpr std::int64_t kParallelMin = 2000;
 
+// a * b + c, rounded once where the target has FMA (as GCC contracts the
+// expression there) and twice elsewhere. The kick and drift of both sweeps
+// (integrator.cpp) are spelled with it, so that they round alike whatever
+// the compiler does with each loop (contracted in one, vectorised without
+// FMA in another, they once differed in the last bit).
+inline double mul_add(double a, double b, double c) {
+#if defined(__FMA__)
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
 // Orders this thread's streaming stores (pack_one) before what follows.
 inline void store_fence() {
 #if defined(__AVX512F__)

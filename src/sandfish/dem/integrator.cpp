@@ -7,6 +7,7 @@
 
 namespace sandfish::dem {
 using detail::kParallelMin;
+using detail::mul_add;
 using detail::store_fence;
 
 inline void Engine::pack_one(std::int64_t i) {
@@ -31,10 +32,11 @@ inline void Engine::pack_one(std::int64_t i) {
 }
 
 void Engine::pack() {
-  apply_pending_kick();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
   if (!packed_) {
+    apply_pending_kick();  // and g_ brought up to date: the records are made from it
+    rec_valid_ = true;
     sph_.resize(n);
     mot_.resize(n);
     if (!region_ || full_pack_) {
@@ -66,12 +68,12 @@ void Engine::pack() {
 inline void Engine::half_kick(std::int64_t i, double h) {
   const double im = inv_mass[i], ii = inv_inertia[i];
   const Wrench& w = wrench[i];
-  g_.vx[i] += h * w.f[0] * im;
-  g_.vy[i] += h * w.f[1] * im;
-  g_.vz[i] += h * w.f[2] * im;
-  g_.wx[i] += h * w.t[0] * ii;
-  g_.wy[i] += h * w.t[1] * ii;
-  g_.wz[i] += h * w.t[2] * ii;
+  g_.vx[i] = mul_add(h * w.f[0], im, g_.vx[i]);
+  g_.vy[i] = mul_add(h * w.f[1], im, g_.vy[i]);
+  g_.vz[i] = mul_add(h * w.f[2], im, g_.vz[i]);
+  g_.wx[i] = mul_add(h * w.t[0], ii, g_.wx[i]);
+  g_.wy[i] = mul_add(h * w.t[1], ii, g_.wy[i]);
+  g_.wz[i] = mul_add(h * w.t[2], ii, g_.wz[i]);
 }
 
 void Engine::begin_step() {
@@ -91,6 +93,49 @@ void Engine::begin_step() {
   // The last step's second half-kick, if deferred, then this step's first.
   const bool pending = kick_pending_;
   kick_pending_ = false;
+  if (fuse && rec_valid_) {
+    // The records hold every grain's state: kick and drift the active grains
+    // there, read and written in place (motion and wrench one line each,
+    // sphere half a line), and leave g_ to sync_soa(). The same operations on
+    // the same values as below, so the same bits. (424 -> about 360 bytes a
+    // grain-step: docs/benchmark.md.)
+    const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
+#pragma omp parallel for schedule(static) if (na >= kParallelMin) reduction(max : maxd2)
+    for (std::int64_t q = 0; q < na; ++q) {
+      const std::int64_t i = all ? q : idx[q];
+      const double im = inv_mass[i], ii = inv_inertia[i];
+      Wrench& w = wrench[i];
+      Motion& v = mot_[i];
+      Sphere& x = sph_[i];
+      for (int k = pending ? 0 : 1; k < 2; ++k) {
+        v.vx = mul_add(h * w.f[0], im, v.vx);
+        v.vy = mul_add(h * w.f[1], im, v.vy);
+        v.vz = mul_add(h * w.f[2], im, v.vz);
+        v.wx = mul_add(h * w.t[0], ii, v.wx);
+        v.wy = mul_add(h * w.t[1], ii, v.wy);
+        v.wz = mul_add(h * w.t[2], ii, v.wz);
+      }
+      x.x = mul_add(dt, v.vx, x.x);
+      x.y = mul_add(dt, v.vy, x.y);
+      x.z = mul_add(dt, v.vz, x.z);
+      const double dx = x.x - x0_[i], dy = x.y - y0_[i], dz = x.z - z0_[i];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      // A non-finite position forces a rebuild, whose checks stop the run.
+      maxd2 = std::max(maxd2, d2 == d2 ? d2 : HUGE_VAL);
+      const double m = v.m;
+      w = Wrench{{m * gx, m * gy, m * gz}, {0, 0, 0}};
+    }
+    soa_stale_ = true;
+    packed_ = true;
+    const double t1 = wall_seconds();
+    times_.integrate += t1 - t0;
+    if (maxd2 > 0.25 * p_.skin * p_.skin) {
+      rebuild();
+      times_.neighbor += wall_seconds() - t1;
+    }
+    return;
+  }
+  sync_soa();
 #pragma omp parallel if (na >= kParallelMin) reduction(max : maxd2)
   {
 #pragma omp for schedule(static)
@@ -98,9 +143,9 @@ void Engine::begin_step() {
       const std::int64_t i = all ? q : idx[q];
       if (pending) half_kick(i, h);
       half_kick(i, h);
-      g_.x[i] += dt * g_.vx[i];
-      g_.y[i] += dt * g_.vy[i];
-      g_.z[i] += dt * g_.vz[i];
+      g_.x[i] = mul_add(dt, g_.vx[i], g_.x[i]);
+      g_.y[i] = mul_add(dt, g_.vy[i], g_.y[i]);
+      g_.z[i] = mul_add(dt, g_.vz[i], g_.z[i]);
       if (!dirty_) {
         const double dx = g_.x[i] - x0_[i], dy = g_.y[i] - y0_[i], dz = g_.z[i] - z0_[i];
         const double d2 = dx * dx + dy * dy + dz * dz;
@@ -112,6 +157,7 @@ void Engine::begin_step() {
     if (fuse) store_fence();
   }
   packed_ = fuse;
+  if (fuse) rec_valid_ = true;  // the moving grains repacked, the frozen ones unchanged
   const double t1 = wall_seconds();
   times_.integrate += t1 - t0;
   if (dirty_ || maxd2 > 0.25 * p_.skin * p_.skin) {
@@ -152,11 +198,38 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
   return task_s;
 }
 
+void Engine::sync_soa() const {
+  if (!soa_stale_) return;
+  // Logically const: g_ catches up with the records, the state is the same.
+  auto* self = const_cast<Engine*>(this);
+  soa_stale_ = false;
+  const double t0 = wall_seconds();
+  const std::int64_t n = static_cast<std::int64_t>(g_.size());
+  // The grains the sweeps moved: the active ones of the last rebuild (a change
+  // of region since then takes the other path until the next one).
+  const bool all = !region_at_build_;
+  const std::int64_t na = all ? n : static_cast<std::int64_t>(active_idx_.size());
+  const std::uint32_t* idx = active_idx_.data();
+  Grains& g = self->g_;
+#pragma omp parallel for schedule(static) if (na >= kParallelMin)
+  for (std::int64_t q = 0; q < na; ++q) {
+    const std::int64_t i = all ? q : idx[q];
+    const Sphere& x = sph_[i];
+    const Motion& v = mot_[i];
+    g.x[i] = x.x, g.y[i] = x.y, g.z[i] = x.z;
+    g.vx[i] = v.vx, g.vy[i] = v.vy, g.vz[i] = v.vz;
+    g.wx[i] = v.wx, g.wy[i] = v.wy, g.wz[i] = v.wz;
+  }
+  self->times_.integrate += wall_seconds() - t0;
+}
+
 void Engine::apply_pending_kick() const {
+  sync_soa();
   if (!kick_pending_) return;
   // Logically const: the state is the same velocity-Verlet step either way.
   auto* self = const_cast<Engine*>(this);
   self->kick_pending_ = false;
+  rec_valid_ = false;  // the records lack this kick: the next sweep repacks them
   const double t0 = wall_seconds();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt;

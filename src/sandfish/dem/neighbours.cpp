@@ -399,19 +399,27 @@ void Engine::grains_in_box(const std::array<double, 3>& lo, const std::array<dou
     if (c1[d] < c0[d]) return;
   }
   // Cells are stored z fastest: the box's cells of one (x, y) column are one
-  // run of grains.
-  const double* X = g_.x.data();
-  const double* Y = g_.y.data();
-  const double* Z = g_.z.data();
-  for (int ix = c0[0]; ix <= c1[0]; ++ix)
-    for (int iy = c0[1]; iy <= c1[1]; ++iy) {
-      const std::size_t column = (static_cast<std::size_t>(ix) * grid_nc_[1] + iy) * grid_nc_[2];
-      const std::uint32_t i1 = cell_start_[column + c1[2] + 1];
-      for (std::uint32_t i = cell_start_[column + c0[2]]; i < i1; ++i)
-        if (X[i] >= lo[0] && X[i] <= hi[0] && Y[i] >= lo[1] && Y[i] <= hi[1] && Z[i] >= lo[2] &&
-            Z[i] <= hi[2])
-          out.push_back(i);
-    }
+  // run of grains. The positions are the records' while g_ lags them (between
+  // the sweep and a reader's sync_soa()).
+  auto scan = [&](auto&& pos) {
+    for (int ix = c0[0]; ix <= c1[0]; ++ix)
+      for (int iy = c0[1]; iy <= c1[1]; ++iy) {
+        const std::size_t column = (static_cast<std::size_t>(ix) * grid_nc_[1] + iy) * grid_nc_[2];
+        const std::uint32_t i1 = cell_start_[column + c1[2] + 1];
+        for (std::uint32_t i = cell_start_[column + c0[2]]; i < i1; ++i) {
+          const double x = pos(i, 0), y = pos(i, 1), z = pos(i, 2);
+          if (x >= lo[0] && x <= hi[0] && y >= lo[1] && y <= hi[1] && z >= lo[2] && z <= hi[2])
+            out.push_back(i);
+        }
+      }
+  };
+  if (soa_stale_) {
+    const Sphere* S = sph_.data();
+    scan([S](std::uint32_t i, int d) { return d == 0 ? S[i].x : d == 1 ? S[i].y : S[i].z; });
+  } else {
+    const double* P[3] = {g_.x.data(), g_.y.data(), g_.z.data()};
+    scan([&P](std::uint32_t i, int d) { return P[d][i]; });
+  }
 }
 
 }  // namespace sandfish::dem

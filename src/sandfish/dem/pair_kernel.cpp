@@ -165,7 +165,7 @@ void Engine::for_each_contact_impl(
         if (!pair_contact(sph_.data(), mot_.data(), law, i, j, hist ? &hist_[k] : &none, &scratch,
                           f, c, n, ai, aj, delta))
           continue;
-        const double l[3] = {g_.x[i] - g_.x[j], g_.y[i] - g_.y[j], g_.z[i] - g_.z[j]};
+        const double l[3] = {sph_[i].x - sph_[j].x, sph_[i].y - sph_[j].y, sph_[i].z - sph_[j].z};
         fn(i, j, f, l);
       }
   });
