@@ -12,7 +12,9 @@
 // Parallel forces without atomics: a pair (i, j) of the half list has j in
 // the same x-slab as i or in the next one. Slabs are processed in two
 // colours, even then odd; within one colour no two slabs write to the same
-// grain, so threads never share a write. Every grain receives its pair
+// grain, so threads never share a write. Each thread works first through its
+// own contiguous run of a colour's slabs, the grains its share of the next
+// sweep moves (pair_kernel.cpp). Every grain receives its pair
 // contributions in a fixed order whatever the thread count, so results are
 // bit-identical run to run and across thread counts (tests/dem/test_engine).
 //

@@ -378,14 +378,52 @@ void Engine::pair_forces_with(const Law& law, const std::function<void()>* along
     slab_overlap_[s] = overlap / (1 + overlap);  // x / (1 + x) increases with x
     slab_contacts_[s] = contacts;
   };
-  // Slabs of one colour share no grain, so any thread may take any of them:
-  // each takes the next one left, in colour 0, then (after all of colour 0)
-  // in colour 1. The thread that runs the task joins late.
-  std::atomic<int> next[2] = {0, 0};
-  auto colour = [&](int c) {
-    for (int k = next[c]++; c + 2 * k < nslab; k = next[c]++) slab(c + 2 * k);
-  };
+  // Slabs of one colour share no grain, so any thread may take any of them.
+  // Each colour's slabs are cut into one contiguous run per thread holding
+  // about as many listed pairs as the others; a thread takes the next slab
+  // of its own run, then of the runs after it, in colour 0, then (after all
+  // of colour 0) in colour 1. The thread that runs the task joins late and
+  // the others take over its run. Runs rather than one shared counter: a
+  // thread then computes the forces of the grains its share of the next
+  // sweep (integrator.cpp, a static schedule over the same grains in the
+  // same order) moves, and finds their records in its own cache (measured
+  // 7.5 -> 3.5 ns per grain-step for that sweep on 2 threads: docs/benchmark.md).
   const bool threads = static_cast<std::int64_t>(g_.size()) >= kParallelMin && max_threads() > 1;
+  const int runs = threads ? max_threads() : 1;
+  std::vector<int> cut(2 * (runs + 1));  // colour c's run r: slabs c + 2 k, k in [cut, cut')
+  for (int c = 0; c < 2; ++c) {
+    const int K = (nslab - c + 1) / 2;
+    auto pairs = [&](int k) {  // listed pairs up to slab c + 2 k of colour c, +1 a slab
+      double w = 0;
+      for (int q = 0; q < k; ++q) {
+        const int sl = c + 2 * q;
+        w += 1.0 + start[slab_start_[sl + 1]] - start[slab_start_[sl]];
+      }
+      return w;
+    };
+    const double total = pairs(K);
+    int k = 0;
+    double w = 0;
+    cut[c * (runs + 1)] = 0;
+    for (int r = 1; r < runs; ++r) {
+      while (k < K && w < total * r / runs) {
+        const int sl = c + 2 * k;
+        w += 1.0 + start[slab_start_[sl + 1]] - start[slab_start_[sl]];
+        ++k;
+      }
+      cut[c * (runs + 1) + r] = k;
+    }
+    cut[c * (runs + 1) + runs] = K;
+  }
+  std::vector<std::atomic<int>> next(2 * runs);
+  for (int c = 0; c < 2; ++c)
+    for (int r = 0; r < runs; ++r) next[c * runs + r] = cut[c * (runs + 1) + r];
+  auto colour = [&](int c, int t) {
+    for (int q = 0; q < runs; ++q) {
+      const int r = (t + q) % runs, end = cut[c * (runs + 1) + r + 1];
+      for (int k = next[c * runs + r]++; k < end; k = next[c * runs + r]++) slab(c + 2 * k);
+    }
+  };
   if (threads) {
 #pragma omp parallel
     {
@@ -393,14 +431,15 @@ void Engine::pair_forces_with(const Law& law, const std::function<void()>* along
 #pragma omp single nowait
         (*alongside)();
       }
-      colour(0);
+      const int t = thread_num() % runs;
+      colour(0, t);
 #pragma omp barrier
-      colour(1);
+      colour(1, t);
     }
   } else {
     if (alongside) (*alongside)();
-    colour(0);
-    colour(1);
+    colour(0, 0);
+    colour(1, 0);
   }
 }
 
