@@ -32,10 +32,9 @@ void Engine::rebuild() {
   double cell = 2.0 * r_max_ + p_.skin;
   const std::int64_t sn = static_cast<std::int64_t>(n);
   double lx = 1e300, ly = 1e300, lz = 1e300, hx = -1e300, hy = -1e300, hz = -1e300;
-#pragma omp parallel for schedule(static) if (sn >= kParallelMin) reduction(min           \
-                                                                            : lx, ly, lz) \
-    reduction(max                                                                         \
-              : hx, hy, hz)
+  // clang-format off
+#pragma omp parallel for if (sn >= kParallelMin) reduction(min : lx, ly, lz) reduction(max : hx, hy, hz)
+  // clang-format on
   for (std::int64_t i = 0; i < sn; ++i) {
     lx = std::min(lx, g_.x[i]);
     ly = std::min(ly, g_.y[i]);
@@ -94,7 +93,7 @@ void Engine::rebuild() {
   slab_start_.resize(nc[0] + 1);
   for (int s = 0; s <= nc[0]; ++s)
     slab_start_[s] = cell_start[static_cast<std::size_t>(s) * nc[1] * nc[2]];
-  // Half neighbour list, two passes (count, fill).
+  // Half neighbour list.
   std::vector<std::uint32_t> sorted_cell(n);
   const std::int64_t snc = static_cast<std::int64_t>(ncell);
 #pragma omp parallel for schedule(static) if (sn >= kParallelMin)
