@@ -15,8 +15,15 @@ Prints one line per case and a combined hash; --check FILE compares with a
 list written earlier by --write FILE and exits 1 on any difference, naming
 the case and the first dataset or summary key that differs.
 
+--paper-bed BED adds a paper-scale case, `paper_window`: 0.012 s of
+scenes/swim_uniform.yaml in that bed (181k grains, the 2 cm active region,
+the body swimming from the first step, a snapshot every 0.004 s; about
+5,000 steps and 46 neighbour rebuilds, 15 s on 2 threads), where the
+engine's threaded paths run at the size they are tuned for.
+
     /usr/bin/python3 scripts/hash_outputs.py [--sandfish build/sandfish] [--work DIR] [--threads N]
                                              [--write FILE | --check FILE] [--only NAME ...]
+                                             [--paper-bed runs/studies/paper/beds/base/seed1/bed.h5]
 """
 import argparse
 import hashlib
@@ -32,7 +39,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SKIP_SUMMARY = {"performance", "sandfish_version", "scene"}
 
 
-def cases(work):
+def cases(work, paper_bed=None):
     bed = f"{work}/golden_bed/bed.h5"
     swim = ["bed.file=" + bed]
     drag = ["bed.file=" + bed, "drag.scale=0.0005", "drag.position=[0.05,0.025,0]",
@@ -58,7 +65,9 @@ def cases(work):
         ("drag_constant", "scenes/drag_rod.yaml", drag + ["time.duration=0.08"]),
         ("drag_oscillate", "scenes/drag_oscillate.yaml",
          drag + ["drag.amplitude=0.004", "drag.frequency=8", "time.duration=0.1"]),
-    ]
+    ] + ([("paper_window", "scenes/swim_uniform.yaml",
+           ["bed.file=" + os.path.abspath(paper_bed), "time.duration=0.012",
+            "swimmer.actuation_start=0", "output.snapshot_interval=0.004"])] if paper_bed else [])
 
 
 def hash_h5(path, h):
@@ -116,6 +125,7 @@ def main():
     ap.add_argument("--write")
     ap.add_argument("--check")
     ap.add_argument("--only", nargs="*")
+    ap.add_argument("--paper-bed", help="a paper-scale bed.h5: adds the case paper_window")
     ap.add_argument("--threads", type=int, default=1,
                     help="threads per run (the hashes must not depend on it)")
     a = ap.parse_args()
@@ -128,7 +138,7 @@ def main():
         only.add("golden_bed")
     if "rft_along" in only:
         only.add("golden_swim")
-    for name, scene, sets in cases(work):
+    for name, scene, sets in cases(work, a.paper_bed):
         if only and name not in only:
             continue
         out = f"{work}/{name}"
