@@ -37,10 +37,9 @@ void Engine::refresh_mass() {
   inv_inertia.resize(n);
   double r_max = 0, r_min = n ? 1e300 : 0;
   const std::int64_t sn = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) if (sn >= kParallelMin) reduction(max      \
-                                                                            : r_max) \
-    reduction(min                                                                    \
-              : r_min)
+  // clang-format off
+#pragma omp parallel for if (sn >= kParallelMin) reduction(max : r_max) reduction(min : r_min)
+  // clang-format on
   for (std::int64_t i = 0; i < sn; ++i) {
     const double r = g_.r[i];
     const double m = p_.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;

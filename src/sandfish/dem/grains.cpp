@@ -46,7 +46,7 @@ void Grains::permute(const std::vector<std::uint32_t>& perm) {
   const std::int64_t n = static_cast<std::int64_t>(perm.size());
   each_array(*this, [&perm, n](auto& a) {
     std::remove_reference_t<decltype(a)> out(a.size());
-#pragma omp parallel for schedule(static) if (n >= 2000)
+#pragma omp parallel for schedule(static) if (n >= 2000)  // the engine's kParallelMin
     for (std::int64_t i = 0; i < n; ++i) out[i] = a[perm[i]];
     a.swap(out);
   });

@@ -393,24 +393,17 @@ void Engine::pair_forces_with(const Law& law, const std::function<void()>* along
   std::vector<int> cut(2 * (runs + 1));  // colour c's run r: slabs c + 2 k, k in [cut, cut')
   for (int c = 0; c < 2; ++c) {
     const int K = (nslab - c + 1) / 2;
-    auto pairs = [&](int k) {  // listed pairs up to slab c + 2 k of colour c, +1 a slab
-      double w = 0;
-      for (int q = 0; q < k; ++q) {
-        const int sl = c + 2 * q;
-        w += 1.0 + start[slab_start_[sl + 1]] - start[slab_start_[sl]];
-      }
-      return w;
+    auto weight = [&](int k) {  // slab c + 2 k's listed pairs, + 1
+      const int sl = c + 2 * k;
+      return 1.0 + start[slab_start_[sl + 1]] - start[slab_start_[sl]];
     };
-    const double total = pairs(K);
+    double total = 0;
+    for (int k = 0; k < K; ++k) total += weight(k);
     int k = 0;
     double w = 0;
     cut[c * (runs + 1)] = 0;
     for (int r = 1; r < runs; ++r) {
-      while (k < K && w < total * r / runs) {
-        const int sl = c + 2 * k;
-        w += 1.0 + start[slab_start_[sl + 1]] - start[slab_start_[sl]];
-        ++k;
-      }
+      while (k < K && w < total * r / runs) w += weight(k++);
       cut[c * (runs + 1) + r] = k;
     }
     cut[c * (runs + 1) + runs] = K;
