@@ -21,9 +21,15 @@ the body swimming from the first step, a snapshot every 0.004 s; about
 5,000 steps and 46 neighbour rebuilds, 15 s on 2 threads), where the
 engine's threaded paths run at the size they are tuned for.
 
+--diff RUN_A RUN_B runs nothing: it lists the datasets of the two run
+folders' run.h5 (the ones the hashes cover) that differ, with the largest
+difference and the largest value, counts those that are the same, and lists
+the summary keys that differ (outside those the hashes skip).
+
     /usr/bin/python3 scripts/hash_outputs.py [--sandfish build/sandfish] [--work DIR] [--threads N]
                                              [--write FILE | --check FILE] [--only NAME ...]
                                              [--paper-bed runs/studies/paper/beds/base/seed1/bed.h5]
+    /usr/bin/python3 scripts/hash_outputs.py --diff RUN_A RUN_B
 """
 import argparse
 import hashlib
@@ -86,6 +92,39 @@ def hash_h5(path, h):
     return sorted(n for n in names if not n.startswith(("h5md", "parameters")) and n != "scene")
 
 
+def diff_runs(a, b):
+    """Print what differs between run folders a and b (run.h5 and summary)."""
+    import h5py
+    import numpy as np
+
+    same = 0
+    with h5py.File(f"{a}/run.h5", "r") as fa, h5py.File(f"{b}/run.h5", "r") as fb:
+        names = []
+        fa.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
+        for n in sorted(names):
+            if n.startswith(("h5md", "parameters")) or n == "scene":
+                continue
+            if n not in fb:
+                print(f"only in {a}: {n}")
+                continue
+            x, y = fa[n][()], fb[n][()]
+            if isinstance(x, np.ndarray) and x.dtype.kind == "f" and np.shape(x) == np.shape(y):
+                if np.array_equal(x, y, equal_nan=True):
+                    same += 1
+                else:
+                    print(f"dataset {n}: largest difference {np.nanmax(np.abs(x - y)):.3g}, "
+                          f"largest value {np.nanmax(np.abs(x)):.3g}")
+            elif np.array_equal(x, y):
+                same += 1
+            else:
+                print(f"dataset {n}: differs")
+    print(f"{same} datasets the same")
+    sa, sb = dict(flatten(sf.read_summary(a))), dict(flatten(sf.read_summary(b)))
+    for k in sorted(set(sa) | set(sb)):
+        if sa.get(k) != sb.get(k) and not k.startswith("output."):
+            print(f"summary {k}: {sa.get(k)} / {sb.get(k)}")
+
+
 def flatten(x, prefix=""):
     if isinstance(x, dict):
         for k in sorted(x):
@@ -128,7 +167,12 @@ def main():
     ap.add_argument("--paper-bed", help="a paper-scale bed.h5: adds the case paper_window")
     ap.add_argument("--threads", type=int, default=1,
                     help="threads per run (the hashes must not depend on it)")
+    ap.add_argument("--diff", nargs=2, metavar=("RUN_A", "RUN_B"),
+                    help="list what differs between two run folders; runs nothing")
     a = ap.parse_args()
+    if a.diff:
+        diff_runs(*a.diff)
+        return
     work = os.path.abspath(a.work)
     result = {}
     only = set(a.only or [])
