@@ -1137,6 +1137,13 @@ def markdown(rep, study, causes, out):
          "container fill 0.60: the paper's 0.60 in its own measure; docs/physics.md, 'The four "
          "paper beds') unless its row names the denser beds (interior 0.636: the cause test "
          "and the rod at both packings).",
+         "- Every swim and rod froze the grains beyond 2 cm of the body or rod "
+         "(docs/physics.md, 'Active region'). Measured against every grain "
+         "integrated (uniform body, A/λ = 0.22, beds 1 and 2; docs/stability.md, 'At paper "
+         "scale'), the swims' 2 cm margin raises head drag by about 10 %, power by about 8 % "
+         "and slows the swim by 2 %: absolute swim drags and powers here carry that bias. "
+         "How much it shifts a ratio of two runs at the same margin, and the rods, is not "
+         "measured.",
          "- Ours: mean ± 95 % interval over the beds (Student t, n − 1 degrees of freedom; n = "
          "the beds finished). Paired rows (tapered against uniform, 0.05 against 0.22) take the "
          "ratio bed by bed. One-bed rows say so.",
