@@ -10,6 +10,10 @@ using detail::kParallelMin;
 using detail::mul_add;
 using detail::store_fence;
 
+// How many grains ahead the sweep of an active region prefetches (16 and 32
+// measured alike, docs/benchmark.md).
+constexpr std::int64_t kSweepAhead = 16;
+
 inline void Engine::pack_one(std::int64_t i) {
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
   const double m = mass[i];
@@ -60,7 +64,13 @@ void Engine::pack() {
     }
   }
   packed_ = false;  // begin_step() packed the moving grains as it moved them
-  for (const std::uint32_t i : halo_) {
+  // The frozen grains that share a pair with an active one start from their
+  // weight too (each grain its own wrench: any split gives the same bits).
+  const std::int64_t nh = static_cast<std::int64_t>(halo_.size());
+  const std::uint32_t* halo = halo_.data();
+#pragma omp parallel for schedule(static) if (nh >= kParallelMin)
+  for (std::int64_t q = 0; q < nh; ++q) {
+    const std::uint32_t i = halo[q];
     wrench[i] = Wrench{{mass[i] * gx, mass[i] * gy, mass[i] * gz}, {0, 0, 0}};
   }
 }
@@ -103,6 +113,20 @@ void Engine::begin_step() {
 #pragma omp parallel for schedule(static) if (na >= kParallelMin) reduction(max : maxd2)
     for (std::int64_t q = 0; q < na; ++q) {
       const std::int64_t i = all ? q : idx[q];
+      if (!all && q + kSweepAhead < na) {
+        // The active grains lie in short runs (about 2,250 of 18 grains in
+        // a paper swim), too short for the hardware prefetchers: fetch the
+        // lines of the grain kSweepAhead places on (docs/benchmark.md).
+        const std::uint32_t j = idx[q + kSweepAhead];
+        __builtin_prefetch(&sph_[j], 1, 3);
+        __builtin_prefetch(&mot_[j], 1, 3);
+        __builtin_prefetch(&wrench[j], 1, 3);
+        __builtin_prefetch(&x0_[j], 0, 3);
+        __builtin_prefetch(&y0_[j], 0, 3);
+        __builtin_prefetch(&z0_[j], 0, 3);
+        __builtin_prefetch(&inv_mass[j], 0, 3);
+        __builtin_prefetch(&inv_inertia[j], 0, 3);
+      }
       const double im = inv_mass[i], ii = inv_inertia[i];
       Wrench& w = wrench[i];
       Motion& v = mot_[i];
