@@ -303,6 +303,8 @@ class Engine {
   void pack_one(std::int64_t i);    // packed copies of grain i, its wrench set to gravity
   void mark_active();
   void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
+  // Squared displacement of grain i since the last rebuild, at (x, y, z); HUGE_VAL if not finite.
+  double moved2(std::int64_t i, double x, double y, double z) const;
   // Kinetic + potential energy of all grains plus the elastic energy of the
   // listed pairs and of the active grains' wall contacts, at the current
   // positions (summed over fixed blocks of grains on the threads; at

@@ -86,6 +86,15 @@ inline void Engine::half_kick(std::int64_t i, double h) {
   g_.wz[i] = mul_add(h * w.t[2], ii, g_.wz[i]);
 }
 
+// Grain i's squared displacement since the last rebuild, at (x, y, z); a
+// non-finite position counts as infinitely far, so that it forces a rebuild,
+// whose checks stop the run.
+inline double Engine::moved2(std::int64_t i, double x, double y, double z) const {
+  const double dx = x - x0_[i], dy = y - y0_[i], dz = z - z0_[i];
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  return d2 == d2 ? d2 : HUGE_VAL;
+}
+
 void Engine::begin_step() {
   // Velocity Verlet needs F(t) for the first half-kick.
   if (!forces_valid_) compute_forces();
@@ -142,46 +151,31 @@ void Engine::begin_step() {
       x.x = mul_add(dt, v.vx, x.x);
       x.y = mul_add(dt, v.vy, x.y);
       x.z = mul_add(dt, v.vz, x.z);
-      const double dx = x.x - x0_[i], dy = x.y - y0_[i], dz = x.z - z0_[i];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      // A non-finite position forces a rebuild, whose checks stop the run.
-      maxd2 = std::max(maxd2, d2 == d2 ? d2 : HUGE_VAL);
+      maxd2 = std::max(maxd2, moved2(i, x.x, x.y, x.z));
       const double m = v.m;
       w = Wrench{{m * gx, m * gy, m * gz}, {0, 0, 0}};
     }
     soa_stale_ = true;
-    packed_ = true;
-    const double t1 = wall_seconds();
-    times_.integrate += t1 - t0;
-    if (maxd2 > 0.25 * p_.skin * p_.skin) {
-      rebuild();
-      times_.neighbor += wall_seconds() - t1;
-    }
-    return;
-  }
-  sync_soa();
+  } else {
+    sync_soa();
 #pragma omp parallel if (na >= kParallelMin) reduction(max : maxd2)
-  {
+    {
 #pragma omp for schedule(static)
-    for (std::int64_t q = 0; q < na; ++q) {
-      const std::int64_t i = all ? q : idx[q];
-      if (pending) half_kick(i, h);
-      half_kick(i, h);
-      g_.x[i] = mul_add(dt, g_.vx[i], g_.x[i]);
-      g_.y[i] = mul_add(dt, g_.vy[i], g_.y[i]);
-      g_.z[i] = mul_add(dt, g_.vz[i], g_.z[i]);
-      if (!dirty_) {
-        const double dx = g_.x[i] - x0_[i], dy = g_.y[i] - y0_[i], dz = g_.z[i] - z0_[i];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        // A non-finite position forces a rebuild, whose checks stop the run.
-        maxd2 = std::max(maxd2, d2 == d2 ? d2 : HUGE_VAL);
+      for (std::int64_t q = 0; q < na; ++q) {
+        const std::int64_t i = all ? q : idx[q];
+        if (pending) half_kick(i, h);
+        half_kick(i, h);
+        g_.x[i] = mul_add(dt, g_.vx[i], g_.x[i]);
+        g_.y[i] = mul_add(dt, g_.vy[i], g_.y[i]);
+        g_.z[i] = mul_add(dt, g_.vz[i], g_.z[i]);
+        if (!dirty_) maxd2 = std::max(maxd2, moved2(i, g_.x[i], g_.y[i], g_.z[i]));
+        if (fuse) pack_one(i);
       }
-      if (fuse) pack_one(i);
+      if (fuse) store_fence();
     }
-    if (fuse) store_fence();
+    if (fuse) rec_valid_ = true;  // the moving grains repacked, the frozen ones unchanged
   }
-  packed_ = fuse;
-  if (fuse) rec_valid_ = true;  // the moving grains repacked, the frozen ones unchanged
+  packed_ = fuse;  // either way the records now hold the moved grains
   const double t1 = wall_seconds();
   times_.integrate += t1 - t0;
   if (dirty_ || maxd2 > 0.25 * p_.skin * p_.skin) {
