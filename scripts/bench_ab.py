@@ -2,8 +2,10 @@
 """Interleaved A/B timing of sandfish builds on one bed.
 
 Each round runs every executable once (so a shared host's slow spells hit all
-of them alike); the fastest run of each is printed as ns per grain-step, in
-total and by phase. 300 steps at the benchmark's time step, no output but the
+of them alike; in every second round in reverse order); the fastest run of
+each is printed as ns per grain-step, in total and by phase, and each build's
+speed-up against the first as the median of its round-by-round ratios with a
+distribution-free 95 % interval (6 rounds or more; sandfish_tools.paired_ratio). 300 steps at the benchmark's time step, no output but the
 summary.
 
 usage: /usr/bin/python3 scripts/bench_ab.py BED.h5 EXE [EXE ...] [--threads 2] [--rounds 3]
@@ -35,6 +37,7 @@ def main():
     a = ap.parse_args()
     best = {}
     host = {}
+    rounds = {}  # every round's row of each executable, for the paired ratios
     with tempfile.TemporaryDirectory() as work:
         scene = os.path.join(work, "scene.yaml")
         with open(scene, "w") as f:
@@ -42,8 +45,8 @@ def main():
                     f"time: {{duration: {a.steps * DT:.12g}, dt: {DT:.12g}}}\n"
                     f"bed: {{file: {os.path.abspath(a.bed)}}}\n"
                     "output: {thermo_interval: 1000, observables_interval: 1000, checkpoint_interval: 0}\n")
-        for _ in range(a.rounds):
-            for k, entry in enumerate(a.exe):
+        for r in range(a.rounds):
+            for k, entry in sf.round_order(enumerate(a.exe), r):
                 out = os.path.join(work, f"run{k}")
                 exe, _, sets = entry.partition("@")
                 try:
@@ -55,6 +58,7 @@ def main():
                 row = {"total": perf["loop_s"] * scale,
                        **{q: v * scale for q, v in perf["phases_s"].items() if v > 0}}
                 host[k] = (perf.get("cpu", "?"), perf.get("pair_kernel", "?"))
+                rounds.setdefault(k, []).append(row)
                 if k not in best or row["total"] < best[k]["total"]:
                     best[k] = row
     print(f"ns per grain-step, fastest of {a.rounds} rounds, {a.threads} threads, {a.steps} steps")
@@ -65,6 +69,13 @@ def main():
         r = best[k]
         print(f"{exe}: total {r['total']:.1f}  " +
               "  ".join(f"{q} {v:.1f}" for q, v in r.items() if q != "total"))
+    # The fastest runs may come from different rounds; the ratio of each
+    # round's two runs, taken minutes apart at most, is the steadier measure.
+    for k, exe in enumerate(a.exe[1:], start=1):
+        text = [f"{q} " + sf.ratio_text([x[q] for x in rounds[0]], [x[q] for x in rounds[k]])
+                for q in ("total", "pair") if all(q in x for x in rounds[0] + rounds[k])]
+        print(f"{exe} against {a.exe[0]}, round by round (speed-up, median [95 %]): " +
+              "; ".join(text))
 
 
 if __name__ == "__main__":

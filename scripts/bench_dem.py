@@ -214,8 +214,8 @@ def main():
             configs += [(f"lmp{r}", lambda r=r: run_lammps(os.path.join(work, "in.bench"), r))
                         for r in (1, 2)]
         runs = {k: [] for k, _ in configs}
-        for _ in range(a.repeat):
-            for k, fn in configs:
+        for rnd in range(a.repeat):
+            for k, fn in sf.round_order(configs, rnd):
                 runs[k].append(fn())
         for k, rs in runs.items():
             if k.startswith("sf"):
@@ -227,6 +227,12 @@ def main():
             res[f"{k}_ph"] = {q: 1e9 * v / (atoms * steps) for q, v in ph.items()}
         if "lmp2" in runs:
             res["round_ratios"] = sorted(l[0] / s_[0] for s_, l in zip(runs["sf2"], runs["lmp2"]))
+            # Per grain-step, LAMMPS's over sandfish's, round by round: the
+            # median and its distribution-free 95 % interval (6 rounds or more).
+            for t in (1, 2):
+                lm = [1e9 * r[0] / (r[2] * r[1]) for r in runs[f"lmp{t}"]]
+                sm = [1e9 * r[0] / (n * r[1]) for r in runs[f"sf{t}"]]
+                res[f"paired_{t}v{t}"] = sf.ratio_text(lm, sm)
         rows.append(res)
         print(json.dumps(res, indent=None))
     # Table.
@@ -260,6 +266,11 @@ def main():
             + ("\nLAMMPS phases (ns per grain-step):\n" + lphase if lphase else "")
             + f"\nCopy bandwidth (numpy, read + write): {bw[0] / 1e9:.1f} GB/s on one core, "
             f"{bw[1] / 1e9:.1f} GB/s on two at once.\n")
+    paired = [f"- {r['n']} grains: 1 vs 1 {r['paired_1v1']}; 2 vs 2 {r['paired_2v2']}"
+              for r in rows if "paired_2v2" in r]
+    if paired:
+        text += ("\nSpeed-up against LAMMPS round by round (each round's two runs, median "
+                 "[95 %]):\n" + "\n".join(paired) + "\n")
     print(text)
     if a.table:
         with open(a.table, "w") as f:

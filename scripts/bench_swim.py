@@ -5,8 +5,11 @@ A short window of scenes/swim_uniform.yaml (the paper bed, the uniform body
 at A/lambda = 0.22 and 4 Hz, multibody at every DEM step, active margin 2 cm)
 with the body swimming from the first step (actuation_start 0) and the
 scene's own output settings. Each round runs every executable once, so a
-shared host's slow spells hit all of them alike; the fastest round of each is
-printed as milliseconds per DEM step, in total and by phase:
+shared host's slow spells hit all of them alike (every second round in
+reverse order); the fastest round of each is printed as milliseconds per DEM
+step, in total and by phase, and each build's speed-up against the first as
+the median of its round-by-round ratios with a distribution-free 95 %
+interval (6 rounds or more):
 
   pair, wall, integrate, neighbor  the DEM engine
   body       the body-grain contact layer
@@ -69,9 +72,10 @@ def main():
     ap.add_argument("--markdown", action="store_true", help="print the table as Markdown")
     a = ap.parse_args()
     best = {}
+    rounds = {}  # each executable's ms per step, round by round
     with tempfile.TemporaryDirectory() as work:
         for r in range(a.rounds):
-            for k, entry in enumerate(a.exe):
+            for k, entry in sf.round_order(enumerate(a.exe), r):
                 exe, _, sets = entry.partition("@")
                 try:
                     row = one_run(exe, [x for x in sets.split(",") if x], a.bed, a.window,
@@ -79,6 +83,7 @@ def main():
                 except sf.RunFailed as e:
                     sys.exit(f"{exe} failed:\n{e.tail}")
                 print(f"round {r + 1}: {entry}: {row['total']:.2f} ms/step", flush=True)
+                rounds.setdefault(k, []).append(row["total"])
                 if k not in best or row["total"] < best[k]["total"]:
                     best[k] = row
     first = best[0]
@@ -101,6 +106,9 @@ def main():
             print(f"{entry}: total {b['total']:.3f}  " +
                   "  ".join(f"{q} {c}" for q, c in zip(cols, cells)) +
                   f"  multibody/call {mb} us  {1e3 / b['total']:.0f} steps/s  ({speed:.3f}x the first)")
+    for k, entry in enumerate(a.exe[1:], start=1):
+        print(f"{entry} against {a.exe[0]}, round by round (speed-up, median [95 %]): "
+              + sf.ratio_text(rounds[0], rounds[k]))
     for k, entry in enumerate(a.exe):
         b = best[k]
         print(f"{entry}: a 1.05 s paper swim (3 cycles after 0.3 s held) at this rate: "

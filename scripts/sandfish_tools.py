@@ -164,3 +164,43 @@ def study(spec, out, threads=None, jobs=None, sandfish=None, plots=False, check=
         raise RunFailed(cmd, p.returncode, (p.stdout or "")[-3000:] + (p.stderr or "")[-3000:])
     with open(os.path.join(out, "plan.json")) as f:
         return [StudyRun(r) for r in json.load(f)["runs"]]
+
+
+def round_order(items, r):
+    """The order of round r's runs: forward in even rounds, reversed in odd
+    ones, so a drift within a round does not favour the first or the last."""
+    return list(items) if r % 2 == 0 else list(items)[::-1]
+
+
+def paired_ratio(a, b):
+    """Round-by-round ratios b[i] / a[i] of two timings taken in the same rounds:
+    (median, low, high, n), where [low, high] is the distribution-free 95 %
+    interval for the median ratio (order statistics of the binomial
+    sign test; it needs 6 rounds or more: with fewer, low and high are None).
+    A speed-up a/b is 1/ratio; the interval excludes 1 only where the rounds
+    resolve the change against the host's drift."""
+    import math
+
+    r = sorted(y / x for x, y in zip(a, b))
+    n = len(r)
+    m = r[n // 2] if n % 2 else 0.5 * (r[n // 2 - 1] + r[n // 2])
+    # The largest k with P(X < k) <= 2.5 % for X ~ Binomial(n, 1/2): the
+    # k-th smallest and k-th largest ratios bound the median (>= 95 %).
+    k, tail = 0, 0.0
+    while True:
+        p = math.comb(n, k) / 2**n
+        if tail + p > 0.025:
+            break
+        tail += p
+        k += 1
+    if k == 0:
+        return m, None, None, n
+    return m, r[k - 1], r[n - k], n
+
+
+def ratio_text(a, b):
+    """paired_ratio(a, b) as the speed-up a/b: '1.077x [1.02, 1.11], 8 rounds'."""
+    m, lo, hi, n = paired_ratio(a, b)
+    if lo is None:
+        return f"{1 / m:.3f}× (median of {n} rounds; 6 or more give an interval)"
+    return f"{1 / m:.3f}× [{1 / hi:.3f}, {1 / lo:.3f}], {n} rounds"

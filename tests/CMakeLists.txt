@@ -78,6 +78,12 @@ add_test(NAME cli.paper_report
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_paper_report.py
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-out/paper-report)
 
+# The benchmark scripts' round-by-round speed-up and its 95 % interval
+# (scripts/sandfish_tools.paired_ratio): exact binomial coverage, known
+# ratios, and coverage by simulation.
+add_test(NAME cli.bench_stats
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/cli/test_bench_stats.py ${CMAKE_SOURCE_DIR})
+
 # pour.target_volume_fraction: two seeds x two targets reached and held, and
 # the targets the law cannot hold refused (tests/bed/target.yaml).
 add_test(NAME cli.bed_target
