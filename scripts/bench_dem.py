@@ -5,10 +5,12 @@ For each size N, the N lowest grains of a settled bed (a shallower bed of the
 same floor, itself settled) are stepped for --steps steps with sandfish on 1
 and 2 threads and with LAMMPS (pair_style granular, same law) on 1 and 2 MPI
 ranks, in --repeat rounds (each round runs every configuration once, so a
-shared host's slow spells hit them alike). Prints ns per grain-step of the
-fastest run, phase by phase, the 2-vs-2 ratio (also round by round), and the
-copy bandwidth of one and of two cores for the memory-traffic bound. Writes
-the table as Markdown to --table.
+shared host's slow spells hit them alike; every second round in reverse
+order). Prints ns per grain-step of the fastest run, phase by phase, the
+2-vs-2 ratio (also round by round), the 1-vs-1 and 2-vs-2 speed-ups as the
+median of the round-by-round ratios with a distribution-free 95 % interval
+(6 rounds or more: --repeat 6), and the copy bandwidth of one and of two
+cores for the memory-traffic bound. Writes the table as Markdown to --table.
 
 usage: /usr/bin/python3 scripts/bench_dem.py BED.h5 [--sizes 20000,50000,181469]
        [--steps 400] [--repeat 3] [--work bench/work] [--table docs/benchmark-table.md]
