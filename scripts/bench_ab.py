@@ -5,8 +5,9 @@ Each round runs every executable once (so a shared host's slow spells hit all
 of them alike; in every second round in reverse order); the fastest run of
 each is printed as ns per grain-step, in total and by phase, and each build's
 speed-up against the first as the median of its round-by-round ratios with a
-distribution-free 95 % interval (6 rounds or more; sandfish_tools.paired_ratio). 300 steps at the benchmark's time step, no output but the
-summary.
+distribution-free 95 % interval (6 rounds or more;
+sandfish_tools.paired_ratio). 300 steps at the benchmark's time step, no
+output but the summary.
 
 usage: /usr/bin/python3 scripts/bench_ab.py BED.h5 EXE [EXE ...] [--threads 2] [--rounds 3]
 

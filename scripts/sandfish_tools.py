@@ -13,6 +13,7 @@ through the command line, exactly as a user runs them; a failed run raises
 RunFailed with its exit code and the last lines it printed.
 """
 import json
+import math
 import os
 import subprocess
 
@@ -179,8 +180,6 @@ def paired_ratio(a, b):
     sign test; it needs 6 rounds or more: with fewer, low and high are None).
     A speed-up a/b is 1/ratio; the interval excludes 1 only where the rounds
     resolve the change against the host's drift."""
-    import math
-
     r = sorted(y / x for x, y in zip(a, b))
     n = len(r)
     m = r[n // 2] if n % 2 else 0.5 * (r[n // 2 - 1] + r[n // 2])
@@ -199,7 +198,7 @@ def paired_ratio(a, b):
 
 
 def ratio_text(a, b):
-    """paired_ratio(a, b) as the speed-up a/b: '1.077x [1.02, 1.11], 8 rounds'."""
+    """paired_ratio(a, b) as the speed-up a/b: '1.077× [1.020, 1.110], 8 rounds'."""
     m, lo, hi, n = paired_ratio(a, b)
     if lo is None:
         return f"{1 / m:.3f}× (median of {n} rounds; 6 or more give an interval)"

@@ -10,7 +10,8 @@
 - Coverage by simulation: timings with a lognormal round-to-round drift of
   15 % and no change between the builds; the interval holds 1 in at least
   95 % of 4,000 trials (the exact coverage at n = 12 is 96.1 %), and a
-  true 10 % speed-up is resolved (the interval excludes 1) in most.
+  true 10 % speed-up (5 % noise on top) is resolved, the interval excluding
+  1, in at least 90 %.
 
     /usr/bin/python3 tests/cli/test_bench_stats.py SRC
 """
