@@ -228,13 +228,16 @@ def main():
             res[k] = 1e9 * loop / (atoms * steps)
             res[f"{k}_ph"] = {q: 1e9 * v / (atoms * steps) for q, v in ph.items()}
         if "lmp2" in runs:
-            res["round_ratios"] = sorted(l[0] / s_[0] for s_, l in zip(runs["sf2"], runs["lmp2"]))
             # Per grain-step, LAMMPS's over sandfish's, round by round: the
-            # median and its distribution-free 95 % interval (6 rounds or more).
+            # median and its distribution-free 95 % interval (6 rounds or
+            # more); for 2 vs 2 also the range, which the table prints.
             for t in (1, 2):
                 lm = [1e9 * r[0] / (r[2] * r[1]) for r in runs[f"lmp{t}"]]
                 sm = [1e9 * r[0] / (n * r[1]) for r in runs[f"sf{t}"]]
                 res[f"paired_{t}v{t}"] = sf.ratio_text(lm, sm)
+                if t == 2:
+                    res["round_ratios"] = sorted(l_ / s_ for l_, s_ in zip(lm, sm))
+                    res["round_median"] = 1 / sf.paired_ratio(lm, sm)[0]
         rows.append(res)
         print(json.dumps(res, indent=None))
     # Table.
@@ -244,7 +247,7 @@ def main():
     for r in rows:
         l1, l2 = r.get("lmp1", float("nan")), r.get("lmp2", float("nan"))
         rr = r.get("round_ratios", [])
-        spread = f"{rr[0]:.2f}–{rr[-1]:.2f}× (median {rr[len(rr) // 2]:.2f}×)" if rr else ""
+        spread = f"{rr[0]:.2f}–{rr[-1]:.2f}× (median {r['round_median']:.2f}×)" if rr else ""
         body += (f"| {r['n']} | {r['sf1']:.1f} | {r['sf2']:.1f} | {l1:.1f} | {l2:.1f} | "
                  f"{l2 / r['sf2']:.2f}× | {spread} |\n")
     phase = "\n| grains | threads | neighbour | pair | wall | integrate | output |\n|---|---|---|---|---|---|---|\n"
