@@ -1,7 +1,9 @@
 """Open a sandfish run in ParaView and render it: grains as spheres scaled
 by their radius and coloured by speed, the body (swimmer or rod) coloured by
 segment, the container's walls as a wireframe. Run with ParaView's Python
-(a display is needed: a desktop, or Xvfb on a headless machine):
+(a display is needed: a desktop, or on a headless machine `Xvfb :99 -noreset &`
+and DISPLAY=:99; -noreset, or pvpythons run one after another can catch Xvfb
+resetting and abort with "bad X server connection"):
 
     pvpython scripts/paraview_state.py RUN_DIR [--time T] [--png out.png] [--size 1600 900]
                                                [--reader default|legacy] [--report counts.json]

@@ -38,13 +38,18 @@ def sandfish(*args):
         sys.exit(f"sandfish {' '.join(args)} failed ({p.returncode}):\n{p.stderr[-2000:]}")
 
 
-# A display: Xvfb on the first free number, waited for (xvfb-run -a aborts
-# intermittently on this kind of machine).
+# A display: Xvfb on the first free number, waited for. -noreset: by default
+# Xvfb resets itself each time its last client disconnects, and a pvpython that
+# connects while it does gets no display ("bad X server connection", then
+# abort). Each pvpython here is the only client, so without -noreset every one
+# races the reset left by the one before: 12 of 40 back-to-back pvpython renders
+# aborted so on this host, 0 of 40 with -noreset.
 display, xvfb = None, None
 for n in range(91, 120):
     if os.path.exists(f"/tmp/.X11-unix/X{n}") or os.path.exists(f"/tmp/.X{n}-lock"):
         continue
-    xvfb = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "1600x1000x24", "-nolisten", "tcp"],
+    xvfb = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "1600x1000x24", "-nolisten", "tcp",
+                             "-noreset"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     for _ in range(100):
         if os.path.exists(f"/tmp/.X11-unix/X{n}"):
@@ -59,17 +64,27 @@ if not display:
     sys.exit("could not start Xvfb")
 
 def pvpython(args):
-    """pvpython under the display. Its OpenGL probe (vtkXOpenGLRenderWindow::
-    CreateAWindow, before any file is read) aborts now and then under Xvfb on
-    this kind of machine (seen once in a CI run whose next run passed): that
-    abort, and only that, is retried twice, and said so."""
+    """pvpython under the display. Should its window probe (vtkXOpenGLRenderWindow::
+    CreateAWindow, before any file is read) still find no X server, that abort and
+    only that is retried, after a pause, at most twice, and said so: it is the
+    display's failure, not the file's. Anything else is returned at once."""
     for attempt in range(3):
         p = subprocess.run(["pvpython", *args], capture_output=True, text=True, timeout=600,
                            env=dict(os.environ, DISPLAY=display))
-        if p.returncode != -6 or "CreateAWindow" not in p.stderr:
+        if p.returncode != -6 or "bad X server connection" not in p.stderr:
             return p
-        print(f"note: pvpython's window probe aborted under Xvfb (try {attempt + 1} of 3)")
+        alive = "running" if xvfb.poll() is None else f"exited ({xvfb.returncode})"
+        print(f"note: pvpython found no X server at {display}, Xvfb {alive} "
+              f"(try {attempt + 1} of 3)")
+        time.sleep(2)
     return p
+
+
+def vtk_errors(stderr):
+    """VTK's own error lines (ERR| or FATL|, which come before a stack trace that
+    would hide them), then the end of stderr (a Python traceback)."""
+    lines = [ln for ln in stderr.splitlines() if "ERR|" in ln or "FATL|" in ln]
+    return "\n".join(lines[:4] + ["..."]) + "\n" + stderr[-800:]
 
 
 try:
@@ -98,7 +113,7 @@ try:
             p = pvpython([f"{src}/scripts/paraview_state.py", run, "--reader", reader,
                           "--png", png, "--report", report, "--size", "800", "500"])
             if p.returncode != 0 or not os.path.exists(report):
-                expect(False, f"{body}/{reader}: pvpython ran ({p.returncode}): {p.stderr[-1500:]}")
+                expect(False, f"{body}/{reader}: pvpython ran ({p.returncode}): {vtk_errors(p.stderr)}")
                 continue
             r = json.load(open(report))
             expect(r["grain_points"] == n, f"{body}/{reader}: {r['grain_points']} grain points, run.h5 has {n}")
@@ -129,7 +144,7 @@ try:
         expect(p.returncode == 0, f"{body}: sandfish export run.h5 run.pvd ({p.stdout.strip()})")
         p = pvpython([counter, f"{run}/run.pvd", f"{run}/pvd.json"])
         if p.returncode != 0:
-            expect(False, f"{body}/pvd: pvpython ran ({p.returncode}): {p.stderr[-1500:]}")
+            expect(False, f"{body}/pvd: pvpython ran ({p.returncode}): {vtk_errors(p.stderr)}")
             continue
         r = json.load(open(f"{run}/pvd.json"))
         with h5py.File(f"{run}/run.h5", "r") as f:
