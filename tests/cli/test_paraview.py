@@ -41,9 +41,10 @@ def sandfish(*args):
 # A display: Xvfb on the first free number, waited for. -noreset: by default
 # Xvfb resets itself each time its last client disconnects, and a pvpython that
 # connects while it does gets no display ("bad X server connection", then
-# abort). Each pvpython here is the only client, so without -noreset every one
-# races the reset left by the one before: 12 of 40 back-to-back pvpython renders
-# aborted so on this host, 0 of 40 with -noreset.
+# abort). Each pvpython here is the only client, so without -noreset each races
+# the reset the one before it left (and, it seems, its own: the first pvpython
+# on a fresh Xvfb aborted so once too). Of 40 back-to-back pvpython renders, 12
+# and then 15 aborted so on the host of 2026-12-21 (two runs), 0 of 40 with -noreset.
 display, xvfb = None, None
 for n in range(91, 120):
     if os.path.exists(f"/tmp/.X11-unix/X{n}") or os.path.exists(f"/tmp/.X{n}-lock"):
