@@ -10,7 +10,10 @@ thread (--threads N: N; the hashes must be the same), then hashes each case:
     file's /scene (those hold the version, the command line and the scene
     text, which lists every key, new ones included), byte for byte;
   - every number and string of summary.json outside `performance`,
-    `sandfish_version` and `scene` (wall times, the build's version).
+    `sandfish_version` and `scene` (wall times, the build's version), with
+    the work folder, this repository and a mesh's assets folder (the
+    executable's own checkout) written as <work>, <repo> and <assets>, so
+    that builds from two checkouts compare.
 Prints one line per case and a combined hash; --check FILE compares with a
 list written earlier by --write FILE and exits 1 on any difference, naming
 the case and the first dataset or summary key that differs.
@@ -35,6 +38,7 @@ import argparse
 import hashlib
 import json
 import os
+import re
 import shutil
 import sys
 
@@ -43,6 +47,7 @@ import sandfish_tools as sf  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SKIP_SUMMARY = {"performance", "sandfish_version", "scene"}
+ASSETS = re.compile(r'[^"]*/assets/')
 
 
 def cases(work, paper_bed=None):
@@ -141,7 +146,9 @@ def flatten(x, prefix=""):
 def case_hashes(out, work):
     """{part: hash} for one run folder: each HDF5 file's datasets and the summary
     (the work folder's path and the repository's, which the summary may name,
-    written as <work> and <repo>)."""
+    written as <work> and <repo>; a mesh's folder, which is the executable's own
+    source tree's assets/ and so another checkout's for a build from one, as
+    <assets>: the file's name stays, and its triangles are in run.h5)."""
     parts = {}
     for f in ("run.h5", "bed.h5"):
         p = os.path.join(out, f)
@@ -151,7 +158,7 @@ def case_hashes(out, work):
             parts[f] = h.hexdigest()[:16]
     h = hashlib.sha256()
     for k, v in flatten(sf.read_summary(out)):
-        v = v.replace(work, "<work>").replace(REPO, "<repo>")
+        v = ASSETS.sub("<assets>/", v.replace(work, "<work>").replace(REPO, "<repo>"))
         h.update(f"{k}={v}\n".encode())
     parts["summary"] = h.hexdigest()[:16]
     return parts
