@@ -77,7 +77,8 @@ def pvpython(args):
         alive = "running" if xvfb.poll() is None else f"exited ({xvfb.returncode})"
         print(f"note: pvpython found no X server at {display}, Xvfb {alive} "
               f"(try {attempt + 1} of 3)")
-        time.sleep(2)
+        if attempt < 2:
+            time.sleep(2)
     return p
 
 
