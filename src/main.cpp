@@ -137,9 +137,11 @@ int run_study(const std::string& path, const std::string& out, const std::string
   st::check_unchanged(plan, replace_changed);
   if (!take_from.empty()) {
     // Taken before the plan is printed, so its counts hold them.
-    const auto taken = st::take_finished(plan, take_from);
+    std::vector<std::string> missed;
+    const auto taken = st::take_finished(plan, take_from, &missed);
     if (!quiet)
       for (const auto& t : taken) std::printf("took %s\n", t.c_str());
+    for (const auto& m : missed) std::printf("%s\n", m.c_str());
     std::printf("took %zu finished run(s) from %zu other study folder(s), as hard links\n",
                 taken.size(), take_from.size());
     // Planned again, so the estimates are scaled by the runs taken too (each

@@ -352,6 +352,74 @@ TEST(StudyPlan, TakesAnotherStudysFinishedRunsAsHardLinks) {
   EXPECT_THROW(take_finished(c, {root + "/nowhere"}), IoError);
 }
 
+// --take-from a study archive (scripts/study_archive.py writes the folder it
+// packed as {study}): its swims name the archived beds and are taken. From a
+// study folder moved elsewhere, the swims name beds where the bed runs were
+// written (their output.dir): those runs' files where they lie now are the
+// beds taken, so the swims are taken too. Swims whose beds are gone and were
+// written by no run found are not taken, and each is named with its input.
+TEST(StudyPlan, TakesFromAnArchiveOrAMovedStudyAndNamesARunWhoseInputIsGone) {
+  const std::string root = out_dir("take_archive");
+  const std::string a_out = root + "/a", arch = root + "/arch", moved = root + "/moved";
+  io::GrainFile f;
+  f.format = "sandfish-bed-1";
+  f.phase = "bed";
+  f.container = {0.35, 0.15, 0.10};
+  f.density = 2470;
+  for (int i = 0; i < 4; ++i) f.grains.add(0.01 + 0.004 * i, 0.01, 0.0016, 0.0015);
+  const auto finish = [&](const Plan& p, bool swims) {
+    for (const auto& r : p.runs) {
+      if (r.kind == "bed") io::write_grain_file((fs::path(r.dir) / "bed.h5").string(), f);
+      if (r.kind == "bed" || swims) write(fs::path(r.dir) / "summary.json", "{\"grains\": 4}");
+    }
+  };
+  Plan a = plan_study(study_from_text(two_stage_text(a_out), "a.yaml"));
+  write_plan(a);
+  finish(a, true);
+  fs::copy(a_out, moved, fs::copy_options::recursive);
+  fs::copy(a_out, arch, fs::copy_options::recursive);
+  std::size_t tokens = 0;
+  for (const auto& e : fs::recursive_directory_iterator(arch)) {
+    if (e.path().filename() != "scene.yaml") continue;
+    std::ifstream in(e.path());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string t = ss.str();
+    for (auto at = t.find(a_out); at != std::string::npos; at = t.find(a_out, at)) {
+      t.replace(at, a_out.size(), "{study}");
+      ++tokens;
+    }
+    write(e.path(), t);
+  }
+  ASSERT_GE(tokens, 16u);  // every swim's bed.file at least
+  fs::remove_all(a_out);
+
+  for (const std::string& from : {arch, moved}) {
+    Plan b = plan_study(
+        study_from_text(two_stage_text(root + "/b" + std::to_string(from.size())), "b.yaml"));
+    std::vector<std::string> missed;
+    EXPECT_EQ(take_finished(b, {from}, &missed).size(), 2u + 16u) << from;
+    EXPECT_TRUE(missed.empty()) << ::testing::PrintToString(missed);
+    for (const auto& r : b.runs) EXPECT_EQ(r.state, RunState::Finished) << r.id;
+  }
+
+  // The swims alone, beside beds of this study's own: a's beds are gone.
+  Plan c = plan_study(study_from_text(two_stage_text(root + "/c"), "c.yaml"));
+  write_plan(c);
+  finish(c, false);
+  c = plan_study(study_from_text(two_stage_text(root + "/c"), "c.yaml"));
+  std::vector<std::string> missed;
+  EXPECT_EQ(take_finished(c, {moved + "/swims"}, &missed).size(), 0u);
+  ASSERT_EQ(missed.size(), 16u);
+  const std::string gone = a_out + "/beds/base/seed3/bed.h5";
+  EXPECT_NE(missed[0].find(c.runs[2].id + " not taken from " + moved + "/swims/"),
+            std::string::npos)
+      << missed[0];
+  EXPECT_NE(missed[0].find("bed.file names " + gone + ", which is gone"), std::string::npos)
+      << missed[0];
+  EXPECT_NE(missed[0].find("study_archive.py restore"), std::string::npos) << missed[0];
+}
+
 // --only: the runs matching a pattern and the beds they read, and nothing
 // else; '*' spans the '/' of a run id; a pattern matching nothing is refused.
 TEST(StudyPlan, OnlyPicksTheMatchingRunsAndWhatTheyRead) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -574,7 +575,12 @@ bool default_where_absent(const Value* a, const Value* b, const std::string& dot
   return at_default(a ? *a : *b, dotted);
 }
 
-std::string first_change(const Value& a, const Value& b, const std::string& path) {
+namespace {
+
+// first_change, where `also(k, va, vb)` may pass a difference at key k too.
+std::string first_change_but(
+    const Value& a, const Value& b, const std::string& path,
+    const std::function<bool(const std::string&, const Value*, const Value*)>& also) {
   // first_difference names keys from the top (path.k); a and b are the trees at path.
   const auto at = [&](const Value& v, const std::string& k) -> const Value* {
     if (path.empty()) return v.at_path(k);
@@ -585,9 +591,30 @@ std::string first_change(const Value& a, const Value& b, const std::string& path
       [&](const std::string& k) {
         const Value* va = at(a, k);
         const Value* vb = at(b, k);
-        return ignored_key(k) || same_file(va, vb) || default_where_absent(va, vb, k);
+        return ignored_key(k) || same_file(va, vb) || default_where_absent(va, vb, k) ||
+               (also && also(k, va, vb));
       },
       path);
+}
+
+// A path in another study's run that names no file any more, where this
+// run's names one: the input that run read was removed (its study folder
+// lost or moved), so whether it was this run's input cannot be told.
+bool gone_file(const Value* other, const Value* ours) {
+  if (!other || !ours || !other->is_scalar() || !ours->is_scalar() ||
+      other->scalar.rfind('/', 0) != 0)
+    return false;
+  std::error_code ec;
+  return !fs::exists(fs::path(other->scalar), ec) && fs::is_regular_file(ours->scalar, ec);
+}
+
+// What scripts/study_archive.py writes in place of the folder it packed.
+const std::string kStudyToken = "{study}";
+
+}  // namespace
+
+std::string first_change(const Value& a, const Value& b, const std::string& path) {
+  return first_change_but(a, b, path, nullptr);
 }
 
 namespace {
@@ -802,7 +829,8 @@ void check_unchanged(Plan& plan, bool replace) {
   }
 }
 
-std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string>& from) {
+std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string>& from,
+                                       std::vector<std::string>* missed) {
   // Every finished run folder (scene.yaml + summary.json) under the other
   // studies' folders, its scene parsed once.
   struct Candidate {
@@ -823,13 +851,42 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
       if (it->path().extension() == ".taking") continue;  // a taking that failed part way
       if (run_state(it->path().string()) != RunState::Finished) continue;
       try {
-        found.push_back({it->path(), scene::load_yaml_file((it->path() / "scene.yaml").string())});
+        // An archive (scripts/study_archive.py) writes the folder it packed
+        // as {study}; its runs now lie under `root`, so a swim's bed.file
+        // names the archived bed beside it.
+        const std::string file = (it->path() / "scene.yaml").string();
+        std::ifstream in(file);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        std::string text = ss.str();
+        for (std::size_t at = text.find(kStudyToken); at != std::string::npos;
+             at = text.find(kStudyToken, at + root.string().size()))
+          text.replace(at, kStudyToken.size(), root.string());
+        found.push_back({it->path(), scene::parse_yaml(text, file)});
       } catch (const SceneError&) {
         // A folder whose scene does not parse is no run to take.
       }
       it.disable_recursion_pending();  // a run folder holds no runs
     }
   }
+  // Where each run was written (its output.dir) and where it lies now: a
+  // run taken into a study, then archived, names the folder it ran in, and
+  // the runs that read its files name them there.
+  std::map<fs::path, fs::path> moved;
+  for (const Candidate& c : found)
+    if (const Value* d = c.scene.at_path("output.dir"); d && d->is_scalar() && !d->scalar.empty())
+      moved[fs::path(d->scalar).lexically_normal()] = c.dir;
+  // A path naming a file that is gone, which a run wrote: the same input as
+  // this run's where that run's file, where it lies now, is this run's file.
+  const auto written_there = [&](const std::string&, const Value* other, const Value* ours) {
+    if (!gone_file(other, ours)) return false;
+    const fs::path p = fs::path(other->scalar).lexically_normal();
+    const auto m = moved.find(p.parent_path());
+    if (m == moved.end()) return false;
+    std::error_code ec;
+    const fs::path now_at = m->second / p.filename();
+    return fs::is_regular_file(now_at, ec) && fs::equivalent(now_at, ours->scalar, ec) && !ec;
+  };
   // In plan order: a stage's inputs are taken before the runs that read
   // them, so those runs' inputs are then hard links of the other study's.
   std::vector<std::string> taken;
@@ -837,7 +894,7 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
     if (r.state != RunState::New) continue;
     const Value now = scene::parse_yaml(r.scene_yaml, "the study's plan");
     for (const Candidate& c : found) {
-      if (!first_change(c.scene, now).empty()) continue;
+      if (!first_change_but(c.scene, now, "", written_there).empty()) continue;
       // Linked beside the planned folder (which holds at most the planned
       // scene.yaml) and renamed into place: a failure part way leaves no
       // folder that looks finished.
@@ -858,6 +915,27 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
       }
       r.state = run_state(r.dir);
       taken.push_back(r.id + " <- " + c.dir.string());
+      break;
+    }
+    if (r.state != RunState::New || !missed) continue;
+    // Not taken: say so where a finished run would be this one but that an
+    // input it names is gone, and how to bring it back.
+    for (const Candidate& c : found) {
+      std::vector<std::string> gone;
+      const auto note = [&](const std::string& k, const Value* va, const Value* vb) {
+        if (!gone_file(va, vb)) return false;
+        gone.push_back(fmt::format("{} names {}, which is gone (this run's is {})", k, va->scalar,
+                                   vb->scalar));
+        return true;
+      };
+      if (!first_change_but(c.scene, now, "", note).empty() || gone.empty()) continue;
+      std::string what;
+      for (const auto& g : gone) what += (what.empty() ? "" : "; ") + g;
+      missed->push_back(fmt::format(
+          "{} not taken from {}: the same run but that its {}. If that was the same file, "
+          "put it back there (restore the study that wrote it: scripts/study_archive.py "
+          "restore ARCHIVE FOLDER) and take again",
+          r.id, c.dir.string(), what));
       break;
     }
   }
