@@ -299,6 +299,17 @@ TEST(StudyPlan, AKeyLeftOutIsTheKeyAtItsDefault) {
   EXPECT_EQ(first_change(with_time("50"), with_time("25")), "time.steps_per_contact");
 }
 
+// A bed file's contents for a bed run said to have finished: four grains.
+io::GrainFile four_grain_bed() {
+  io::GrainFile f;
+  f.format = "sandfish-bed-1";
+  f.phase = "bed";
+  f.container = {0.35, 0.15, 0.10};
+  f.density = 2470;
+  for (int i = 0; i < 4; ++i) f.grains.add(0.01 + 0.004 * i, 0.01, 0.0016, 0.0015);
+  return f;
+}
+
 // --take-from: another study's finished runs that are this study's runs are
 // taken as hard links, beds first, so the swims reading them then read the
 // same file; a run unfinished there, or of another scene, is not taken.
@@ -307,12 +318,7 @@ TEST(StudyPlan, TakesAnotherStudysFinishedRunsAsHardLinks) {
   const std::string a_out = root + "/a", b_out = root + "/b", c_out = root + "/c";
   Plan a = plan_study(study_from_text(two_stage_text(a_out), "a.yaml"));
   write_plan(a);
-  io::GrainFile f;
-  f.format = "sandfish-bed-1";
-  f.phase = "bed";
-  f.container = {0.35, 0.15, 0.10};
-  f.density = 2470;
-  for (int i = 0; i < 4; ++i) f.grains.add(0.01 + 0.004 * i, 0.01, 0.0016, 0.0015);
+  const io::GrainFile f = four_grain_bed();
   int finished_swims = 0;
   for (const auto& r : a.runs) {
     if (r.kind == "bed") io::write_grain_file((fs::path(r.dir) / "bed.h5").string(), f);
@@ -361,12 +367,7 @@ TEST(StudyPlan, TakesAnotherStudysFinishedRunsAsHardLinks) {
 TEST(StudyPlan, TakesFromAnArchiveOrAMovedStudyAndNamesARunWhoseInputIsGone) {
   const std::string root = out_dir("take_archive");
   const std::string a_out = root + "/a", arch = root + "/arch", moved = root + "/moved";
-  io::GrainFile f;
-  f.format = "sandfish-bed-1";
-  f.phase = "bed";
-  f.container = {0.35, 0.15, 0.10};
-  f.density = 2470;
-  for (int i = 0; i < 4; ++i) f.grains.add(0.01 + 0.004 * i, 0.01, 0.0016, 0.0015);
+  const io::GrainFile f = four_grain_bed();
   const auto finish = [&](const Plan& p, bool swims) {
     for (const auto& r : p.runs) {
       if (r.kind == "bed") io::write_grain_file((fs::path(r.dir) / "bed.h5").string(), f);
