@@ -3,6 +3,7 @@
 // inertia), and an external force accelerates the centre of mass by F/M.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -161,4 +162,43 @@ TEST(Multibody, InclinedPlaneSlidesTheBodyAtGSinTheta) {
   EXPECT_NEAR(along / (g * std::sin(th) * T), 1.0, 1e-6);  // forward points down-slope
   const double off = (c1[0] - c0[0]) * n[0] + (c1[1] - c0[1]) * n[1] + (c1[2] - c0[2]) * n[2];
   EXPECT_NEAR(off, 0, 1e-12);
+}
+
+// The default motors (one multibody per row, no body B, the MLCP matrix from
+// the Jacobians' non-zero entries) against Bullet's own btMultiBodyJointMotor
+// and MLCP solver (`mlcp_bullet`): the same numbers bit for bit, step by
+// step, for both bodies, under external forces and torques that vary along
+// the body and in time, through the hold and the start of the gait.
+TEST(Multibody, DefaultMotorsAreBulletsMotorsBitForBit) {
+  for (const std::string body : {"uniform_body", "tapered_body"}) {
+    auto c = config(body, 4, 1e-4);
+    c.actuation_start = 0.005;
+    swimmer::Swimmer ours(c);
+    c.solver = "mlcp_bullet";
+    swimmer::Swimmer bullet(c);
+    for (int i = 0; i < 300; ++i) {
+      for (int k = 0; k < 60; k += 7) {
+        const double a = std::sin(0.01 * i + k);
+        const swimmer::V3 f{0.01 * a, 0.02 * std::cos(0.03 * i * k), 0.1};
+        const swimmer::V3 t{0, 0, 1e-4 * a};
+        ours.add_external(k, f, t);
+        bullet.add_external(k, f, t);
+      }
+      ours.step();
+      bullet.step();
+      const auto qa = ours.joint_angles(), qb = bullet.joint_angles();
+      const auto wa = ours.joint_rates(), wb = bullet.joint_rates();
+      const auto ta = ours.joint_torques(), tb = bullet.joint_torques();
+      const auto ca = ours.com(), cb = bullet.com();
+      ASSERT_EQ(qa, qb) << body << " step " << i;
+      ASSERT_EQ(wa, wb) << body << " step " << i;
+      ASSERT_EQ(ta, tb) << body << " step " << i;
+      ASSERT_EQ(ca, cb) << body << " step " << i;
+    }
+    // The motors did work: the body bent and the torques are not zero.
+    double tmax = 0;
+    for (double x : ours.joint_torques()) tmax = std::max(tmax, std::abs(x));
+    EXPECT_GT(tmax, 1e-6) << body;
+    EXPECT_GT(ours.kinetic_energy(), 0) << body;
+  }
 }

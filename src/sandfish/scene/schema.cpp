@@ -340,9 +340,12 @@ Field build_schema() {
               num("actuation_start", "0", "s",
                   "The body holds its t = 0 shape until this time, then undulates.")
                   .range(0, 1e3),
-              choice("solver", {"mlcp", "sequential_impulse"}, defaults::solver,
-                     "Bullet constraint solver for the 59 joint motors: `mlcp` (Dantzig, exact; "
-                     "tracking error ~1e-15 rad) or `sequential_impulse` (iterative)."),
+              choice(
+                  "solver", {"mlcp", "mlcp_bullet", "sequential_impulse"}, defaults::solver,
+                  "Bullet constraint solver for the 59 joint motors: `mlcp` (Dantzig, exact; "
+                  "tracking error ~1e-15 rad), `mlcp_bullet` (the same numbers from Bullet's "
+                  "own btMultiBodyJointMotor, at twice the instructions: the reference `mlcp` is "
+                  "checked against) or `sequential_impulse` (iterative)."),
               [] {
                 Field f =
                     val("solver_iterations", Type::Int, std::to_string(defaults::solver_iterations),

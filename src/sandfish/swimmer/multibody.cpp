@@ -1,6 +1,7 @@
 #include "sandfish/swimmer/multibody.hpp"
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "sandfish/errors.hpp"
 #include "sandfish/linalg.hpp"
@@ -23,6 +25,167 @@ btVector3 bt(const V3& v) { return btVector3(v[0], v[1], v[2]); }
 V3 arr(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 using sandfish::cross;
+
+// A joint motor: the velocity and position target of btMultiBodyJointMotor
+// (the same row, right-hand side and bounds), with the reaction on no second
+// body. Bullet's motor names its own multibody again as body B, with a zero
+// Jacobian, so every row costs a second articulated-body pass and a second
+// dot product per element of the MLCP matrix, both on that zero Jacobian:
+// about half of the solver's work for the swimmer's 59 motors
+// (docs/benchmark.md, 'The multibody's motors'). A joint coordinate's
+// Jacobian already holds both sides of the joint, so the impulses and
+// velocities are the same numbers. What body B also carried, the Cartesian
+// reaction torque on the parent link, only joint feedback reads (a
+// constraint pass of the articulated-body algorithm), which the swimmer
+// does not use.
+class JointMotor : public btMultiBodyConstraint {
+ public:
+  JointMotor(btMultiBody* body, int link, btScalar max_impulse)
+      : btMultiBodyConstraint(body, nullptr, link, body->getLink(link).m_parent, 1, true,
+                              MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR) {
+    m_maxAppliedImpulse = max_impulse;
+  }
+  // Bullet's motor with kp and kd both 1 (setPositionTarget(q, 1),
+  // setVelocityTarget(v, 1)), erp 1 and no clamp on the right-hand side.
+  void set_target(btScalar position, btScalar velocity) {
+    position_ = position;
+    velocity_ = velocity;
+  }
+  void finalizeMultiDof() override {
+    allocateJacobiansMultiDof();  // zeroes the Jacobian
+    jacobianA(0)[6 + m_bodyA->getLink(m_linkA).m_dofOffset] = 1;
+    m_numDofsFinalized = m_jacSizeBoth;
+  }
+  int getIslandIdA() const override { return island(m_linkA); }
+  int getIslandIdB() const override { return island(m_linkB); }
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+    // The world's fixed body stands for body B: no mass, no velocity. Bullet
+    // makes it for every island's colliders (each link has one).
+    if (data.m_fixedBodyId < 0)
+      throw std::logic_error("swimmer: Bullet's solver has no fixed body for the joint motors");
+    btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+    row.m_solverBodyIdA = data.m_fixedBodyId;
+    row.m_solverBodyIdB = data.m_fixedBodyId;
+    row.m_angularComponentA.setZero();  // read against the fixed body's side of other rows
+    const btScalar q = m_bodyA->getJointPosMultiDof(m_linkA)[0];
+    const btScalar qd = m_bodyA->getJointVelMultiDof(m_linkA)[0];
+    // The motor's target velocity: the rate that closes the position error
+    // in one step, plus the velocity error (Bullet's, term by term).
+    const btScalar kp = 1, kd = 1, erp = 1;
+    const btScalar closing = erp * (position_ - q) / info.m_timeStep;
+    const btScalar rhs = kp * closing + qd + kd * (velocity_ - qd);
+    const btVector3 zero(0, 0, 0);
+    fillMultiBodyConstraint(row, data, jacobianA(0), nullptr, zero, zero, zero, zero, 0, info,
+                            -m_maxAppliedImpulse, m_maxAppliedImpulse, false, 1, false, rhs);
+    row.m_orgConstraint = this;
+    row.m_orgDofIndex = 0;
+    row.m_contactNormal1.setZero();
+    row.m_contactNormal2.setZero();
+    const btMultibodyLink& L = m_bodyA->getLink(m_linkA);
+    const btVector3 axis = quatRotate(L.m_cachedWorldTransform.getRotation(), L.m_axes[0].m_topVec);
+    row.m_relpos1CrossNormal = axis;
+    row.m_relpos2CrossNormal = -axis;
+  }
+  void debugDraw(btIDebugDraw*) override {}
+
+ private:
+  int island(int link) const {
+    const btMultiBodyLinkCollider* c =
+        link < 0 ? m_bodyA->getBaseCollider() : m_bodyA->getLink(link).m_collider;
+    return c ? c->getIslandTag() : -1;
+  }
+  btScalar position_ = 0, velocity_ = 0;
+};
+
+// Bullet's MLCP solver, with the matrix of rows like JointMotor's (one
+// multibody, no body B) built from each row's non-zero Jacobian entries.
+// Bullet forms every element as a dot product over all 68 degrees of
+// freedom (6 + 62), where a joint coordinate's Jacobian has one non-zero
+// entry. Summed from +0 in the same order, the products of the zero entries
+// add nothing, not even a zero's sign, so the sum over the non-zero entries
+// is the same number; the terms of the second body (the world's fixed
+// body) are Bullet's, as written. Any other row falls back to Bullet's.
+class MotorMlcpSolver : public btMultiBodyMLCPConstraintSolver {
+ public:
+  using btMultiBodyMLCPConstraintSolver::btMultiBodyMLCPConstraintSolver;
+
+ protected:
+  void createMLCPFast(const btContactSolverInfo& info) override {
+    createMLCPFastRigidBody(info);
+    const int n = m_multiBodyAllConstraintPtrArray.size();
+    if (n == 0) return;
+    const btMultiBody* mb = m_multiBodyAllConstraintPtrArray[0]->m_multiBodyA;
+    for (int i = 0; i < n; ++i) {
+      const btMultiBodySolverConstraint& c = *m_multiBodyAllConstraintPtrArray[i];
+      if (!mb || c.m_multiBodyA != mb || c.m_multiBodyB) {
+        createMLCPFastMultiBody(info);
+        return;
+      }
+    }
+    const int ndof = mb->getNumDofs() + 6;
+    // Each row's non-zero Jacobian entries, in order.
+    nz_start_.assign(1, 0);
+    nz_.clear();
+    for (int i = 0; i < n; ++i) {
+      const btScalar* jac = &m_data.m_jacobians[m_multiBodyAllConstraintPtrArray[i]->m_jacAindex];
+      for (int k = 0; k < ndof; ++k)
+        if (jac[k] != 0) nz_.push_back(k);
+      nz_start_.push_back(static_cast<int>(nz_.size()));
+    }
+    const auto dot_a = [&](const btMultiBodySolverConstraint& row, int j) {
+      const btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+      const btScalar* jac = &m_data.m_jacobians[m_multiBodyAllConstraintPtrArray[j]->m_jacAindex];
+      btScalar r = 0;
+      for (int q = nz_start_[j]; q < nz_start_[j + 1]; ++q) r += delta[nz_[q]] * jac[nz_[q]];
+      return r;
+    };
+    const auto inv_mass = [&](int solver_body) -> btScalar {
+      const btSolverBody& b = m_tmpSolverBodyPool[solver_body];
+      return b.m_originalBody ? b.m_originalBody->getInvMass() : 0.0;
+    };
+    m_multiBodyB.resize(n);
+    m_multiBodyB.setZero();
+    m_multiBodyLo.resize(n);
+    m_multiBodyHi.resize(n);
+    m_multiBodyA.resize(n, n);
+    for (int i = 0; i < n; ++i) {
+      const btMultiBodySolverConstraint& c = *m_multiBodyAllConstraintPtrArray[i];
+      if (!btFuzzyZero(c.m_jacDiagABInv)) m_multiBodyB[i] = c.m_rhs / c.m_jacDiagABInv;
+      m_multiBodyLo[i] = c.m_lowerLimit;
+      m_multiBodyHi[i] = c.m_upperLimit;
+      btScalar diag = 0;
+      diag += dot_a(c, i);
+      diag += c.m_relpos2CrossNormal.dot(c.m_angularComponentB) + inv_mass(c.m_solverBodyIdB);
+      m_multiBodyA.setElem(i, i, diag);
+      for (int j = i + 1; j < n; ++j) {
+        const btMultiBodySolverConstraint& o = *m_multiBodyAllConstraintPtrArray[j];
+        btScalar a = 0;
+        a += dot_a(c, j);
+        // The other row's body B (the fixed body) against this row's bodies.
+        if (o.m_solverBodyIdB == c.m_solverBodyIdA)
+          a += o.m_relpos2CrossNormal.dot(c.m_angularComponentA) +
+               o.m_contactNormal2.dot(c.m_contactNormal1) * inv_mass(c.m_solverBodyIdA);
+        else if (o.m_solverBodyIdB == c.m_solverBodyIdB)
+          a += o.m_relpos2CrossNormal.dot(c.m_angularComponentB) +
+               o.m_contactNormal2.dot(c.m_contactNormal2) * inv_mass(c.m_solverBodyIdB);
+        m_multiBodyA.setElem(i, j, a);
+        m_multiBodyA.setElem(j, i, a);
+      }
+    }
+    for (int i = 0; i < n; ++i)
+      m_multiBodyA.setElem(i, i, m_multiBodyA(i, i) + info.m_globalCfm / info.m_timeStep);
+    m_multiBodyX.resize(n);
+    for (int i = 0; i < n; ++i)
+      m_multiBodyX[i] = (info.m_solverMode & SOLVER_USE_WARMSTARTING)
+                            ? btScalar(m_multiBodyAllConstraintPtrArray[i]->m_appliedImpulse)
+                            : btScalar(0);
+  }
+
+ private:
+  std::vector<int> nz_start_, nz_;
+};
 }  // namespace
 
 struct Swimmer::Impl {
@@ -33,7 +196,10 @@ struct Swimmer::Impl {
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
   std::unique_ptr<btMultiBody> mb;
-  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;  // motors[k-1] drives joint k
+  // motors[k-1] drives joint k: JointMotor, or with solver mlcp_bullet
+  // Bullet's own btMultiBodyJointMotor (bullet_motors).
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> motors;
+  bool bullet_motors = false;
   // Bullet solves multibody constraints per simulation island, and islands
   // come from colliders: every link gets one that collides with nothing.
   btSphereShape marker{1e-3};
@@ -49,9 +215,12 @@ Swimmer::Swimmer(const SwimmerConfig& cfg)
   if (n_ < 2) throw SceneError({}, "swimmer.segments", "a swimmer needs at least 2 segments");
   auto& I = *impl_;
   if (cfg.solver == "mlcp")
+    I.solver = std::make_unique<MotorMlcpSolver>(&I.dantzig);
+  else if (cfg.solver == "mlcp_bullet")
     I.solver = std::make_unique<btMultiBodyMLCPConstraintSolver>(&I.dantzig);
   else
     I.solver = std::make_unique<btMultiBodyConstraintSolver>();
+  I.bullet_motors = cfg.solver == "mlcp_bullet";
   I.world = std::make_unique<btMultiBodyDynamicsWorld>(&I.dispatcher, &I.broadphase, I.solver.get(),
                                                        &I.config);
   I.world->setGravity(bt(cfg.gravity));
@@ -136,9 +305,15 @@ Swimmer::Swimmer(const SwimmerConfig& cfg)
     I.colliders.push_back(std::move(c));
   }
   for (int j = 1; j < n_; ++j) {
-    auto m = std::make_unique<btMultiBodyJointMotor>(I.mb.get(), joint_link(j), 0, 0.0, 1e9);
-    m->setErp(1);
-    m->setRhsClamp(SIMD_INFINITY);
+    std::unique_ptr<btMultiBodyConstraint> m;
+    if (I.bullet_motors) {
+      auto b = std::make_unique<btMultiBodyJointMotor>(I.mb.get(), joint_link(j), 0, 0.0, 1e9);
+      b->setErp(1);
+      b->setRhsClamp(SIMD_INFINITY);
+      m = std::move(b);
+    } else {
+      m = std::make_unique<JointMotor>(I.mb.get(), joint_link(j), 1e9);
+    }
     I.world->addMultiBodyConstraint(m.get());
     I.motors.push_back(std::move(m));
   }
@@ -173,8 +348,14 @@ void Swimmer::step() {
   const double t_next = time_ + cfg_.dt;
   const auto target = gait_.joint_angles(gait_time(t_next));
   for (int j = 1; j < n_; ++j) {
-    impl_->motors[j - 1]->setPositionTarget(joint_sign(j) * target[j - 1], 1.0);
-    impl_->motors[j - 1]->setVelocityTarget(0.0, 1.0);
+    const double q = joint_sign(j) * target[j - 1];
+    btMultiBodyConstraint* m = impl_->motors[j - 1].get();
+    if (impl_->bullet_motors) {
+      static_cast<btMultiBodyJointMotor*>(m)->setPositionTarget(q, 1.0);
+      static_cast<btMultiBodyJointMotor*>(m)->setVelocityTarget(0.0, 1.0);
+    } else {
+      static_cast<JointMotor*>(m)->set_target(q, 0.0);
+    }
   }
   impl_->world->stepSimulation(cfg_.dt, 0, cfg_.dt);
   links_.clear();

@@ -37,7 +37,7 @@ struct SwimmerConfig {
   V3 origin{0, 0, 0};                     // world position of the tail tip at t = 0
   double heading_deg = 0;                 // in-plane direction of the wave axis
   double actuation_start = 0;             // s; before it the body holds its t = 0 shape
-  std::string solver = defaults::solver;  // "mlcp" (Dantzig) or "sequential_impulse"
+  std::string solver = defaults::solver;  // "mlcp", "mlcp_bullet" or "sequential_impulse"
   int solver_iterations = defaults::solver_iterations;  // sequential impulse only
 };
 
