@@ -73,6 +73,7 @@ def main():
     a = ap.parse_args()
     best = {}
     rounds = {}  # each executable's ms per step, round by round
+    phase_rounds = {}  # and its every phase
     with tempfile.TemporaryDirectory() as work:
         for r in range(a.rounds):
             for k, entry in sf.round_order(enumerate(a.exe), r):
@@ -84,6 +85,7 @@ def main():
                     sys.exit(f"{exe} failed:\n{e.tail}")
                 print(f"round {r + 1}: {entry}: {row['total']:.2f} ms/step", flush=True)
                 rounds.setdefault(k, []).append(row["total"])
+                phase_rounds.setdefault(k, []).append(row)
                 if k not in best or row["total"] < best[k]["total"]:
                     best[k] = row
     first = best[0]
@@ -109,6 +111,15 @@ def main():
     for k, entry in enumerate(a.exe[1:], start=1):
         print(f"{entry} against {a.exe[0]}, round by round (speed-up, median [95 %]): "
               + sf.ratio_text(rounds[0], rounds[k]))
+        # Each phase the same way: a change to one part of the step is
+        # resolved in its own phase before the whole step's noise hides it.
+        by_phase = []
+        for q in cols:
+            x = [row.get(q) for row in phase_rounds[0]]
+            y = [row.get(q) for row in phase_rounds[k]]
+            if all(v is not None and v > 0 for v in x + y):
+                by_phase.append(f"{q} {sf.ratio_text(x, y)}")
+        print("  by phase: " + "; ".join(by_phase))
     for k, entry in enumerate(a.exe):
         b = best[k]
         print(f"{entry}: a 1.05 s paper swim (3 cycles after 0.3 s held) at this rate: "
