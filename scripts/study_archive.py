@@ -160,10 +160,18 @@ def temperature_maps(run_dir, summary):
     return plot_swim.analyse(run_dir)["temps"]
 
 
+def has_maps(run_h5):
+    """Whether run.h5 holds the archive's granular-temperature maps already (a
+    run restored from an archive, or taken from one with --take-from)."""
+    with h5py.File(run_h5, "r") as f:
+        return "archive/granular_temperature" in f
+
+
 def pack_h5(src_path, dst_path, skip, temps=()):
+    kept = has_maps(src_path)  # copied with the rest, as they are
     with h5py.File(src_path, "r") as s, h5py.File(dst_path, "w") as d:
         copy_tree(s, d, skip)
-        if temps:
+        if temps and not kept:
             g = d.create_group("archive/granular_temperature")
             g.attrs["about"] = ("<(u - <u>)^2> (m2 s-2) in 0.3 x 0.3 cm cells (ix, iy) of the "
                                 "1.6 cm band at the body's depth, at each grain snapshot of the "
@@ -175,7 +183,7 @@ def pack_h5(src_path, dst_path, skip, temps=()):
                 for name, v in (("ix", ix), ("iy", iy), ("T", T), ("body_xy", body)):
                     m.create_dataset(name, data=np.asarray(v), compression="gzip", shuffle=True)
     with h5py.File(src_path, "r") as s, h5py.File(dst_path, "r") as d:
-        compare_tree(s, d, skip=("archive",))
+        compare_tree(s, d, skip=() if kept else ("archive",))
 
 
 def study_root(plan):
@@ -222,7 +230,8 @@ def pack(study, archive):
                 with open(os.path.join(tmp, name), "w") as f:
                     f.write(pat.sub(TOKEN, open(p, errors="replace").read()))
             elif name == "run.h5":
-                pack_h5(p, os.path.join(tmp, name), DROPPED, temperature_maps(src, summary))
+                pack_h5(p, os.path.join(tmp, name), DROPPED,
+                        () if has_maps(p) else temperature_maps(src, summary))
             elif name == "bed.h5":  # compressed as written; later runs read these bytes
                 shutil.copyfile(p, os.path.join(tmp, name))
             else:

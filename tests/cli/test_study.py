@@ -255,6 +255,19 @@ expect(p.returncode == 0 and "0 run(s) to do" in p.stdout,
        f"{p.stderr.strip()[-200:]}")
 expect(open(f"{out}/restored/study.csv").read() == open(f"{out}/local/study.csv").read(),
        "and its study.csv is the original's")
+# A restored study packs again (its swims' run.h5 hold the maps already),
+# and the maps come through as they were.
+p = archive("pack", f"{out}/restored", f"{out}/archive-again")
+expect(p.returncode == 0 and "6 run(s) packed" in p.stdout,
+       f"a restored study packs again: {p.stderr.strip()[-300:]}")
+if p.returncode == 0:
+    again = any_swim.replace(f"{out}/archive", f"{out}/archive-again")
+    with h5py.File(any_swim, "r") as a, h5py.File(again, "r") as b:
+        maps = list(a["archive/granular_temperature"])
+        expect(len(maps) > 0 and all(
+            np.array_equal(a[f"archive/granular_temperature/{n}/T"][()],
+                           b[f"archive/granular_temperature/{n}/T"][()]) for n in maps),
+               f"with its swims' maps unchanged ({len(maps)} maps)")
 reports = []
 for d in ("local", "restored"):
     q = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts/paper_report.py"),
