@@ -18,7 +18,10 @@ finished run of STUDY_FOLDER (its plan.json names them) to ARCHIVE/<run id>/:
   granular-temperature maps, which the paper report draws from the snapshots,
   are computed here first and stored as /archive/granular_temperature
   (scripts/plot_swim.py reads them);
-- bed.h5 as it is (the input of later runs, compressed as written).
+- bed.h5 as it is (the input of later runs, compressed as written);
+- a run.h5 packed before (a run restored, or taken from an archive with
+  --take-from: it holds the maps and no snapshots) as it is, so git stores
+  the two archives' copies once.
 
 Every dataset written is read back and compared with the original's before
 the run's folder is renamed into place; ARCHIVED.json holds the SHA-256 of
@@ -167,6 +170,11 @@ def has_maps(run_h5):
         return "archive/granular_temperature" in f
 
 
+def has_any(run_h5, names):
+    with h5py.File(run_h5, "r") as f:
+        return any(n in f for n in names)
+
+
 def pack_h5(src_path, dst_path, skip, temps=()):
     kept = has_maps(src_path)  # copied with the rest, as they are
     with h5py.File(src_path, "r") as s, h5py.File(dst_path, "w") as d:
@@ -229,6 +237,10 @@ def pack(study, archive):
             if name in TEXT:
                 with open(os.path.join(tmp, name), "w") as f:
                     f.write(pat.sub(TOKEN, open(p, errors="replace").read()))
+            elif name == "run.h5" and has_maps(p) and not has_any(p, DROPPED):
+                # Packed before (restored, or taken from an archive): nothing to
+                # leave out, so the same bytes, which git then stores once.
+                shutil.copyfile(p, os.path.join(tmp, name))
             elif name == "run.h5":
                 pack_h5(p, os.path.join(tmp, name), DROPPED,
                         () if has_maps(p) else temperature_maps(src, summary))

@@ -255,19 +255,6 @@ expect(p.returncode == 0 and "0 run(s) to do" in p.stdout,
        f"{p.stderr.strip()[-200:]}")
 expect(open(f"{out}/restored/study.csv").read() == open(f"{out}/local/study.csv").read(),
        "and its study.csv is the original's")
-# A restored study packs again (its swims' run.h5 hold the maps already),
-# and the maps come through as they were.
-p = archive("pack", f"{out}/restored", f"{out}/archive-again")
-expect(p.returncode == 0 and "6 run(s) packed" in p.stdout,
-       f"a restored study packs again: {p.stderr.strip()[-300:]}")
-if p.returncode == 0:
-    again = any_swim.replace(f"{out}/archive", f"{out}/archive-again")
-    with h5py.File(any_swim, "r") as a, h5py.File(again, "r") as b:
-        maps = list(a["archive/granular_temperature"])
-        expect(len(maps) > 0 and all(
-            np.array_equal(a[f"archive/granular_temperature/{n}/T"][()],
-                           b[f"archive/granular_temperature/{n}/T"][()]) for n in maps),
-               f"with its swims' maps unchanged ({len(maps)} maps)")
 reports = []
 for d in ("local", "restored"):
     q = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts/paper_report.py"),
@@ -277,6 +264,21 @@ for d in ("local", "restored"):
                    if q.returncode == 0 else None)
 expect(reports[0] is not None and reports[0] == reports[1],
        "the paper report on the restored runs is the original's, row for row")
+# A restored study packs again. A swim packed with granular-temperature
+# maps (these small swims have none: the paper swims' maps, from the
+# committed archive, stand in) comes back holding them and no snapshots,
+# and is packed as it is, the same bytes (it was refused: h5py 'name
+# already exists').
+paper_swim = glob.glob(os.path.join(src, "results/swim_paper_settings/swims/*/seed1/run.h5"))[0]
+restored_swim = any_swim.replace(f"{out}/archive", f"{out}/restored")
+with h5py.File(paper_swim, "r") as a, h5py.File(restored_swim, "a") as b:
+    a.copy("archive", b)
+p = archive("pack", f"{out}/restored", f"{out}/archive-again")
+again = any_swim.replace(f"{out}/archive", f"{out}/archive-again")
+expect(p.returncode == 0 and "6 run(s) packed" in p.stdout and os.path.exists(again) and
+       open(again, "rb").read() == open(restored_swim, "rb").read(),
+       f"a restored study packs again, a swim with its maps as it is: "
+       f"{p.stderr.strip()[-300:]}")
 os.makedirs(f"{out}/archive-beds")
 shutil.copytree(f"{out}/archive/beds", f"{out}/archive-beds/beds")
 p = archive("restore", f"{out}/archive-beds", f"{out}/beds-only")
