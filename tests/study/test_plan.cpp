@@ -395,13 +395,26 @@ TEST(StudyPlan, TakesFromAnArchiveOrAMovedStudyAndNamesARunWhoseInputIsGone) {
   ASSERT_GE(tokens, 16u);  // every swim's bed.file at least
   fs::remove_all(a_out);
 
-  for (const std::string& from : {arch, moved}) {
-    Plan b = plan_study(
+  // The taken swims' scene.yaml then name this study's beds, so the study's
+  // later calls find them unchanged, also once the folder they came from is
+  // gone.
+  const auto b_plan = [&](const std::string& from) {
+    return plan_study(
         study_from_text(two_stage_text(root + "/b" + std::to_string(from.size())), "b.yaml"));
+  };
+  for (const std::string& from : {arch, moved}) {
+    Plan b = b_plan(from);
     std::vector<std::string> missed;
     EXPECT_EQ(take_finished(b, {from}, &missed).size(), 2u + 16u) << from;
     EXPECT_TRUE(missed.empty()) << ::testing::PrintToString(missed);
     for (const auto& r : b.runs) EXPECT_EQ(r.state, RunState::Finished) << r.id;
+    write_plan(b);
+    std::ifstream in(fs::path(b.runs[2].dir) / "scene.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_NE(ss.str().find("file: " + b.study.output + "/beds/base/seed3/bed.h5"),
+              std::string::npos)
+        << ss.str();
   }
 
   // The swims alone, beside beds of this study's own: a's beds are gone.
@@ -419,6 +432,16 @@ TEST(StudyPlan, TakesFromAnArchiveOrAMovedStudyAndNamesARunWhoseInputIsGone) {
   EXPECT_NE(missed[0].find("bed.file names " + gone + ", which is gone"), std::string::npos)
       << missed[0];
   EXPECT_NE(missed[0].find("study_archive.py restore"), std::string::npos) << missed[0];
+
+  fs::remove_all(arch);
+  fs::remove_all(moved);
+  for (const std::string& from : {arch, moved}) {
+    Plan again = b_plan(from);
+    EXPECT_EQ(error_of([&] { check_unchanged(again, false); }), "(no error)") << from;
+    int finished = 0;
+    for (const auto& r : again.runs) finished += r.state == RunState::Finished;
+    EXPECT_EQ(finished, 18) << from;
+  }
 }
 
 // --only: the runs matching a pattern and the beds they read, and nothing

@@ -591,8 +591,8 @@ std::string first_change_but(
       [&](const std::string& k) {
         const Value* va = at(a, k);
         const Value* vb = at(b, k);
-        return ignored_key(k) || same_file(va, vb) || default_where_absent(va, vb, k) ||
-               (also && also(k, va, vb));
+        return (also && also(k, va, vb)) || ignored_key(k) || same_file(va, vb) ||
+               default_where_absent(va, vb, k);
       },
       path);
 }
@@ -836,6 +836,8 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
   struct Candidate {
     fs::path dir;
     Value scene;
+    std::string text;  // scene.yaml, {study} read as the folder it lies under
+    bool token;        // whether it held {study}, which YAML does not read as a path
   };
   std::vector<Candidate> found;
   std::error_code ec;
@@ -859,10 +861,13 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
         std::stringstream ss;
         ss << in.rdbuf();
         std::string text = ss.str();
+        bool token = false;
         for (std::size_t at = text.find(kStudyToken); at != std::string::npos;
-             at = text.find(kStudyToken, at + root.string().size()))
+             at = text.find(kStudyToken, at + root.string().size())) {
           text.replace(at, kStudyToken.size(), root.string());
-        found.push_back({it->path(), scene::parse_yaml(text, file)});
+          token = true;
+        }
+        found.push_back({it->path(), scene::parse_yaml(text, file), text, token});
       } catch (const SceneError&) {
         // A folder whose scene does not parse is no run to take.
       }
@@ -878,14 +883,24 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
       moved[fs::path(d->scalar).lexically_normal()] = c.dir;
   // A path naming a file that is gone, which a run wrote: the same input as
   // this run's where that run's file, where it lies now, is this run's file.
+  // Each input path that names this run's file by another path, with this
+  // run's path, for the candidate at hand.
+  std::vector<std::pair<std::string, std::string>> now_at;
   const auto written_there = [&](const std::string&, const Value* other, const Value* ours) {
+    if (same_file(other, ours)) {
+      now_at.emplace_back(other->scalar, ours->scalar);
+      return true;
+    }
     if (!gone_file(other, ours)) return false;
     const fs::path p = fs::path(other->scalar).lexically_normal();
     const auto m = moved.find(p.parent_path());
     if (m == moved.end()) return false;
     std::error_code ec;
-    const fs::path now_at = m->second / p.filename();
-    return fs::is_regular_file(now_at, ec) && fs::equivalent(now_at, ours->scalar, ec) && !ec;
+    const fs::path there = m->second / p.filename();
+    if (!fs::is_regular_file(there, ec) || !fs::equivalent(there, ours->scalar, ec) || ec)
+      return false;
+    now_at.emplace_back(other->scalar, ours->scalar);
+    return true;
   };
   // In plan order: a stage's inputs are taken before the runs that read
   // them, so those runs' inputs are then hard links of the other study's.
@@ -894,6 +909,7 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
     if (r.state != RunState::New) continue;
     const Value now = scene::parse_yaml(r.scene_yaml, "the study's plan");
     for (const Candidate& c : found) {
+      now_at.clear();
       if (!first_change_but(c.scene, now, "", written_there).empty()) continue;
       // Linked beside the planned folder (which holds at most the planned
       // scene.yaml) and renamed into place: a failure part way leaves no
@@ -912,6 +928,18 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
             fmt::format("{}: cannot hard-link the finished run {} into it: {} (both "
                         "folders must be on one file system)",
                         r.dir, c.dir.string(), ec.message()));
+      }
+      // Its scene.yaml names its inputs by this study's paths of the same
+      // files, in a new file (not written through the link), so that this
+      // study's later calls find the run unchanged; an archive's {study}
+      // reads as the archive folder.
+      if (c.token || !now_at.empty()) {
+        std::string text = c.text;
+        for (const auto& [was, is] : now_at)
+          for (std::size_t at = text.find(was); at != std::string::npos;
+               at = text.find(was, at + is.size()))
+            text.replace(at, was.size(), is);
+        io::write_text_atomic((fs::path(r.dir) / "scene.yaml").string(), text);
       }
       r.state = run_state(r.dir);
       taken.push_back(r.id + " <- " + c.dir.string());
