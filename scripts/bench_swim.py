@@ -72,8 +72,7 @@ def main():
     ap.add_argument("--markdown", action="store_true", help="print the table as Markdown")
     a = ap.parse_args()
     best = {}
-    rounds = {}  # each executable's ms per step, round by round
-    phase_rounds = {}  # and its every phase
+    rounds = {}  # each executable's row (ms per step, in all and by phase), round by round
     with tempfile.TemporaryDirectory() as work:
         for r in range(a.rounds):
             for k, entry in sf.round_order(enumerate(a.exe), r):
@@ -84,8 +83,7 @@ def main():
                 except sf.RunFailed as e:
                     sys.exit(f"{exe} failed:\n{e.tail}")
                 print(f"round {r + 1}: {entry}: {row['total']:.2f} ms/step", flush=True)
-                rounds.setdefault(k, []).append(row["total"])
-                phase_rounds.setdefault(k, []).append(row)
+                rounds.setdefault(k, []).append(row)
                 if k not in best or row["total"] < best[k]["total"]:
                     best[k] = row
     first = best[0]
@@ -108,15 +106,18 @@ def main():
             print(f"{entry}: total {b['total']:.3f}  " +
                   "  ".join(f"{q} {c}" for q, c in zip(cols, cells)) +
                   f"  multibody/call {mb} us  {1e3 / b['total']:.0f} steps/s  ({speed:.3f}x the first)")
+
+    def series(k, q):
+        return [row.get(q) for row in rounds[k]]
+
     for k, entry in enumerate(a.exe[1:], start=1):
         print(f"{entry} against {a.exe[0]}, round by round (speed-up, median [95 %]): "
-              + sf.ratio_text(rounds[0], rounds[k]))
+              + sf.ratio_text(series(0, "total"), series(k, "total")))
         # Each phase the same way: a change to one part of the step is
         # resolved in its own phase before the whole step's noise hides it.
         by_phase = []
         for q in cols:
-            x = [row.get(q) for row in phase_rounds[0]]
-            y = [row.get(q) for row in phase_rounds[k]]
+            x, y = series(0, q), series(k, q)
             if all(v is not None and v > 0 for v in x + y):
                 by_phase.append(f"{q} {sf.ratio_text(x, y)}")
         print("  by phase: " + "; ".join(by_phase))

@@ -163,24 +163,22 @@ def temperature_maps(run_dir, summary):
     return plot_swim.analyse(run_dir)["temps"]
 
 
-def has_maps(run_h5):
-    """Whether run.h5 holds the archive's granular-temperature maps already (a
-    run restored from an archive, or taken from one with --take-from)."""
+MAPS = "archive/granular_temperature"
+
+
+def present(run_h5, names):
+    """Which of names (HDF5 paths) run.h5 holds: MAPS where the run was packed
+    before (restored from an archive, or taken from one with --take-from)."""
     with h5py.File(run_h5, "r") as f:
-        return "archive/granular_temperature" in f
+        return {n for n in names if n in f}
 
 
-def has_any(run_h5, names):
-    with h5py.File(run_h5, "r") as f:
-        return any(n in f for n in names)
-
-
-def pack_h5(src_path, dst_path, skip, temps=()):
-    kept = has_maps(src_path)  # copied with the rest, as they are
+def pack_h5(src_path, dst_path, skip, temps=(), kept=False):
+    """kept: the source holds the maps already; they are copied with the rest."""
     with h5py.File(src_path, "r") as s, h5py.File(dst_path, "w") as d:
         copy_tree(s, d, skip)
         if temps and not kept:
-            g = d.create_group("archive/granular_temperature")
+            g = d.create_group(MAPS)
             g.attrs["about"] = ("<(u - <u>)^2> (m2 s-2) in 0.3 x 0.3 cm cells (ix, iy) of the "
                                 "1.6 cm band at the body's depth, at each grain snapshot of the "
                                 "swimming window, and the segment centres (m); computed by "
@@ -237,13 +235,16 @@ def pack(study, archive):
             if name in TEXT:
                 with open(os.path.join(tmp, name), "w") as f:
                     f.write(pat.sub(TOKEN, open(p, errors="replace").read()))
-            elif name == "run.h5" and has_maps(p) and not has_any(p, DROPPED):
-                # Packed before (restored, or taken from an archive): nothing to
-                # leave out, so the same bytes, which git then stores once.
-                shutil.copyfile(p, os.path.join(tmp, name))
             elif name == "run.h5":
-                pack_h5(p, os.path.join(tmp, name), DROPPED,
-                        () if has_maps(p) else temperature_maps(src, summary))
+                has = present(p, (MAPS,) + DROPPED)
+                if has == {MAPS}:
+                    # Packed before (restored, or taken from an archive): nothing
+                    # to leave out, so the same bytes, which git then stores once.
+                    shutil.copyfile(p, os.path.join(tmp, name))
+                else:
+                    pack_h5(p, os.path.join(tmp, name), DROPPED,
+                            () if MAPS in has else temperature_maps(src, summary),
+                            kept=MAPS in has)
             elif name == "bed.h5":  # compressed as written; later runs read these bytes
                 shutil.copyfile(p, os.path.join(tmp, name))
             else:

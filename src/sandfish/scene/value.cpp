@@ -123,7 +123,7 @@ Value parse_yaml(const std::string& text, const std::string& origin) {
   }
 }
 
-Value load_yaml_file(const std::string& path) {
+std::string read_yaml_text(const std::string& path) {
   // Only a regular file of sensible size: a directory, FIFO or device would
   // block or never end (/dev/zero).
   std::error_code ec;
@@ -145,8 +145,10 @@ Value load_yaml_file(const std::string& path) {
   if (!in) throw SceneError(SourceMark{path, 0, 0}, "", "cannot open scene file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_yaml(ss.str(), path);
+  return ss.str();
 }
+
+Value load_yaml_file(const std::string& path) { return parse_yaml(read_yaml_text(path), path); }
 
 void deep_merge(Value& base, const Value& over) {
   if (!base.is_map() || !over.is_map()) {

@@ -37,6 +37,9 @@ struct Value {
 
 // Parse YAML text; `origin` names the file in marks and errors.
 Value parse_yaml(const std::string& text, const std::string& origin);
+// A scene file's text: a regular file within the scene size limit (throws
+// SceneError naming the file otherwise, or if unreadable).
+std::string read_yaml_text(const std::string& path);
 // Parse a file (throws SceneError naming the file if unreadable).
 Value load_yaml_file(const std::string& path);
 // Load a scene file and resolve its `base:` chain (deep merge, child wins;

@@ -611,6 +611,15 @@ bool gone_file(const Value* other, const Value* ours) {
 // What scripts/study_archive.py writes in place of the folder it packed.
 const std::string kStudyToken = "{study}";
 
+// Every `from` in text replaced by `to`, left to right; how many.
+std::size_t replace_all(std::string& text, const std::string& from, const std::string& to) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size()), ++n)
+    text.replace(at, from.size(), to);
+  return n;
+}
+
 }  // namespace
 
 std::string first_change(const Value& a, const Value& b, const std::string& path) {
@@ -857,16 +866,8 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
         // as {study}; its runs now lie under `root`, so a swim's bed.file
         // names the archived bed beside it.
         const std::string file = (it->path() / "scene.yaml").string();
-        std::ifstream in(file);
-        std::stringstream ss;
-        ss << in.rdbuf();
-        std::string text = ss.str();
-        bool token = false;
-        for (std::size_t at = text.find(kStudyToken); at != std::string::npos;
-             at = text.find(kStudyToken, at + root.string().size())) {
-          text.replace(at, kStudyToken.size(), root.string());
-          token = true;
-        }
+        std::string text = scene::read_yaml_text(file);
+        const bool token = replace_all(text, kStudyToken, root.string()) > 0;
         found.push_back({it->path(), scene::parse_yaml(text, file), text, token});
       } catch (const SceneError&) {
         // A folder whose scene does not parse is no run to take.
@@ -935,10 +936,7 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
       // reads as the archive folder.
       if (c.token || !now_at.empty()) {
         std::string text = c.text;
-        for (const auto& [was, is] : now_at)
-          for (std::size_t at = text.find(was); at != std::string::npos;
-               at = text.find(was, at + is.size()))
-            text.replace(at, was.size(), is);
+        for (const auto& [was, is] : now_at) replace_all(text, was, is);
         io::write_text_atomic((fs::path(r.dir) / "scene.yaml").string(), text);
       }
       r.state = run_state(r.dir);

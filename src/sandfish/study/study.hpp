@@ -118,9 +118,11 @@ void check_unchanged(Plan& plan, bool replace);
 // study's. A folder may be a study archive (scripts/study_archive.py): the
 // {study} its scenes write is that folder. An input path naming a file that
 // is gone is the same input where a run found wrote it (its output.dir is
-// the path's folder) and that run's file, now, is this run's. Returns "id <- folder" for each
-// run taken; `missed`, if given, gets a line for each run not taken that a
-// finished run would be but that an input file it names is gone.
+// the path's folder) and that run's file, now, is this run's; a run taken so
+// gets a scene.yaml of its own naming this study's paths. Returns
+// "id <- folder" for each run taken; `missed`, if given, gets a line for
+// each run not taken that a finished run would be but that an input file it
+// names is gone.
 std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string>& from,
                                        std::vector<std::string>* missed = nullptr);
 // The runs `--only` picks: those whose id matches one of the glob patterns
