@@ -288,6 +288,9 @@ TEST(Determinism, BitIdenticalRunToRunAndAcrossThreadCounts) {
   const auto a = poured_hash(1, 1500);
   EXPECT_EQ(a, poured_hash(1, 1500));
   EXPECT_EQ(a, poured_hash(2, 1500));
+  // Three threads on two cores: three runs of slabs, whose boundaries the
+  // threads cross in another order.
+  EXPECT_EQ(a, poured_hash(3, 1500));
 }
 
 // The energy diagnostics too: the elastic energy and the dissipation of the
@@ -419,7 +422,7 @@ std::uint64_t squeezed_hash(int threads, int n, int* runs) {
 // after the pass, with the pass's forces all computed.
 TEST(Determinism, ForcePassWithATaskAlongsideIsBitIdentical) {
   const auto reference = squeezed_hash(2, 400, nullptr);
-  for (int threads : {1, 2}) {
+  for (int threads : {1, 2, 3}) {
     int runs = 0;
     EXPECT_EQ(squeezed_hash(threads, 400, &runs), reference) << threads << " threads";
     EXPECT_EQ(runs, 400) << threads;

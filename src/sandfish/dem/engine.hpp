@@ -9,14 +9,15 @@
 // are contiguous index ranges. Each pair is stored once (half list: the
 // grain's own cell after it, plus the 13 forward cells).
 //
-// Parallel forces without atomics: a pair (i, j) of the half list has j in
-// the same x-slab as i or in the next one. Slabs are processed in two
-// colours, even then odd; within one colour no two slabs write to the same
-// grain, so threads never share a write. Each thread works first through its
-// own contiguous run of a colour's slabs, the grains its share of the next
-// sweep moves (pair_kernel.cpp). Every grain receives its pair
-// contributions in a fixed order whatever the thread count, so results are
-// bit-identical run to run and across thread counts (tests/dem/test_engine).
+// Parallel forces without atomic adds: a pair (i, j) of the half list has j
+// in the same x-slab as i or in the next one. Every grain receives its pair
+// contributions in the order of two colours, the even slabs' before the odd
+// ones': an odd slab runs once the even slabs either side of it have, on the
+// thread that completed the second of them, so two slabs that share a grain
+// never run at once. Each thread works first through its own contiguous run
+// of even slabs, the grains its share of the next sweep moves
+// (pair_kernel.cpp). The order is fixed whatever the thread count, so results
+// are bit-identical run to run and across thread counts (tests/dem/test_engine).
 //
 // Speed (docs/benchmark.md): between steps the active grains are moved in
 // the packed records the force kernels read, which are then the newer copy

@@ -378,43 +378,64 @@ void Engine::pair_forces_with(const Law& law, const std::function<void()>* along
     slab_overlap_[s] = overlap / (1 + overlap);  // x / (1 + x) increases with x
     slab_contacts_[s] = contacts;
   };
-  // Slabs of one colour share no grain, so any thread may take any of them.
-  // Each colour's slabs are cut into one contiguous run per thread holding
-  // about as many listed pairs as the others; a thread takes the next slab
-  // of its own run, then of the runs after it, in colour 0, then (after all
-  // of colour 0) in colour 1. The thread that runs the task joins late and
-  // the others take over its run. Runs rather than one shared counter: a
-  // thread then computes the forces of the grains its share of the next
-  // sweep (integrator.cpp, a static schedule over the same grains in the
-  // same order) moves, and finds their records in its own cache (measured
-  // 7.5 -> 3.5 ns per grain-step for that sweep on 2 threads: docs/benchmark.md).
+  // The order of the slabs. Slab s's pairs add to the grains of slabs s and
+  // s + 1, so every grain receives its contributions in the same order as in
+  // a pass of two colours (every even slab, then every odd one) whenever each
+  // odd slab o runs after the even slabs o - 1 and o + 1; and two slabs that
+  // share a grain then never run at once (even and even, or odd and odd,
+  // share none). So the threads take even slabs, and whoever completes the
+  // second of an odd slab's two even neighbours runs it at once, while the
+  // grains of both are still in its cache. On one thread this is the wave
+  // 0, 2, 1, 4, 3, 6, 5, ...: by colour, each slab's records had been read
+  // twice per pass, half a pass apart (docs/benchmark.md).
+  //
+  // The even slabs are cut into one contiguous run per thread holding about as
+  // many listed pairs as the others. A thread takes the even slabs of its own
+  // run in order, then those of the other runs from their ends backwards: the
+  // thread that runs the task joins late, and the others take over the end of
+  // its run, next to their own. Runs rather than one shared counter: a thread
+  // then computes the forces of the grains its share of the next sweep
+  // (integrator.cpp, a static schedule over the same grains in the same order)
+  // moves, and finds their records in its own cache (measured 7.5 -> 3.5 ns
+  // per grain-step for that sweep on 2 threads: docs/benchmark.md).
   const bool threads = static_cast<std::int64_t>(g_.size()) >= kParallelMin && max_threads() > 1;
   const int runs = threads ? max_threads() : 1;
-  std::vector<int> cut(2 * (runs + 1));  // colour c's run r: slabs c + 2 k, k in [cut, cut')
-  for (int c = 0; c < 2; ++c) {
-    const int K = (nslab - c + 1) / 2;
-    auto weight = [&](int k) {  // slab c + 2 k's listed pairs, + 1
-      const int sl = c + 2 * k;
-      return 1.0 + start[slab_start_[sl + 1]] - start[slab_start_[sl]];
+  const int nev = (nslab + 1) / 2;  // even slab 2 k, k in [0, nev)
+  std::vector<int> cut(runs + 1);   // run r: even slabs 2 k, k in [cut[r], cut[r + 1])
+  {
+    auto weight = [&](int k) {  // the listed pairs of slabs 2 k and 2 k + 1, + 1
+      const int s1 = std::min(nslab, 2 * k + 2);
+      return 1.0 + start[slab_start_[s1]] - start[slab_start_[2 * k]];
     };
     double total = 0;
-    for (int k = 0; k < K; ++k) total += weight(k);
+    for (int k = 0; k < nev; ++k) total += weight(k);
     int k = 0;
     double w = 0;
-    cut[c * (runs + 1)] = 0;
+    cut[0] = 0;
     for (int r = 1; r < runs; ++r) {
-      while (k < K && w < total * r / runs) w += weight(k++);
-      cut[c * (runs + 1) + r] = k;
+      while (k < nev && w < total * r / runs) w += weight(k++);
+      cut[r] = k;
     }
-    cut[c * (runs + 1) + runs] = K;
+    cut[runs] = nev;
   }
-  std::vector<std::atomic<int>> next(2 * runs);
-  for (int c = 0; c < 2; ++c)
-    for (int r = 0; r < runs; ++r) next[c * runs + r] = cut[c * (runs + 1) + r];
-  auto colour = [&](int c, int t) {
-    for (int q = 0; q < runs; ++q) {
-      const int r = (t + q) % runs, end = cut[c * (runs + 1) + r + 1];
-      for (int k = next[c * runs + r]++; k < end; k = next[c * runs + r]++) slab(c + 2 * k);
+  std::vector<std::atomic<unsigned char>> taken(nev), wait(nslab / 2);
+  for (auto& x : taken) x.store(0, std::memory_order_relaxed);
+  // Odd slab 2 k + 1 waits for slab 2 k and, where there is one, 2 k + 2.
+  for (int k = 0; k < nslab / 2; ++k)
+    wait[k].store(2 * k + 2 < nslab ? 2 : 1, std::memory_order_relaxed);
+  auto even = [&](int k) {
+    if (taken[k].exchange(1, std::memory_order_relaxed)) return;
+    slab(2 * k);
+    // The neighbour that completes an odd slab's wait runs it; acq_rel: it
+    // then sees the other neighbour's sums.
+    if (k > 0 && wait[k - 1].fetch_sub(1, std::memory_order_acq_rel) == 1) slab(2 * k - 1);
+    if (k < nslab / 2 && wait[k].fetch_sub(1, std::memory_order_acq_rel) == 1) slab(2 * k + 1);
+  };
+  auto work = [&](int t) {
+    for (int k = cut[t]; k < cut[t + 1]; ++k) even(k);
+    for (int q = 1; q < runs; ++q) {
+      const int r = (t + q) % runs;
+      for (int k = cut[r + 1] - 1; k >= cut[r]; --k) even(k);
     }
   };
   if (threads) {
@@ -424,15 +445,11 @@ void Engine::pair_forces_with(const Law& law, const std::function<void()>* along
 #pragma omp single nowait
         (*alongside)();
       }
-      const int t = thread_num() % runs;
-      colour(0, t);
-#pragma omp barrier
-      colour(1, t);
+      work(thread_num() % runs);
     }
   } else {
     if (alongside) (*alongside)();
-    colour(0, 0);
-    colour(1, 0);
+    work(0);
   }
 }
 
