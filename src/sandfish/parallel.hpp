@@ -35,4 +35,14 @@ inline int thread_num() {
 #endif
 }
 
+// Threads in the calling thread's team (1 outside a parallel region and
+// without OpenMP).
+inline int team_size() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
 }  // namespace sandfish

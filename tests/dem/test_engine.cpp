@@ -371,9 +371,10 @@ namespace {
 // 4,096 grains on a cubic lattice 2 % closer than their diameter, with random
 // velocities: every grain in contact from the first step, then spreading
 // (rebuilds) and falling.
-dem::Engine squeezed_engine() {
+dem::Engine squeezed_engine(contact::LawKind law = contact::LawKind::Paper) {
   const double r = 1.5e-3, a = 0.98 * 2 * r;
   dem::EngineParams p;
+  p.law = law;
   p.box = {0.06, 0.06, 0.06};
   p.dt = 2e-6;
   dem::Grains g;
@@ -441,6 +442,57 @@ TEST(Determinism, ForcePassWithATaskAlongsideIsBitIdentical) {
           << "grain " << i << ", " << threads << " threads";  // f and t; not the padding
     EXPECT_GT(h.thermo().contacts, 1000u);
   }
+}
+
+// A force pass that also does the next step's sweep, slab by slab
+// (Engine::presweep_next(), which the run loop asks for on the steps after
+// which nothing reads the grains), moves every grain to the same bits as the
+// plain steps, with floor contacts, rebuilds and either law (the history of
+// Hertz-Mindlin too), on 1 to 3 threads; and the energy account is the same
+// bits. Reading the grains between such a pass and the next step is refused.
+TEST(Determinism, ForcePassThatSweepsIsBitIdentical) {
+  struct Result {
+    std::uint64_t hash;
+    double dissipated, elastic, kinetic;
+    std::uint64_t rebuilds;
+  };
+  auto run = [](contact::LawKind law, int threads, bool sweep) {
+    sandfish::set_threads(threads);
+    dem::Engine e = squeezed_engine(law);
+    double kinetic = 0;
+    for (int s = 1; s <= 600; ++s) {
+      const bool read = s % 50 == 0;  // as the loop's observations
+      if (sweep && !read) e.presweep_next();
+      e.step();
+      EXPECT_EQ(e.preswept(), sweep && !read) << s;
+      if (read) kinetic += e.thermo().kinetic;
+    }
+    sandfish::set_threads(2);
+    const dem::Ledger l = e.ledger();
+    return Result{state_hash(e.grains()), l.dissipated, l.elastic, kinetic, e.rebuilds()};
+  };
+  for (const auto law : {contact::LawKind::Paper, contact::LawKind::HertzMindlin}) {
+    const Result plain = run(law, 1, false);
+    EXPECT_GT(plain.rebuilds, 2u);
+    EXPECT_GT(plain.dissipated, 0);
+    for (int threads : {1, 2, 3}) {
+      const Result swept = run(law, threads, true);
+      EXPECT_EQ(swept.hash, plain.hash) << threads << " threads";
+      EXPECT_EQ(swept.rebuilds, plain.rebuilds);
+      for (const auto& [a, b] : {std::pair{swept.dissipated, plain.dissipated},
+                                 {swept.elastic, plain.elastic},
+                                 {swept.kinetic, plain.kinetic}})
+        EXPECT_EQ(std::memcmp(&a, &b, sizeof(double)), 0) << threads << " threads";
+    }
+  }
+  dem::Engine e = squeezed_engine();
+  e.step();
+  e.presweep_next();
+  e.step();
+  EXPECT_THROW(e.grains(), std::logic_error);
+  EXPECT_THROW(e.thermo(), std::logic_error);
+  e.step();  // the next step's pass, plain: readable again
+  EXPECT_GT(e.thermo().contacts, 1000u);
 }
 
 // An active region that holds every grain changes nothing, bit for bit, while

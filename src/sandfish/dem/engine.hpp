@@ -168,6 +168,16 @@ class Engine {
   // Second half-kick (deferred to the next begin_step() or the next read of
   // the grains); advances time.
   void finish_step();
+  // Lets the next force pass also do the next step's sweep (both half-kicks
+  // and the drift), each slab's grains as soon as their forces are complete,
+  // while their records are in cache (pair_kernel.cpp): the same operations
+  // in the same order, so the same bits. Only without an active region or a
+  // task alongside. From that pass until the next begin_step() the grains are
+  // between two steps (preswept()), and reading them is a logic error: the
+  // caller asks only when nothing will read them before the next step (the
+  // run loop: run/loop.cpp). Used once, by the next force pass.
+  void presweep_next() { presweep_next_ = true; }
+  bool preswept() const { return preswept_; }
 
   // Both apply a deferred half-kick first (finish_step()), so the velocities
   // are those of time().
@@ -313,12 +323,24 @@ class Engine {
   double tracked_energy() const;
   // The grain pairs, with `alongside` (or null) run by one thread of the
   // team; it must not throw (compute_forces(alongside) wraps it).
-  void pair_forces(const std::function<void()>* alongside);
+  // With presweep, the pass also computes the wall contacts and does the
+  // next step's sweep, slab by slab (presweep_next()).
+  void pair_forces(const std::function<void()>* alongside, bool presweep);
   void wall_forces();
   template <typename Law>
-  void pair_forces_with(const Law& law, const std::function<void()>* alongside);
+  void pair_forces_with(const Law& law, const Law& wall_law, const std::function<void()>* alongside,
+                        bool presweep);
   template <typename Law>
   void wall_forces_with(const Law& law);
+  // The wall contacts of near-wall grain near_wall_[q] into its wrench and
+  // wall_sums_[q]; the sums of every near-wall grain, in list order.
+  template <typename Law>
+  void wall_one(const Law& law, std::int64_t q);
+  void sum_walls();
+  // The sweep in the records of grains [i0, i1): the deferred half-kick if
+  // pending, this step's half-kick, the drift, the wrench set to the weight;
+  // returns their largest squared displacement since the last rebuild (moved2()).
+  double sweep_records(std::int64_t i0, std::int64_t i1, bool pending);
   // Contact history (laws with memory, contact/laws.hpp): per list entry and
   // per near-wall grain and wall (5 q + w), as committed by the last step
   // (hist_) and as this force pass leaves it (hist_next_); finish_step()
@@ -380,6 +402,13 @@ class Engine {
   bool full_pack_ = true;      // frozen grains' packed copies are stale
   bool kick_pending_ = false;  // finish_step()'s half-kick not yet applied
   bool packed_ = false;        // begin_step() packed the moving grains: pack() only clears the halo
+  bool presweep_next_ = false;  // presweep_next() asked for the next force pass
+  bool preswept_ = false;       // the last force pass did the next step's sweep
+  double presweep_maxd2_ = 0;   // and its grains' largest squared displacement (moved2())
+  // Per slab, in a pass that sweeps: its grains' largest moved2(), and the
+  // time of its wall contacts and of its sweep (for the phases).
+  std::vector<double> slab_maxd2_, slab_wall_s_, slab_sweep_s_;
+  std::vector<std::uint32_t> wall_slab_;  // slab s's near-wall grains: near_wall_[wall_slab_[s] ..)
   // Per-slab sums from the last force pass (summed in slab order: deterministic).
   std::vector<double> slab_elastic_, slab_overlap_, slab_dissipation_;
   std::vector<std::size_t> slab_contacts_;

@@ -1,8 +1,10 @@
 // Velocity Verlet: the packed copies the force kernels read, the half-kicks
 // (the second deferred into the next sweep) and the drift.
 #include <exception>
+#include <stdexcept>
 
 #include "sandfish/dem/engine_detail.hpp"
+#include "sandfish/parallel.hpp"
 #include "sandfish/wall_clock.hpp"
 
 namespace sandfish::dem {
@@ -95,9 +97,56 @@ inline double Engine::moved2(std::int64_t i, double x, double y, double z) const
   return d2 == d2 ? d2 : HUGE_VAL;
 }
 
+// One compiled body for begin_step()'s sweep of every grain and the force
+// pass that sweeps (pair_kernel.cpp): not inlined, so that both round alike
+// by construction.
+__attribute__((noinline)) double Engine::sweep_records(std::int64_t i0, std::int64_t i1,
+                                                       bool pending) {
+  const double h = 0.5 * p_.dt, dt = p_.dt;
+  const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
+  double maxd2 = 0;
+  for (std::int64_t i = i0; i < i1; ++i) {
+    const double im = inv_mass[i], ii = inv_inertia[i];
+    Wrench& w = wrench[i];
+    Motion& v = mot_[i];
+    Sphere& x = sph_[i];
+    for (int k = pending ? 0 : 1; k < 2; ++k) {
+      v.vx = mul_add(h * w.f[0], im, v.vx);
+      v.vy = mul_add(h * w.f[1], im, v.vy);
+      v.vz = mul_add(h * w.f[2], im, v.vz);
+      v.wx = mul_add(h * w.t[0], ii, v.wx);
+      v.wy = mul_add(h * w.t[1], ii, v.wy);
+      v.wz = mul_add(h * w.t[2], ii, v.wz);
+    }
+    x.x = mul_add(dt, v.vx, x.x);
+    x.y = mul_add(dt, v.vy, x.y);
+    x.z = mul_add(dt, v.vz, x.z);
+    maxd2 = std::max(maxd2, moved2(i, x.x, x.y, x.z));
+    const double m = v.m;
+    w = Wrench{{m * gx, m * gy, m * gz}, {0, 0, 0}};
+  }
+  return maxd2;
+}
+
 void Engine::begin_step() {
-  // Velocity Verlet needs F(t) for the first half-kick.
-  if (!forces_valid_) compute_forces();
+  if (preswept_) {
+    // The last force pass swept the grains already (presweep_next()).
+    preswept_ = false;
+    const double t1 = wall_seconds();
+    if (dirty_ || presweep_maxd2_ > 0.25 * p_.skin * p_.skin) {
+      rebuild();
+      times_.neighbor += wall_seconds() - t1;
+    }
+    return;
+  }
+  // Velocity Verlet needs F(t) for the first half-kick (a pass that sweeps,
+  // if asked for, is the next one: this step's).
+  if (!forces_valid_) {
+    const bool ask = presweep_next_;
+    presweep_next_ = false;
+    compute_forces();
+    presweep_next_ = ask;
+  }
   const double t0 = wall_seconds();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt, dt = p_.dt;
@@ -112,17 +161,27 @@ void Engine::begin_step() {
   // The last step's second half-kick, if deferred, then this step's first.
   const bool pending = kick_pending_;
   kick_pending_ = false;
-  if (fuse && rec_valid_) {
-    // The records hold every grain's state: kick and drift the active grains
-    // there, read and written in place (motion and wrench one line each,
-    // sphere half a line), and leave g_ to sync_soa(). The same operations on
-    // the same values as below, so the same bits. (424 -> about 360 bytes a
-    // grain-step: docs/benchmark.md.)
+  if (fuse && rec_valid_ && all) {
+    // The records hold every grain's state: kick and drift them there, read
+    // and written in place (motion and wrench one line each, sphere half a
+    // line), and leave g_ to sync_soa(). The same operations on the same
+    // values as below, so the same bits. (424 -> about 360 bytes a
+    // grain-step: docs/benchmark.md.) Each thread its share, as a static
+    // schedule would cut it.
+#pragma omp parallel if (na >= kParallelMin) reduction(max : maxd2)
+    {
+      const std::int64_t nt = team_size(), t = thread_num();
+      const std::int64_t q0 = na * t / nt, q1 = na * (t + 1) / nt;
+      maxd2 = std::max(maxd2, sweep_records(q0, q1, pending));
+    }
+    soa_stale_ = true;
+  } else if (fuse && rec_valid_) {
+    // The same in an active region, grain by grain of the active list.
     const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
 #pragma omp parallel for schedule(static) if (na >= kParallelMin) reduction(max : maxd2)
     for (std::int64_t q = 0; q < na; ++q) {
-      const std::int64_t i = all ? q : idx[q];
-      if (!all && q + kSweepAhead < na) {
+      const std::int64_t i = idx[q];
+      if (q + kSweepAhead < na) {
         // The active grains lie in short runs (about 2,250 of 18 grains in
         // a paper swim), too short for the hardware prefetchers: fetch the
         // lines of the grain kSweepAhead places on (docs/benchmark.md).
@@ -204,19 +263,61 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
     };
   const double t0 = wall_seconds();
   pack();  // also sets the wrenches to the weight
-  pair_forces(task ? &task : nullptr);
-  const double t1 = wall_seconds();
-  times_.pair += t1 - t0 - task_s;
+  // The next step's sweep in this pass (presweep_next()): every grain's
+  // records current, no deferred kick, no region, no task.
+  const bool presweep = presweep_next_ && !task && !region_ && rec_valid_ && !kick_pending_ &&
+                        !full_pack_ && sph_.size() == g_.size();
+  presweep_next_ = false;
   wall_elastic_ = wall_dissipation_ = 0;
-  if (p_.walls) wall_forces();
+  if (presweep) {
+    wall_sums_.resize(p_.walls ? near_wall_.size() : 0);
+    const std::size_t ns = slab_start_.size() - 1;
+    slab_maxd2_.assign(ns, 0.0);
+    slab_wall_s_.assign(ns, 0.0);
+    slab_sweep_s_.assign(ns, 0.0);
+  }
+  pair_forces(task ? &task : nullptr, presweep);
+  const double t1 = wall_seconds();
+  double inside = 0;  // the pass's wall contacts and sweep, moved to their phases
+  if (presweep) {
+    double wall_s = 0, sweep_s = 0;
+    presweep_maxd2_ = 0;
+    for (std::size_t s = 0; s < slab_maxd2_.size(); ++s) {
+      presweep_maxd2_ = std::max(presweep_maxd2_, slab_maxd2_[s]);
+      wall_s += slab_wall_s_[s];
+      sweep_s += slab_sweep_s_[s];
+    }
+    // Thread-seconds, as the pass's share of wall time on its team.
+    const double share = 1.0 / std::max(1, max_threads());
+    times_.wall += wall_s * share;
+    times_.integrate += sweep_s * share;
+    inside = (wall_s + sweep_s) * share;
+    if (p_.walls) sum_walls();
+  }
+  times_.pair += t1 - t0 - task_s - inside;
+  if (p_.walls && !presweep) wall_forces();
   ext_power_ = ext_dissipation_ = ext_elastic_ = 0;
   times_.wall += wall_seconds() - t1;
-  forces_valid_ = true;
+  if (presweep) {
+    // The grains are now between this step and the next (preswept()): the
+    // records hold their new state, g_ lags, the next begin_step() only
+    // checks for a rebuild, and finish_step() defers no kick.
+    preswept_ = true;
+    soa_stale_ = true;
+    packed_ = true;
+    forces_valid_ = false;
+  } else {
+    forces_valid_ = true;
+  }
   if (failed) std::rethrow_exception(failed);
   return task_s;
 }
 
 void Engine::sync_soa() const {
+  if (preswept_)
+    throw std::logic_error(
+        "the grains were read between a force pass that swept them and the next step "
+        "(Engine::presweep_next)");
   if (!soa_stale_) return;
   // Logically const: g_ catches up with the records, the state is the same.
   auto* self = const_cast<Engine*>(this);
@@ -263,7 +364,7 @@ void Engine::finish_step() {
   // The second half-kick is deferred: the next begin_step() applies it in the
   // same sweep as its own (the same two roundings, one pass over memory), and
   // anything that reads the grains before then gets it first (apply_pending_kick()).
-  kick_pending_ = true;
+  kick_pending_ = !preswept_;
   // The energy account: the powers of this step's force pass over the step.
   double diss = wall_dissipation_ + ext_dissipation_;
   for (const double d : slab_dissipation_) diss += d;

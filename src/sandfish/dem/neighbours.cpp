@@ -188,6 +188,12 @@ void Engine::rebuild() {
         p_.box[1] - g_.y[i] < reach)
       near_wall_.push_back(static_cast<std::uint32_t>(i));
   }
+  // Each slab's near-wall grains, for a force pass that sweeps (near_wall_ is in grain order).
+  wall_slab_.resize(slab_start_.size());
+  for (std::size_t s = 0; s < slab_start_.size(); ++s)
+    wall_slab_[s] = static_cast<std::uint32_t>(
+        std::lower_bound(near_wall_.begin(), near_wall_.end(), slab_start_[s]) -
+        near_wall_.begin());
   owner_.resize(nbr_.size());
 #pragma omp parallel for schedule(static) if (nt > 1) num_threads(nt)
   for (std::int64_t q = 0; q < no; ++q) {

@@ -6,6 +6,7 @@
 #include "sandfish/contact/laws.hpp"
 #include "sandfish/dem/engine_detail.hpp"
 #include "sandfish/parallel.hpp"
+#include "sandfish/wall_clock.hpp"
 
 namespace sandfish::dem {
 using detail::kParallelMin;
@@ -172,13 +173,16 @@ void Engine::for_each_contact_impl(
   compute_forces();  // restore the force pass of the current state
 }
 
-void Engine::pair_forces(const std::function<void()>* alongside) {
-  contact::with_law(p_.material(p_.mu_pp),
-                    [&](const auto& law) { pair_forces_with(law, alongside); });
+void Engine::pair_forces(const std::function<void()>* alongside, bool presweep) {
+  contact::with_law(p_.material(p_.mu_pp), [&](const auto& law) {
+    const std::decay_t<decltype(law)> wall_law(p_.material(p_.mu_pw));
+    pair_forces_with(law, wall_law, alongside, presweep);
+  });
 }
 
 template <typename Law>
-void Engine::pair_forces_with(const Law& law, const std::function<void()>* alongside) {
+void Engine::pair_forces_with(const Law& law, const Law& wall_law,
+                              const std::function<void()>* alongside, bool presweep) {
   constexpr bool kHistory = Law::kHistory;
   const Sphere* sph = sph_.data();
   const Motion* mot = mot_.data();
@@ -423,13 +427,35 @@ void Engine::pair_forces_with(const Law& law, const std::function<void()>* along
   // Odd slab 2 k + 1 waits for slab 2 k and, where there is one, 2 k + 2.
   for (int k = 0; k < nslab / 2; ++k)
     wait[k].store(2 * k + 2 < nslab ? 2 : 1, std::memory_order_relaxed);
+  // A slab whose grains have every pair contribution of the pass: after the
+  // slab itself, if odd, or slab 0; after the odd slab before it, if even.
+  // Nothing in the pass reads them again, so a pass that sweeps adds their
+  // wall contacts (in the order of the wall pass: after every pair) and moves
+  // them to the next step (presweep_next()).
+  const bool walls = p_.walls;
+  auto complete = [&](int s) {
+    if (!presweep) return;
+    const double t0 = wall_seconds();
+    if (walls)
+      for (std::uint32_t q = wall_slab_[s]; q < wall_slab_[s + 1]; ++q) wall_one(wall_law, q);
+    const double t1 = wall_seconds();
+    slab_maxd2_[s] = sweep_records(slab_start_[s], slab_start_[s + 1], true);
+    slab_wall_s_[s] = t1 - t0;
+    slab_sweep_s_[s] = wall_seconds() - t1;
+  };
+  auto odd = [&](int s) {
+    slab(s);
+    complete(s);
+    if (s + 1 < nslab) complete(s + 1);
+  };
   auto even = [&](int k) {
     if (taken[k].exchange(1, std::memory_order_relaxed)) return;
     slab(2 * k);
+    if (k == 0) complete(0);
     // The neighbour that completes an odd slab's wait runs it; acq_rel: it
     // then sees the other neighbour's sums.
-    if (k > 0 && wait[k - 1].fetch_sub(1, std::memory_order_acq_rel) == 1) slab(2 * k - 1);
-    if (k < nslab / 2 && wait[k].fetch_sub(1, std::memory_order_acq_rel) == 1) slab(2 * k + 1);
+    if (k > 0 && wait[k - 1].fetch_sub(1, std::memory_order_acq_rel) == 1) odd(2 * k - 1);
+    if (k < nslab / 2 && wait[k].fetch_sub(1, std::memory_order_acq_rel) == 1) odd(2 * k + 1);
   };
   auto work = [&](int t) {
     for (int k = cut[t]; k < cut[t + 1]; ++k) even(k);

@@ -52,10 +52,12 @@ void Loop::run_until(double t_end) {
   const std::uint64_t s0 = steps();
   try {
     while (time() < t_end - 0.5 * dt_) {
-      if (body_)
+      if (body_) {
         body_->step(engine_);
-      else
+      } else {
+        if (quiet_next(t_end)) engine_->presweep_next();
         engine_->step();
+      }
       after_step();
     }
   } catch (const InstabilityError& e) {
@@ -70,17 +72,45 @@ void Loop::run_until(double t_end) {
   loop_steps_ += steps() - s0;
 }
 
+bool Loop::reads_after(std::int64_t step) const {
+  return step % n_obs_ == 0 || step % n_thermo_ == 0 ||
+         (engine_ && snapshots_ && n_snap_ > 0 && step % n_snap_ == 0);
+}
+
+bool Loop::checkpoint_due(double now) const {
+  return s_.output.checkpoint_interval > 0 &&
+         now - last_checkpoint_ > s_.output.checkpoint_interval;
+}
+
+bool Loop::quiet_next(double t_end) const {
+  // The engine's force pass may move the grains on to the next step
+  // (Engine::presweep_next()) when nothing reads them after this step: no
+  // observation, thermo line or snapshot, another step to come (with a step
+  // to spare against rounding of the clock), and nothing waiting that reads
+  // them (a checkpoint, Ctrl-C, an overlap for the guards). What becomes due
+  // during the step waits for the next, which is then not quiet.
+  const auto next = static_cast<std::int64_t>(steps()) + 1;
+  return engine_ && !body_ && !reads_after(next) && time() + 2 * dt_ < t_end - 0.5 * dt_ &&
+         !checkpoint_due(wall_seconds()) && !interrupted() &&
+         !(interrupt_after_ > 0 && steps() + 1 == interrupt_after_) &&
+         engine_->last_max_overlap() <= Guards::kMaxOverlap;
+}
+
 void Loop::after_step() {
   const auto step = static_cast<std::int64_t>(steps());
   const double t0 = wall_seconds();
+  // Between a force pass that swept the grains and the next step nothing may
+  // read them (quiet_next()); what fell due waits for the next step.
+  const bool between = engine_ && engine_->preswept();
   if (engine_ && step % n_obs_ == 0) observe();
   // Every step, what costs nothing: an overlap beyond the guard's bound
   // stops the run at once (the guards proper run on observation).
-  if (engine_ && engine_->last_max_overlap() > Guards::kMaxOverlap) guard(engine_->thermo());
+  if (engine_ && !between && engine_->last_max_overlap() > Guards::kMaxOverlap)
+    guard(engine_->thermo());
   if (body_ && step % n_obs_ == 0) body_->record(h5_, step, time());
   if (step % n_thermo_ == 0) thermo_line();
   if (engine_ && snapshots_ && n_snap_ > 0 && step % n_snap_ == 0) snapshot();
-  if (s_.output.checkpoint_interval > 0 && t0 - last_checkpoint_ > s_.output.checkpoint_interval) {
+  if (!between && checkpoint_due(t0)) {
     const double c0 = wall_seconds();
     checkpoint();
     last_checkpoint_ = wall_seconds();
@@ -89,7 +119,8 @@ void Loop::after_step() {
   }
   if (engine_) engine_->times_mutable().output += wall_seconds() - t0;
   con_.progress(time(), end_, steps());
-  if (interrupted() || (interrupt_after_ > 0 && steps() == interrupt_after_)) stop_interrupted();
+  if (!between && (interrupted() || (interrupt_after_ > 0 && steps() == interrupt_after_)))
+    stop_interrupted();
 }
 
 void Loop::finish() {

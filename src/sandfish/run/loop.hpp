@@ -127,6 +127,11 @@ class Loop {
 
  private:
   void after_step();
+  // Whether anything reads the grains after `step`, and whether nothing will
+  // after the next one (the engine may then sweep in its force pass).
+  bool reads_after(std::int64_t step) const;
+  bool checkpoint_due(double now) const;
+  bool quiet_next(double t_end) const;
   void observe();
   void thermo_line();
   void snapshot();
