@@ -337,10 +337,12 @@ class Engine {
   template <typename Law>
   void wall_one(const Law& law, std::int64_t q);
   void sum_walls();
-  // The sweep in the records of grains [i0, i1): the deferred half-kick if
-  // pending, this step's half-kick, the drift, the wrench set to the weight;
-  // returns their largest squared displacement since the last rebuild (moved2()).
-  double sweep_records(std::int64_t i0, std::int64_t i1, bool pending);
+  // The sweep in the records of grains q0 .. q1 - 1 (or idx[q0] ..
+  // idx[q1 - 1]): the deferred half-kick if pending, this step's half-kick,
+  // the drift, the wrench set to the weight; returns their largest squared
+  // displacement since the last rebuild (moved2()).
+  double sweep_records(std::int64_t q0, std::int64_t q1, bool pending,
+                       const std::uint32_t* idx = nullptr);
   // Contact history (laws with memory, contact/laws.hpp): per list entry and
   // per near-wall grain and wall (5 q + w), as committed by the last step
   // (hist_) and as this force pass leaves it (hist_next_); finish_step()

@@ -97,15 +97,29 @@ inline double Engine::moved2(std::int64_t i, double x, double y, double z) const
   return d2 == d2 ? d2 : HUGE_VAL;
 }
 
-// One compiled body for begin_step()'s sweep of every grain and the force
-// pass that sweeps (pair_kernel.cpp): not inlined, so that both round alike
-// by construction.
-__attribute__((noinline)) double Engine::sweep_records(std::int64_t i0, std::int64_t i1,
-                                                       bool pending) {
+// One compiled body for begin_step()'s sweep and the force pass that sweeps
+// (pair_kernel.cpp): not inlined, so that both round alike by construction.
+__attribute__((noinline)) double Engine::sweep_records(std::int64_t q0, std::int64_t q1,
+                                                       bool pending, const std::uint32_t* idx) {
   const double h = 0.5 * p_.dt, dt = p_.dt;
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
   double maxd2 = 0;
-  for (std::int64_t i = i0; i < i1; ++i) {
+  for (std::int64_t q = q0; q < q1; ++q) {
+    const std::int64_t i = idx ? idx[q] : q;
+    if (idx && q + kSweepAhead < q1) {
+      // The active grains lie in short runs (about 2,250 of 18 grains in a
+      // paper swim), too short for the hardware prefetchers: fetch the lines
+      // of the grain kSweepAhead places on (docs/benchmark.md).
+      const std::uint32_t j = idx[q + kSweepAhead];
+      __builtin_prefetch(&sph_[j], 1, 3);
+      __builtin_prefetch(&mot_[j], 1, 3);
+      __builtin_prefetch(&wrench[j], 1, 3);
+      __builtin_prefetch(&x0_[j], 0, 3);
+      __builtin_prefetch(&y0_[j], 0, 3);
+      __builtin_prefetch(&z0_[j], 0, 3);
+      __builtin_prefetch(&inv_mass[j], 0, 3);
+      __builtin_prefetch(&inv_inertia[j], 0, 3);
+    }
     const double im = inv_mass[i], ii = inv_inertia[i];
     Wrench& w = wrench[i];
     Motion& v = mot_[i];
@@ -161,58 +175,18 @@ void Engine::begin_step() {
   // The last step's second half-kick, if deferred, then this step's first.
   const bool pending = kick_pending_;
   kick_pending_ = false;
-  if (fuse && rec_valid_ && all) {
-    // The records hold every grain's state: kick and drift them there, read
-    // and written in place (motion and wrench one line each, sphere half a
-    // line), and leave g_ to sync_soa(). The same operations on the same
-    // values as below, so the same bits. (424 -> about 360 bytes a
+  if (fuse && rec_valid_) {
+    // The records hold every grain's state: kick and drift the active grains
+    // there, read and written in place (motion and wrench one line each,
+    // sphere half a line), and leave g_ to sync_soa(). The same operations on
+    // the same values as below, so the same bits. (424 -> about 360 bytes a
     // grain-step: docs/benchmark.md.) Each thread its share, as a static
     // schedule would cut it.
 #pragma omp parallel if (na >= kParallelMin) reduction(max : maxd2)
     {
       const std::int64_t nt = team_size(), t = thread_num();
-      const std::int64_t q0 = na * t / nt, q1 = na * (t + 1) / nt;
-      maxd2 = std::max(maxd2, sweep_records(q0, q1, pending));
-    }
-    soa_stale_ = true;
-  } else if (fuse && rec_valid_) {
-    // The same in an active region, grain by grain of the active list.
-    const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
-#pragma omp parallel for schedule(static) if (na >= kParallelMin) reduction(max : maxd2)
-    for (std::int64_t q = 0; q < na; ++q) {
-      const std::int64_t i = idx[q];
-      if (q + kSweepAhead < na) {
-        // The active grains lie in short runs (about 2,250 of 18 grains in
-        // a paper swim), too short for the hardware prefetchers: fetch the
-        // lines of the grain kSweepAhead places on (docs/benchmark.md).
-        const std::uint32_t j = idx[q + kSweepAhead];
-        __builtin_prefetch(&sph_[j], 1, 3);
-        __builtin_prefetch(&mot_[j], 1, 3);
-        __builtin_prefetch(&wrench[j], 1, 3);
-        __builtin_prefetch(&x0_[j], 0, 3);
-        __builtin_prefetch(&y0_[j], 0, 3);
-        __builtin_prefetch(&z0_[j], 0, 3);
-        __builtin_prefetch(&inv_mass[j], 0, 3);
-        __builtin_prefetch(&inv_inertia[j], 0, 3);
-      }
-      const double im = inv_mass[i], ii = inv_inertia[i];
-      Wrench& w = wrench[i];
-      Motion& v = mot_[i];
-      Sphere& x = sph_[i];
-      for (int k = pending ? 0 : 1; k < 2; ++k) {
-        v.vx = mul_add(h * w.f[0], im, v.vx);
-        v.vy = mul_add(h * w.f[1], im, v.vy);
-        v.vz = mul_add(h * w.f[2], im, v.vz);
-        v.wx = mul_add(h * w.t[0], ii, v.wx);
-        v.wy = mul_add(h * w.t[1], ii, v.wy);
-        v.wz = mul_add(h * w.t[2], ii, v.wz);
-      }
-      x.x = mul_add(dt, v.vx, x.x);
-      x.y = mul_add(dt, v.vy, x.y);
-      x.z = mul_add(dt, v.vz, x.z);
-      maxd2 = std::max(maxd2, moved2(i, x.x, x.y, x.z));
-      const double m = v.m;
-      w = Wrench{{m * gx, m * gy, m * gz}, {0, 0, 0}};
+      maxd2 = std::max(maxd2,
+                       sweep_records(na * t / nt, na * (t + 1) / nt, pending, all ? nullptr : idx));
     }
     soa_stale_ = true;
   } else {
