@@ -10,6 +10,12 @@ sandfish_tools.paired_ratio). 300 steps at the benchmark's time step, no
 output but the summary.
 
 usage: /usr/bin/python3 scripts/bench_ab.py BED.h5 EXE [EXE ...] [--threads 2] [--rounds 3]
+       /usr/bin/python3 scripts/bench_ab.py SCENE.yaml EXE [EXE ...] [--threads 2] [--rounds 3]
+
+Given a scene file instead of a bed, each round runs that scene as it stands
+(its own duration and outputs; checkpoints off) with every executable, e.g.
+a bed preparation: scenes/bed_paper_fast.yaml@container.size=[0.117,0.05,0.1]
+for a ninth of its floor. ns per grain-step then counts the grains at the end.
 
 An EXE may carry scene overrides after an @, comma-separated, to time one
 build in two settings, e.g. build/sandfish@material.contact_law=hertz_mindlin.
@@ -28,6 +34,19 @@ import sandfish_tools as sf  # noqa: E402
 DT = 2.42674763157e-06  # bench_dem.py's dt for the paper's grains: t_contact / 50
 
 
+def split_sets(text):
+    """Comma-separated overrides, a comma inside [...] kept: a=[1,2],b=3."""
+    out, depth, cur = [], 0, ""
+    for ch in text:
+        depth += (ch == "[") - (ch == "]")
+        if ch == "," and depth == 0:
+            out.append(cur)
+            cur = ""
+        else:
+            cur += ch
+    return [x for x in out + [cur] if x]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("bed")
@@ -39,9 +58,10 @@ def main():
     best = {}
     host = {}
     rounds = {}  # every round's row of each executable, for the paired ratios
+    given = a.bed.endswith((".yaml", ".yml"))
     with tempfile.TemporaryDirectory() as work:
-        scene = os.path.join(work, "scene.yaml")
-        with open(scene, "w") as f:
+        scene = os.path.abspath(a.bed) if given else os.path.join(work, "scene.yaml")
+        with open(os.devnull if given else scene, "w") as f:
             f.write(f"kind: grains\nthreads: {a.threads}\n"
                     f"time: {{duration: {a.steps * DT:.12g}, dt: {DT:.12g}}}\n"
                     f"bed: {{file: {os.path.abspath(a.bed)}}}\n"
@@ -51,8 +71,9 @@ def main():
                 out = os.path.join(work, f"run{k}")
                 exe, _, sets = entry.partition("@")
                 try:
-                    s = sf.run(scene, out, sets=[x for x in sets.split(",") if x],
-                               sandfish=exe).summary
+                    extra = ["output.checkpoint_interval=0"] if given else []
+                    s = sf.run(scene, out, sets=extra + split_sets(sets),
+                               threads=a.threads if given else None, sandfish=exe).summary
                 except sf.RunFailed as e:
                     sys.exit(f"{exe} failed:\n{e.tail}")
                 perf, scale = s["performance"], 1e9 / (s["grains"] * s["time"]["steps"])
@@ -62,7 +83,8 @@ def main():
                 rounds.setdefault(k, []).append(row)
                 if k not in best or row["total"] < best[k]["total"]:
                     best[k] = row
-    print(f"ns per grain-step, fastest of {a.rounds} rounds, {a.threads} threads, {a.steps} steps")
+    what = f"{a.bed} as it stands" if given else f"{a.steps} steps"
+    print(f"ns per grain-step, fastest of {a.rounds} rounds, {a.threads} threads, {what}")
     cpus = sorted({c for c, _ in host.values()})
     print("host: " + ", ".join(cpus) + " (pair kernel: " +
           ", ".join(f"{a.exe[k]} {isa}" for k, (_, isa) in sorted(host.items())) + ")")
