@@ -491,6 +491,7 @@ TEST(Determinism, ForcePassThatSweepsIsBitIdentical) {
   e.step();
   EXPECT_THROW(e.grains(), std::logic_error);
   EXPECT_THROW(e.thermo(), std::logic_error);
+  EXPECT_THROW(e.compute_forces(), std::logic_error);
   e.step();  // the next step's pass, plain: readable again
   EXPECT_GT(e.thermo().contacts, 1000u);
 }

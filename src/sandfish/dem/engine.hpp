@@ -378,6 +378,7 @@ class Engine {
   mutable bool rec_valid_ = false;  // sph_ and mot_ hold every grain's current state
   mutable bool soa_stale_ = false;  // the active grains' x, v, w in g_ lag the records
   void sync_soa() const;            // copies them back (applied before any reader of g_)
+  void refuse_if_preswept() const;  // a read or a force pass while preswept(): std::logic_error
   // Neighbour data.
   std::vector<double> x0_, y0_, z0_;            // positions at last build
   std::vector<std::uint32_t> nbr_start_, nbr_;  // CSR half list

@@ -38,6 +38,7 @@ inline void Engine::pack_one(std::int64_t i) {
 }
 
 void Engine::pack() {
+  refuse_if_preswept();  // the records hold the next step's state
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
   if (!packed_) {
@@ -287,11 +288,15 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
   return task_s;
 }
 
-void Engine::sync_soa() const {
+void Engine::refuse_if_preswept() const {
   if (preswept_)
     throw std::logic_error(
-        "the grains were read between a force pass that swept them and the next step "
-        "(Engine::presweep_next)");
+        "the grains were read, or their forces computed, between a force pass that swept them "
+        "and the next step (Engine::presweep_next)");
+}
+
+void Engine::sync_soa() const {
+  refuse_if_preswept();
   if (!soa_stale_) return;
   // Logically const: g_ catches up with the records, the state is the same.
   auto* self = const_cast<Engine*>(this);
