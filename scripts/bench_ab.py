@@ -60,12 +60,16 @@ def main():
     rounds = {}  # every round's row of each executable, for the paired ratios
     given = a.bed.endswith((".yaml", ".yml"))
     with tempfile.TemporaryDirectory() as work:
-        scene = os.path.abspath(a.bed) if given else os.path.join(work, "scene.yaml")
-        with open(os.devnull if given else scene, "w") as f:
-            f.write(f"kind: grains\nthreads: {a.threads}\n"
-                    f"time: {{duration: {a.steps * DT:.12g}, dt: {DT:.12g}}}\n"
-                    f"bed: {{file: {os.path.abspath(a.bed)}}}\n"
-                    "output: {thermo_interval: 1000, observables_interval: 1000, checkpoint_interval: 0}\n")
+        if given:
+            scene = os.path.abspath(a.bed)
+        else:
+            scene = os.path.join(work, "scene.yaml")
+            with open(scene, "w") as f:
+                f.write(f"kind: grains\nthreads: {a.threads}\n"
+                        f"time: {{duration: {a.steps * DT:.12g}, dt: {DT:.12g}}}\n"
+                        f"bed: {{file: {os.path.abspath(a.bed)}}}\n"
+                        "output: {thermo_interval: 1000, observables_interval: 1000, "
+                        "checkpoint_interval: 0}\n")
         for r in range(a.rounds):
             for k, entry in sf.round_order(enumerate(a.exe), r):
                 out = os.path.join(work, f"run{k}")

@@ -326,6 +326,7 @@ class Engine {
   // With presweep, the pass also computes the wall contacts and does the
   // next step's sweep, slab by slab (presweep_next()).
   void pair_forces(const std::function<void()>* alongside, bool presweep);
+  int pass_threads() const;  // the threads the pair pass runs on (1 below kParallelMin grains)
   void wall_forces();
   template <typename Law>
   void pair_forces_with(const Law& law, const Law& wall_law, const std::function<void()>* alongside,

@@ -263,7 +263,7 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
       sweep_s += slab_sweep_s_[s];
     }
     // Thread-seconds, as the pass's share of wall time on its team.
-    const double share = 1.0 / std::max(1, max_threads());
+    const double share = 1.0 / pass_threads();
     times_.wall += wall_s * share;
     times_.integrate += sweep_s * share;
     inside = (wall_s + sweep_s) * share;

@@ -173,6 +173,10 @@ void Engine::for_each_contact_impl(
   compute_forces();  // restore the force pass of the current state
 }
 
+int Engine::pass_threads() const {
+  return static_cast<std::int64_t>(g_.size()) >= kParallelMin ? max_threads() : 1;
+}
+
 void Engine::pair_forces(const std::function<void()>* alongside, bool presweep) {
   contact::with_law(p_.material(p_.mu_pp), [&](const auto& law) {
     const std::decay_t<decltype(law)> wall_law(p_.material(p_.mu_pw));
@@ -402,8 +406,8 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
   // (integrator.cpp, a static schedule over the same grains in the same order)
   // moves, and finds their records in its own cache (measured 7.5 -> 3.5 ns
   // per grain-step for that sweep on 2 threads: docs/benchmark.md).
-  const bool threads = static_cast<std::int64_t>(g_.size()) >= kParallelMin && max_threads() > 1;
-  const int runs = threads ? max_threads() : 1;
+  const int runs = pass_threads();
+  const bool threads = runs > 1;
   const int nev = (nslab + 1) / 2;  // even slab 2 k, k in [0, nev)
   std::vector<int> cut(runs + 1);   // run r: even slabs 2 k, k in [cut[r], cut[r + 1])
   {
