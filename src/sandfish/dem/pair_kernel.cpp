@@ -68,18 +68,29 @@ inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
   static_assert(kFields <= kStride && (kStride == 4 || kStride == 8));
   int q = 0;
 #if defined(__AVX512F__)
+  // Four doubles of eight records at a time: two records to a vector (the
+  // second inserted into its upper half), then two shuffle stages instead of
+  // three: 12 shuffles for four fields of eight records, not 24. (A masked
+  // broadcast for the second record, a load, measured the same.)
+  const __m512i lo = _mm512_set_epi64(13, 9, 12, 8, 5, 1, 4, 0);
+  const __m512i hi = _mm512_set_epi64(15, 11, 14, 10, 7, 3, 6, 2);
   for (; q + 8 <= n; q += 8) {
-    __m512d r[8], w[8];
-    for (int l = 0; l < 8; ++l) {
-      const double* p = rec + static_cast<std::size_t>(idx[q + l]) * kStride;
-      // A 4-double record fills the low half; the high half is never read.
-      if constexpr (kStride == 8)
-        r[l] = _mm512_load_pd(p);
-      else
-        r[l] = _mm512_zextpd256_pd512(_mm256_load_pd(p));
+    const double* p[8];
+    for (int l = 0; l < 8; ++l) p[l] = rec + static_cast<std::size_t>(idx[q + l]) * kStride;
+    for (int h = 0; h < kFields; h += 4) {
+      __m512d r[4];
+      // r[l] = (record 2 l, record 2 l + 1), fields h .. h + 3.
+      for (int l = 0; l < 4; ++l)
+        r[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(p[2 * l] + h)),
+                                  _mm256_load_pd(p[2 * l + 1] + h), 1);
+      // u0 = (0.0, 2.0, 0.2, 2.2, 1.0, 3.0, 1.2, 3.2) (record.field), u1 the odd
+      // fields; v0, v1 the same for records 4..7.
+      const __m512d u0 = _mm512_unpacklo_pd(r[0], r[1]), u1 = _mm512_unpackhi_pd(r[0], r[1]);
+      const __m512d v0 = _mm512_unpacklo_pd(r[2], r[3]), v1 = _mm512_unpackhi_pd(r[2], r[3]);
+      const __m512d w[4] = {_mm512_permutex2var_pd(u0, lo, v0), _mm512_permutex2var_pd(u1, lo, v1),
+                            _mm512_permutex2var_pd(u0, hi, v0), _mm512_permutex2var_pd(u1, hi, v1)};
+      for (int k = 0; k < 4 && h + k < kFields; ++k) _mm512_store_pd(&col[h + k][q], w[k]);
     }
-    transpose8(r, w);
-    for (int k = 0; k < kFields; ++k) _mm512_store_pd(&col[k][q], w[k]);
   }
 #elif defined(__AVX__)
   // Four records at a time, each 4-double half transposed on its own.
@@ -300,6 +311,16 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
           for (int l = 0; l < 8; ++l) rec[q8][l] = col[l][q8];
         const __m512d minus = _mm512_set1_pd(-1.0), plus = _mm512_set1_pd(1.0);
         constexpr __mmask8 kTorque = 0x38, kUsed = 0x3f;
+        // Grain i's wrench is held in a register while its pairs follow one
+        // another (a list is grouped by its first grain, and j > i: no pair
+        // after i's adds to i). Through memory, each of its adds had waited
+        // for the store of the one before (docs/benchmark.md). It is still
+        // stored after every add, so memory holds it when i changes; the load
+        // for a new i is taken from a line never written where i is the same,
+        // so it waits on no store. The same adds in the same order.
+        alignas(64) static const double kUnread[8] = {};
+        __m512d acc = _mm512_setzero_pd();
+        std::uint32_t held = ~0u;
         for (int t = 0; t < nt; ++t) {
           const int q = touch[t];
           const __m512d R = _mm512_load_pd(rec[q]);
@@ -307,8 +328,17 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
               kUsed, _mm512_mask_blend_pd(kTorque, minus, _mm512_set1_pd(rec[q][6])));
           const __m512d Aj = _mm512_maskz_mov_pd(
               kUsed, _mm512_mask_blend_pd(kTorque, plus, _mm512_set1_pd(rec[q][7])));
-          double* wi = W[oc[q]].f;
-          _mm512_store_pd(wi, _mm512_fnmadd_pd(Ai, R, _mm512_load_pd(wi)));
+          const std::uint32_t i = oc[q];
+          double* wi = W[i].f;
+          // Select the address by a mask, not a branch (which mispredicts).
+          const std::uintptr_t same = -static_cast<std::uintptr_t>(i == held);
+          const double* from =
+              reinterpret_cast<const double*>((same & reinterpret_cast<std::uintptr_t>(kUnread)) |
+                                              (~same & reinterpret_cast<std::uintptr_t>(wi)));
+          acc = _mm512_mask_mov_pd(_mm512_load_pd(from), static_cast<__mmask8>(same), acc);
+          acc = _mm512_fnmadd_pd(Ai, R, acc);
+          _mm512_store_pd(wi, acc);
+          held = i;
           double* wj = W[nc[q]].f;
           _mm512_store_pd(wj, _mm512_fnmadd_pd(Aj, R, _mm512_load_pd(wj)));
           elastic += be[q];
