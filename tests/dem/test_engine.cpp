@@ -496,6 +496,54 @@ TEST(Determinism, ForcePassThatSweepsIsBitIdentical) {
   EXPECT_GT(e.thermo().contacts, 1000u);
 }
 
+// begin_step() leaves its sweep to the force pass, which sweeps each slab
+// just before the pairs that read it, and does the pass again after a
+// rebuild when the drift calls for one. That moves every grain to the same
+// bits as begin_step()'s own sweep (which runs when something reads the
+// grains in between), with and without an active region and a task
+// alongside (run once a step, also in a step that rebuilds), for either law,
+// on 1 to 3 threads; the rebuilds and the energy account are the same too.
+TEST(Determinism, SweepInTheForcePassIsBitIdentical) {
+  struct Result {
+    std::uint64_t hash;
+    double dissipated, exchanged;
+    std::uint64_t rebuilds;
+  };
+  auto run = [](contact::LawKind law, int threads, bool region, bool task, bool read) {
+    sandfish::set_threads(threads);
+    dem::Engine e = squeezed_engine(law);
+    if (region) e.set_active_region(dem::Region{{-1, -1, -1}, {0.03, 1, 1}});
+    int runs = 0;
+    for (int s = 1; s <= 600; ++s) {
+      e.begin_step();
+      if (read) EXPECT_GT(e.grains().size(), 0u);  // begin_step()'s own sweep, now
+      if (task)
+        e.compute_forces([&] { ++runs; });
+      else
+        e.compute_forces();
+      e.finish_step();
+    }
+    EXPECT_EQ(runs, task ? 600 : 0);
+    sandfish::set_threads(2);
+    const dem::Ledger l = e.ledger();
+    return Result{state_hash(e.grains()), l.dissipated, l.exchanged, e.rebuilds()};
+  };
+  for (const auto law : {contact::LawKind::Paper, contact::LawKind::HertzMindlin})
+    for (const bool region : {false, true}) {
+      const Result own = run(law, 1, region, false, true);
+      EXPECT_GT(own.rebuilds, 2u);
+      EXPECT_GT(own.dissipated, 0);
+      for (int threads : {1, 2, 3})
+        for (const bool task : {false, true}) {
+          const Result in = run(law, threads, region, task, false);
+          EXPECT_EQ(in.hash, own.hash) << threads << " threads, region " << region;
+          EXPECT_EQ(in.rebuilds, own.rebuilds);
+          EXPECT_EQ(std::memcmp(&in.dissipated, &own.dissipated, sizeof(double)), 0);
+          EXPECT_EQ(std::memcmp(&in.exchanged, &own.exchanged, sizeof(double)), 0);
+        }
+    }
+}
+
 // An active region that holds every grain changes nothing, bit for bit, while
 // grains pour (many rebuilds, every code path of the region).
 TEST(ActiveRegion, CoveringEveryGrainIsBitIdentical) {

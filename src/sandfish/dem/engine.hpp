@@ -325,12 +325,20 @@ class Engine {
   // team; it must not throw (compute_forces(alongside) wraps it).
   // With presweep, the pass also computes the wall contacts and does the
   // next step's sweep, slab by slab (presweep_next()).
-  void pair_forces(const std::function<void()>* alongside, bool presweep);
+  // With sweep_first (sweep_due_), each even slab 2 k first does this step's
+  // sweep of slabs 2 k and 2 k + 1 (begin_step() left it to the pass).
+  void pair_forces(const std::function<void()>* alongside, bool presweep, bool sweep_first = false);
   int pass_threads() const;  // the threads the pair pass runs on (1 below kParallelMin grains)
   void wall_forces();
   template <typename Law>
   void pair_forces_with(const Law& law, const Law& wall_law, const std::function<void()>* alongside,
-                        bool presweep);
+                        bool presweep, bool sweep_first);
+  // begin_step()'s sweep of the active grains in the records (or of every
+  // grain): with kick_pending_, the deferred half-kick first; then the check
+  // for a rebuild. The sweep a pass did not do (sweep_due_) when something
+  // reads the grains first.
+  void sweep_now();
+  void run_due_sweep() const;
   template <typename Law>
   void wall_forces_with(const Law& law);
   // The wall contacts of near-wall grain near_wall_[q] into its wrench and
@@ -406,6 +414,13 @@ class Engine {
   bool full_pack_ = true;      // frozen grains' packed copies are stale
   bool kick_pending_ = false;  // finish_step()'s half-kick not yet applied
   bool packed_ = false;        // begin_step() packed the moving grains: pack() only clears the halo
+  // begin_step() left its sweep to the force pass (pair_forces' sweep_first),
+  // with the deferred half-kick if sweep_pending_; a reader before that pass
+  // has it done first (run_due_sweep()).
+  mutable bool sweep_due_ = false;
+  bool sweep_pending_ = false;
+  std::vector<std::uint32_t>
+      active_slab_;             // slab s's active grains: active_idx_[active_slab_[s] ..)
   bool presweep_next_ = false;  // presweep_next() asked for the next force pass
   bool preswept_ = false;       // the last force pass did the next step's sweep
   double presweep_maxd2_ = 0;   // and its grains' largest squared displacement (moved2())

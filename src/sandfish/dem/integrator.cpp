@@ -39,6 +39,7 @@ inline void Engine::pack_one(std::int64_t i) {
 
 void Engine::pack() {
   refuse_if_preswept();  // the records hold the next step's state
+  run_due_sweep();       // a caller other than compute_forces(), which takes it into the pass
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double gx = p_.gravity[0], gy = p_.gravity[1], gz = p_.gravity[2];
   if (!packed_) {
@@ -162,6 +163,32 @@ void Engine::begin_step() {
     compute_forces();
     presweep_next_ = ask;
   }
+  // The sweep is left to the force pass, slab by slab just before the pairs
+  // that read it, when it would be done in the records (below) and the pass
+  // is not asked to do the next step's too (presweep_next()): the same
+  // operations on the same values. If the drift then calls for a rebuild,
+  // the pass is done again after it (compute_forces()).
+  if (!dirty_ && !full_pack_ && sph_.size() == g_.size() && rec_valid_ && !presweep_next_ &&
+      slab_start_.size() > 1) {
+    sweep_due_ = true;
+    sweep_pending_ = kick_pending_;
+    kick_pending_ = false;
+    packed_ = true;  // the pass's sweep packs the moving grains as it moves them
+    return;
+  }
+  sweep_now();
+}
+
+void Engine::run_due_sweep() const {
+  if (!sweep_due_) return;
+  // Logically const: the step's sweep, as begin_step() would have done it.
+  auto* self = const_cast<Engine*>(this);
+  sweep_due_ = false;
+  self->kick_pending_ = sweep_pending_;
+  self->sweep_now();
+}
+
+void Engine::sweep_now() {
   const double t0 = wall_seconds();
   const std::int64_t n = static_cast<std::int64_t>(g_.size());
   const double h = 0.5 * p_.dt, dt = p_.dt;
@@ -237,23 +264,59 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
       task_s = wall_seconds() - t0;
     };
   const double t0 = wall_seconds();
+  // This step's sweep in this pass (begin_step() left it): taken before
+  // pack(), which would otherwise do it first.
+  const bool sweep_first = sweep_due_;
+  sweep_due_ = false;
   pack();  // also sets the wrenches to the weight
   // The next step's sweep in this pass (presweep_next()): every grain's
   // records current, no deferred kick, no region, no task.
   const bool presweep = presweep_next_ && !task && !region_ && rec_valid_ && !kick_pending_ &&
-                        !full_pack_ && sph_.size() == g_.size();
+                        !full_pack_ && sph_.size() == g_.size() && !sweep_first;
   presweep_next_ = false;
   wall_elastic_ = wall_dissipation_ = 0;
-  if (presweep) {
+  if (presweep || sweep_first) {
     wall_sums_.resize(p_.walls ? near_wall_.size() : 0);
     const std::size_t ns = slab_start_.size() - 1;
     slab_maxd2_.assign(ns, 0.0);
     slab_wall_s_.assign(ns, 0.0);
     slab_sweep_s_.assign(ns, 0.0);
   }
-  pair_forces(task ? &task : nullptr, presweep);
-  const double t1 = wall_seconds();
+  pair_forces(task ? &task : nullptr, presweep, sweep_first);
+  double t1 = wall_seconds();
   double inside = 0;  // the pass's wall contacts and sweep, moved to their phases
+  if (sweep_first) {
+    // The records now hold the moved grains (g_ lags them), as after
+    // begin_step()'s own sweep.
+    soa_stale_ = true;
+    double maxd2 = 0, sweep_s = 0;
+    for (std::size_t s = 0; s < slab_maxd2_.size(); ++s) {
+      maxd2 = std::max(maxd2, slab_maxd2_[s]);
+      sweep_s += slab_sweep_s_[s];
+    }
+    inside = sweep_s / pass_threads();
+    times_.integrate += inside;
+    if (maxd2 > 0.25 * p_.skin * p_.skin) {
+      // A grain moved beyond half a skin: the pass may have missed a contact.
+      // Rebuild, as begin_step() would have after the sweep, and do the pass
+      // again (its task has run).
+      times_.pair += t1 - t0 - task_s - inside;
+      inside = 0;
+      rebuild();
+      const double t2 = wall_seconds();
+      times_.neighbor += t2 - t1;
+      pack();
+      pair_forces(nullptr, false, false);
+      t1 = wall_seconds();
+      times_.pair += t1 - t2;
+      if (p_.walls) wall_forces();
+      ext_power_ = ext_dissipation_ = ext_elastic_ = 0;
+      times_.wall += wall_seconds() - t1;
+      forces_valid_ = true;
+      if (failed) std::rethrow_exception(failed);
+      return task_s;
+    }
+  }
   if (presweep) {
     double wall_s = 0, sweep_s = 0;
     presweep_maxd2_ = 0;
@@ -297,6 +360,7 @@ void Engine::refuse_if_preswept() const {
 
 void Engine::sync_soa() const {
   refuse_if_preswept();
+  run_due_sweep();
   if (!soa_stale_) return;
   // Logically const: g_ catches up with the records, the state is the same.
   auto* self = const_cast<Engine*>(this);

@@ -194,6 +194,12 @@ void Engine::rebuild() {
     wall_slab_[s] = static_cast<std::uint32_t>(
         std::lower_bound(near_wall_.begin(), near_wall_.end(), slab_start_[s]) -
         near_wall_.begin());
+  // Each slab's active grains, for a force pass that sweeps (active_idx_ is in grain order).
+  active_slab_.resize(slab_start_.size());
+  for (std::size_t s = 0; s < slab_start_.size(); ++s)
+    active_slab_[s] = static_cast<std::uint32_t>(
+        std::lower_bound(active_idx_.begin(), active_idx_.end(), slab_start_[s]) -
+        active_idx_.begin());
   owner_.resize(nbr_.size());
 #pragma omp parallel for schedule(static) if (nt > 1) num_threads(nt)
   for (std::int64_t q = 0; q < no; ++q) {
@@ -389,6 +395,7 @@ void Engine::carry_to_list(const Carried& c) {
 
 void Engine::grains_in_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                            std::vector<std::uint32_t>& out) {
+  run_due_sweep();  // the grains of this step, not of the last
   if (dirty_) rebuild();
   out.clear();
   if (g_.size() == 0) return;

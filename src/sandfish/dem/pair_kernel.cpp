@@ -188,16 +188,17 @@ int Engine::pass_threads() const {
   return static_cast<std::int64_t>(g_.size()) >= kParallelMin ? max_threads() : 1;
 }
 
-void Engine::pair_forces(const std::function<void()>* alongside, bool presweep) {
+void Engine::pair_forces(const std::function<void()>* alongside, bool presweep, bool sweep_first) {
   contact::with_law(p_.material(p_.mu_pp), [&](const auto& law) {
     const std::decay_t<decltype(law)> wall_law(p_.material(p_.mu_pw));
-    pair_forces_with(law, wall_law, alongside, presweep);
+    pair_forces_with(law, wall_law, alongside, presweep, sweep_first);
   });
 }
 
 template <typename Law>
 void Engine::pair_forces_with(const Law& law, const Law& wall_law,
-                              const std::function<void()>* alongside, bool presweep) {
+                              const std::function<void()>* alongside, bool presweep,
+                              bool sweep_first) {
   constexpr bool kHistory = Law::kHistory;
   const Sphere* sph = sph_.data();
   const Motion* mot = mot_.data();
@@ -477,6 +478,22 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
     slab_wall_s_[s] = t1 - t0;
     slab_sweep_s_[s] = wall_seconds() - t1;
   };
+  // This step's sweep of slab s, just before the pairs that read it (with
+  // sweep_first): its active grains (every grain without a region) kicked,
+  // drifted and their wrenches set to the weight. Even slab 2 k sweeps slabs
+  // 2 k and 2 k + 1 before its pairs. Then every slab is swept once, before
+  // any pair reads or adds to it: slab 2 k's pairs read 2 k and 2 k + 1, odd
+  // slab 2 k + 1's read 2 k + 1 and 2 k + 2 and run after both even
+  // neighbours; and no pair of another slab reads the two meanwhile.
+  const bool all = !region_;
+  const bool pending = sweep_pending_;
+  auto sweep = [&](int s) {
+    const double t0 = wall_seconds();
+    slab_maxd2_[s] =
+        all ? sweep_records(slab_start_[s], slab_start_[s + 1], pending)
+            : sweep_records(active_slab_[s], active_slab_[s + 1], pending, active_idx_.data());
+    slab_sweep_s_[s] = wall_seconds() - t0;
+  };
   auto odd = [&](int s) {
     slab(s);
     complete(s);
@@ -484,6 +501,10 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
   };
   auto even = [&](int k) {
     if (taken[k].exchange(1, std::memory_order_relaxed)) return;
+    if (sweep_first) {
+      sweep(2 * k);
+      if (2 * k + 1 < nslab) sweep(2 * k + 1);
+    }
     slab(2 * k);
     if (k == 0) complete(0);
     // The neighbour that completes an odd slab's wait runs it; acq_rel: it
