@@ -88,3 +88,33 @@ TEST(Prism, TaperedSegmentsAgreeWithDenseSurfaceSampling) {
     }
   }
 }
+
+// The body layer's quick rejection: the largest face-plane distance never
+// exceeds the distance to the (convex) prism found against dense sampling
+// above, and equals it where the nearest point lies inside a face; inside,
+// it is the nearest face's (negative) distance, as closest() says.
+TEST(Prism, PlaneDistanceBoundsTheDistanceFromBelow) {
+  const auto b = load("tapered_body");
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int beyond_edge = 0, on_face = 0;
+  for (int k : {0, 5, 19, 52, 59}) {
+    const auto p = contact::segment_prism(b, k);
+    for (int trial = 0; trial < 2000; ++trial) {
+      const V3 c{0.006 * u(rng), 0.016 * u(rng), 0.016 * u(rng)};
+      const auto r = contact::closest(p, c);
+      const double d = contact::plane_distance(p, c);
+      EXPECT_LE(d, r.distance + 1e-12 * std::abs(r.distance) + 1e-18) << k;
+      if (r.distance <= 0) {
+        EXPECT_EQ(d, r.distance) << k;
+      } else if (std::abs(d - r.distance) <= 1e-15) {
+        ++on_face;
+      } else {
+        ++beyond_edge;  // nearest an edge or corner: strictly farther than every plane
+        EXPECT_GT(r.distance, d) << k;
+      }
+    }
+  }
+  EXPECT_GT(on_face, 100);
+  EXPECT_GT(beyond_edge, 100);
+}

@@ -110,7 +110,12 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
         gm = e.motion(i);
       }
       const double r = gs.r;
-      const Closest c = closest(prisms_[s], to_local(p, {gs.x, gs.y, gs.z}));
+      const V3 local = to_local(p, {gs.x, gs.y, gs.z});
+      // Most candidates of a segment's box lie clear of it (more, the more the
+      // segment is turned): a face plane farther than r, by a margin far
+      // beyond rounding, excludes a contact before closest() looks for one.
+      if (plane_distance(prisms_[s], local) > r * (1 + 1e-9)) continue;
+      const Closest c = closest(prisms_[s], local);
       const double delta = r - c.distance;
       if (delta <= 0) continue;
       const V3 n = rotate(p, c.normal);  // from the segment towards the grain

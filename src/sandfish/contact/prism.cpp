@@ -76,6 +76,12 @@ Prism segment_prism(const body::SegmentedBody& b, int k) {
   return p;
 }
 
+double plane_distance(const Prism& p, const V3& c) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const auto& f : p.faces) best = std::max(best, dot(f.normal, c) - f.offset);
+  return best;
+}
+
 Closest closest(const Prism& p, const V3& c) {
   // Signed distances to the face planes.
   double best = -std::numeric_limits<double>::infinity();

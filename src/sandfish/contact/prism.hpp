@@ -43,4 +43,9 @@ struct Closest {
 
 Closest closest(const Prism& p, const V3& centre);
 
+// The largest signed distance of centre from the prism's face planes: the
+// distance closest() finds is never less (the prism is convex), so a sphere
+// whose radius this exceeds cannot touch it (closest()'s first loop, alone).
+double plane_distance(const Prism& p, const V3& centre);
+
 }  // namespace sandfish::contact
