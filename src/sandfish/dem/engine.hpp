@@ -155,7 +155,10 @@ class Engine {
 
   // One velocity-Verlet step: begin_step(), compute_forces(), finish_step().
   void step();
-  // First half-kick and drift; rebuilds neighbours if needed.
+  // First half-kick and drift; rebuilds neighbours if needed. Where the
+  // records hold every grain's state, the next force pass does them instead,
+  // slab by slab (sweep_due_), and rebuilds after them if needed; a read of
+  // the grains before that pass has them done first.
   void begin_step();
   // Grain-grain, grain-wall and gravity forces into `wrench` (overwrites).
   void compute_forces();
