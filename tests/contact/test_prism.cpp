@@ -90,9 +90,10 @@ TEST(Prism, TaperedSegmentsAgreeWithDenseSurfaceSampling) {
 }
 
 // The body layer's quick rejection: the largest face-plane distance never
-// exceeds the distance to the (convex) prism found against dense sampling
-// above, and equals it where the nearest point lies inside a face; inside,
-// it is the nearest face's (negative) distance, as closest() says.
+// exceeds the distance to the (convex) prism that closest() finds (checked
+// against dense sampling of the surface above), and equals it where the
+// nearest point lies inside a face; inside, it is the nearest face's
+// (negative) distance.
 TEST(Prism, PlaneDistanceBoundsTheDistanceFromBelow) {
   const auto b = load("tapered_body");
   std::mt19937_64 rng(5);

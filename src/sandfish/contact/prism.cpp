@@ -76,20 +76,28 @@ Prism segment_prism(const body::SegmentedBody& b, int k) {
   return p;
 }
 
-double plane_distance(const Prism& p, const V3& c) {
+namespace {
+// The largest signed distance of c from the face planes, and its face.
+double farthest_plane(const Prism& p, const V3& c, int& face) {
   double best = -std::numeric_limits<double>::infinity();
-  for (const auto& f : p.faces) best = std::max(best, dot(f.normal, c) - f.offset);
+  face = 0;
+  for (size_t f = 0; f < p.faces.size(); ++f) {
+    const double d = dot(p.faces[f].normal, c) - p.faces[f].offset;
+    if (d > best) best = d, face = static_cast<int>(f);
+  }
   return best;
+}
+}  // namespace
+
+double plane_distance(const Prism& p, const V3& c) {
+  int face;
+  return farthest_plane(p, c, face);
 }
 
 Closest closest(const Prism& p, const V3& c) {
   // Signed distances to the face planes.
-  double best = -std::numeric_limits<double>::infinity();
-  int bf = 0;
-  for (size_t f = 0; f < p.faces.size(); ++f) {
-    const double d = dot(p.faces[f].normal, c) - p.faces[f].offset;
-    if (d > best) best = d, bf = static_cast<int>(f);
-  }
+  int bf;
+  const double best = farthest_plane(p, c, bf);
   if (best <= 0) {  // inside (or on the surface): out through the nearest face
     const auto& n = p.faces[bf].normal;
     return {

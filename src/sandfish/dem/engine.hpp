@@ -330,7 +330,7 @@ class Engine {
   // next step's sweep, slab by slab (presweep_next()).
   // With sweep_first (sweep_due_), each even slab 2 k first does this step's
   // sweep of slabs 2 k and 2 k + 1 (begin_step() left it to the pass).
-  void pair_forces(const std::function<void()>* alongside, bool presweep, bool sweep_first = false);
+  void pair_forces(const std::function<void()>* alongside, bool presweep, bool sweep_first);
   int pass_threads() const;  // the threads the pair pass runs on (1 below kParallelMin grains)
   void wall_forces();
   template <typename Law>
@@ -342,6 +342,9 @@ class Engine {
   // reads the grains first.
   void sweep_now();
   void run_due_sweep() const;
+  // The sweep can move the grains in the records: the list is current and
+  // the records are every grain's (with rec_valid_, their current state).
+  bool sweep_in_records() const { return !dirty_ && !full_pack_ && sph_.size() == g_.size(); }
   template <typename Law>
   void wall_forces_with(const Law& law);
   // The wall contacts of near-wall grain near_wall_[q] into its wrench and

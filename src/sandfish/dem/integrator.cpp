@@ -168,8 +168,7 @@ void Engine::begin_step() {
   // is not asked to do the next step's too (presweep_next()): the same
   // operations on the same values. If the drift then calls for a rebuild,
   // the pass is done again after it (compute_forces()).
-  if (!dirty_ && !full_pack_ && sph_.size() == g_.size() && rec_valid_ && !presweep_next_ &&
-      slab_start_.size() > 1) {
+  if (sweep_in_records() && rec_valid_ && !presweep_next_ && slab_start_.size() > 1) {
     sweep_due_ = true;
     sweep_pending_ = kick_pending_;
     kick_pending_ = false;
@@ -199,7 +198,7 @@ void Engine::sweep_now() {
   const std::uint32_t* idx = active_idx_.data();
   // The force pass's packed copies are written here, while the grain is in
   // cache, unless a rebuild is due anyway or the frozen grains' copies are stale.
-  const bool fuse = !dirty_ && !full_pack_ && sph_.size() == g_.size();
+  const bool fuse = sweep_in_records();
   // The last step's second half-kick, if deferred, then this step's first.
   const bool pending = kick_pending_;
   kick_pending_ = false;
@@ -263,7 +262,8 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
       }
       task_s = wall_seconds() - t0;
     };
-  const double t0 = wall_seconds();
+  double t0 = wall_seconds();
+  bool task_in_pass = true;  // t1 - t0 holds the task's time (not the pass done again)
   // This step's sweep in this pass (begin_step() left it): taken before
   // pack(), which would otherwise do it first.
   const bool sweep_first = sweep_due_;
@@ -272,7 +272,7 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
   // The next step's sweep in this pass (presweep_next()): every grain's
   // records current, no deferred kick, no region, no task.
   const bool presweep = presweep_next_ && !task && !region_ && rec_valid_ && !kick_pending_ &&
-                        !full_pack_ && sph_.size() == g_.size() && !sweep_first;
+                        sweep_in_records() && !sweep_first;
   presweep_next_ = false;
   wall_elastic_ = wall_dissipation_ = 0;
   if (presweep || sweep_first) {
@@ -303,18 +303,12 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
       times_.pair += t1 - t0 - task_s - inside;
       inside = 0;
       rebuild();
-      const double t2 = wall_seconds();
-      times_.neighbor += t2 - t1;
+      t0 = wall_seconds();
+      times_.neighbor += t0 - t1;
+      task_in_pass = false;
       pack();
       pair_forces(nullptr, false, false);
       t1 = wall_seconds();
-      times_.pair += t1 - t2;
-      if (p_.walls) wall_forces();
-      ext_power_ = ext_dissipation_ = ext_elastic_ = 0;
-      times_.wall += wall_seconds() - t1;
-      forces_valid_ = true;
-      if (failed) std::rethrow_exception(failed);
-      return task_s;
     }
   }
   if (presweep) {
@@ -332,7 +326,7 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
     inside = (wall_s + sweep_s) * share;
     if (p_.walls) sum_walls();
   }
-  times_.pair += t1 - t0 - task_s - inside;
+  times_.pair += t1 - t0 - (task_in_pass ? task_s : 0) - inside;
   if (p_.walls && !presweep) wall_forces();
   ext_power_ = ext_dissipation_ = ext_elastic_ = 0;
   times_.wall += wall_seconds() - t1;

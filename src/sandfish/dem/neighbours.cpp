@@ -188,18 +188,16 @@ void Engine::rebuild() {
         p_.box[1] - g_.y[i] < reach)
       near_wall_.push_back(static_cast<std::uint32_t>(i));
   }
-  // Each slab's near-wall grains, for a force pass that sweeps (near_wall_ is in grain order).
-  wall_slab_.resize(slab_start_.size());
-  for (std::size_t s = 0; s < slab_start_.size(); ++s)
-    wall_slab_[s] = static_cast<std::uint32_t>(
-        std::lower_bound(near_wall_.begin(), near_wall_.end(), slab_start_[s]) -
-        near_wall_.begin());
-  // Each slab's active grains, for a force pass that sweeps (active_idx_ is in grain order).
-  active_slab_.resize(slab_start_.size());
-  for (std::size_t s = 0; s < slab_start_.size(); ++s)
-    active_slab_[s] = static_cast<std::uint32_t>(
-        std::lower_bound(active_idx_.begin(), active_idx_.end(), slab_start_[s]) -
-        active_idx_.begin());
+  // Each slab's near-wall grains and active grains, for a force pass that
+  // sweeps: where slab s starts in near_wall_ and active_idx_ (both in grain order).
+  auto by_slab = [&](const std::vector<std::uint32_t>& grains, std::vector<std::uint32_t>& at) {
+    at.resize(slab_start_.size());
+    for (std::size_t s = 0; s < slab_start_.size(); ++s)
+      at[s] = static_cast<std::uint32_t>(
+          std::lower_bound(grains.begin(), grains.end(), slab_start_[s]) - grains.begin());
+  };
+  by_slab(near_wall_, wall_slab_);
+  by_slab(active_idx_, active_slab_);
   owner_.resize(nbr_.size());
 #pragma omp parallel for schedule(static) if (nt > 1) num_threads(nt)
   for (std::int64_t q = 0; q < no; ++q) {
