@@ -675,6 +675,44 @@ TEST(EnergyLedger, FrictionalCloudClosesAtFirstOrderInDt) {
   EXPECT_LT(order, 1.2);
 }
 
+// At one rebuild, at the same positions, the exchange is exactly the energy
+// the new flags move: the change of kinetic + potential + elastic energy
+// between the force passes just before and just after it. Three rebuilds of
+// a pouring cloud: freezing all but a band of it (its kinetic energy and the
+// contacts among frozen grains go), moving the band (grains frozen both
+// times, beside grains that change, own some of the pairs that come and
+// go), and thawing everything (the contacts come back, the grains at rest).
+// The exchange is summed over the changing grains and their pairs only, the
+// energies over every grain and contact (engine.cpp, pair_kernel.cpp).
+TEST(EnergyLedger, ExchangeAtARebuildIsTheEnergyTheNewFlagsMove) {
+  dem::Engine e = pouring_engine();
+  for (int s = 0; s < 12000; ++s) e.step();  // falling onto the floor and each other
+  ASSERT_GT(e.thermo().contacts, 500u);
+  std::vector<std::uint32_t> none;
+  auto rebuild_here = [&](const std::optional<dem::Region>& r) {
+    const dem::Ledger a = e.ledger();
+    const std::uint64_t builds = e.rebuilds();
+    // A change of the region's presence marks the list out of date; a
+    // region replaced through none rebuilds with the old one's flags.
+    e.set_active_region(std::nullopt);
+    e.set_active_region(r);
+    e.grains_in_box({0, 0, 0}, {0, 0, 0}, none);  // rebuilds at these positions
+    EXPECT_EQ(e.rebuilds(), builds + 1);
+    e.compute_forces();
+    const dem::Ledger b = e.ledger();
+    const double X = b.exchanged - a.exchanged, dE = b.energy() - a.energy();
+    // The potential energy cancels between the two sums but for their
+    // rounding, about 1e-16 of its size for each grain.
+    const double tol = 4000 * 1e-16 * (std::abs(a.potential) + a.kinetic + a.elastic);
+    std::printf("exchange %.6e J, energy change %.6e J (tolerance %.1e)\n", X, dE, tol);
+    EXPECT_NEAR(X, dE, tol);
+    return X;
+  };
+  EXPECT_LT(rebuild_here(dem::Region{{0.02, -1, -1}, {0.04, 1, 1}}), 0);
+  EXPECT_NE(rebuild_here(dem::Region{{0.03, -1, -1}, {0.05, 1, 1}}), 0);
+  EXPECT_GT(rebuild_here(std::nullopt), 0);
+}
+
 // An active region sliding over a pouring bed: grains it leaves behind are
 // frozen (their kinetic energy and the elastic energy of contacts among
 // frozen grains leave the account) and grains it reaches are thawed; with

@@ -319,11 +319,17 @@ class Engine {
   void half_kick(std::int64_t i, double h);  // v += h F/m, w += h T/I for grain i
   // Squared displacement of grain i since the last rebuild, at (x, y, z); HUGE_VAL if not finite.
   double moved2(std::int64_t i, double x, double y, double z) const;
-  // Kinetic + potential energy of all grains plus the elastic energy of the
-  // listed pairs and of the active grains' wall contacts, at the current
-  // positions (summed over fixed blocks of grains on the threads; at
-  // active-region rebuilds).
-  double tracked_energy() const;
+  // Whether grain i lies in region b (mark_active()'s test).
+  bool in_region(const Region& b, std::size_t i) const;
+  // Per grain, whether mark_active() will change its flag (1) or not (0).
+  std::vector<std::uint8_t> activity_changes() const;
+  // The energy an active-region rebuild can move in or out of the account,
+  // at the current positions: the kinetic and wall energy of the active
+  // grains among the changed ones, and the elastic energy of the listed
+  // pairs with a changed grain. Every other term is the same before and
+  // after the rebuild (a rebuild moves no grain and changes no other flag),
+  // so it is left out. Summed over fixed blocks of grains on the threads.
+  double tracked_energy(const std::uint8_t* changed) const;
   // The grain pairs, with `alongside` (or null) run by one thread of the
   // team; it must not throw (compute_forces(alongside) wraps it).
   // With presweep, the pass also computes the wall contacts and does the
@@ -395,10 +401,10 @@ class Engine {
   void sync_soa() const;            // copies them back (applied before any reader of g_)
   void refuse_if_preswept() const;  // a read or a force pass while preswept(): std::logic_error
   // Neighbour data.
-  std::vector<double> x0_, y0_, z0_;            // positions at last build
-  std::vector<std::uint32_t> nbr_start_, nbr_;  // CSR half list
-  std::vector<std::uint32_t> owner_;            // first grain of each list entry
-  std::vector<std::uint32_t> near_wall_;        // grains within a skin of a wall at the last build
+  std::vector<double> x0_, y0_, z0_;                   // positions at last build
+  std::vector<std::uint32_t> nbr_start_, nbr_;         // CSR half list
+  std::vector<std::uint32_t> owner_;                   // first grain of each list entry
+  std::vector<std::uint32_t> near_wall_;  // grains within a skin of a wall at the last build
   // The cell grid of the last rebuild (grains are sorted by cell).
   std::array<double, 3> grid_lo_{0, 0, 0};
   std::array<int, 3> grid_nc_{1, 1, 1};

@@ -18,11 +18,14 @@ void Engine::rebuild() {
   const std::size_t n = g_.size();
   ++rebuilds_;
   // Energy moved in or out of the account by active-region changes: the
-  // tracked energy just before (old list and flags) and after this rebuild,
-  // at the same positions. Without grains changed from outside, the old list
-  // holds every contact (no grain has moved more than half a skin).
+  // tracked energy of the grains whose flag changes and of their listed
+  // pairs, just before (old list and flags) and after this rebuild, at the
+  // same positions. Without grains changed from outside, the old list holds
+  // every contact (no grain has moved more than half a skin).
   const bool account = !regrained_ && (region_ || region_at_build_);
-  const double e_before = account ? tracked_energy() : 0.0;
+  std::vector<std::uint8_t> changed;
+  if (account) changed = activity_changes();
+  const double e_before = account ? tracked_energy(changed.data()) : 0.0;
   // Every grain finite, inside the container and slow enough for the step;
   // otherwise the run stops here, naming the grain and the likely cause.
   check_grains();
@@ -87,6 +90,11 @@ void Engine::rebuild() {
   }
   // Forces need no permuting: the force pass that follows every rebuild overwrites them.
   g_.permute(perm);
+  if (account) {
+    std::vector<std::uint8_t> now(n);
+    for (std::size_t i = 0; i < n; ++i) now[i] = changed[perm[i]];
+    changed.swap(now);
+  }
   refresh_mass();
   mark_active();
   // Slabs: one per x cell.
@@ -228,7 +236,7 @@ void Engine::rebuild() {
   regrained_ = false;
   region_at_build_ = region_.has_value();
   build_region_ = region_;
-  if (account) exchanged_ += tracked_energy() - e_before;
+  if (account) exchanged_ += tracked_energy(changed.data()) - e_before;
 }
 
 void Engine::check_grains() const {
