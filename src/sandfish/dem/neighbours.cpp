@@ -101,13 +101,18 @@ void Engine::rebuild() {
   slab_start_.resize(nc[0] + 1);
   for (int s = 0; s <= nc[0]; ++s)
     slab_start_[s] = cell_start[static_cast<std::size_t>(s) * nc[1] * nc[2]];
-  // Half neighbour list.
-  std::vector<std::uint32_t> sorted_cell(n);
-  const std::int64_t snc = static_cast<std::int64_t>(ncell);
+  // Half neighbour list. Each grain's cell as its three indices, filled
+  // slab by slab (no division per grain).
+  std::vector<std::array<std::uint32_t, 3>> cell_xyz(n);
 #pragma omp parallel for schedule(static) if (sn >= kParallelMin)
-  for (std::int64_t c = 0; c < snc; ++c)
-    for (std::uint32_t i = cell_start[c]; i < cell_start[c + 1]; ++i)
-      sorted_cell[i] = static_cast<std::uint32_t>(c);
+  for (int ix = 0; ix < nc[0]; ++ix)
+    for (int iy = 0; iy < nc[1]; ++iy)
+      for (int iz = 0; iz < nc[2]; ++iz) {
+        const std::size_t c = (static_cast<std::size_t>(ix) * nc[1] + iy) * nc[2] + iz;
+        for (std::uint32_t i = cell_start[c]; i < cell_start[c + 1]; ++i)
+          cell_xyz[i] = {static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy),
+                         static_cast<std::uint32_t>(iz)};
+      }
   // Forward stencil: own cell (j > i) and the 13 cells after it in x-major
   // order. Cells are stored z fastest, so the stencil's cells of one (x, y)
   // column are one run of grains: the own column from i + 1 to the end of the
@@ -134,11 +139,16 @@ void Engine::rebuild() {
                            Z[i] > region_->lo[2] - c && Z[i] < region_->hi[2] + c);
   }
   const bool all = !region_;
-  const std::uint8_t* nr = near.data();
-  auto visit = [&](std::uint32_t i, auto&& emit) {
-    if (!all && !nr[i]) return;
-    const std::uint32_t c = sorted_cell[i];
-    const int iz = c % nc[2], iy = (c / nc[2]) % nc[1], ix = c / (nc[2] * nc[1]);
+  // Grain i's partners, appended in ascending order to out from out[cnt]
+  // on (out grows as needed); returns the new count. A pair is listed where
+  // its distance² is below (r_i + r_j + skin)², computed as
+  // fma(dz, dz, fma(dx, dx, dy·dy)) against ((r_i + r_j) + skin)², the
+  // contraction GCC makes of dx·dx + dy·dy + dz·dz. With AVX-512 eight
+  // candidates are tested at once and the partners compress-stored, the
+  // same comparisons on the same values.
+  auto visit = [&](std::uint32_t i, std::vector<std::uint32_t>& out, std::size_t cnt) {
+    const std::array<std::uint32_t, 3> c = cell_xyz[i];
+    const int ix = static_cast<int>(c[0]), iy = static_cast<int>(c[1]), iz = static_cast<int>(c[2]);
     const int z0 = std::max(iz - 1, 0), z1 = std::min(iz + 1, nc[2] - 1);
     const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
     const bool any = all || act[i];
@@ -148,46 +158,79 @@ void Engine::rebuild() {
       const std::uint32_t column = (static_cast<std::uint32_t>(jx) * nc[1] + jy) * nc[2];
       const std::uint32_t j0 = k == 0 ? i + 1 : cell_start[column + z0];
       const std::uint32_t j1 = cell_start[column + z1 + 1];
+      if (j0 >= j1) continue;
+      if (out.size() < cnt + (j1 - j0)) out.resize(std::max(2 * out.size(), cnt + (j1 - j0)));
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+      const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
+      const __m512d vr = _mm512_set1_pd(ri), vs = _mm512_set1_pd(skin);
+      const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+      std::uint32_t* o = out.data();
+      for (std::uint32_t j = j0; j < j1; j += 8) {
+        const __mmask8 m = j1 - j >= 8 ? 0xFF : static_cast<__mmask8>((1u << (j1 - j)) - 1);
+        const __m512d dx = _mm512_sub_pd(vx, _mm512_maskz_loadu_pd(m, X + j));
+        const __m512d dy = _mm512_sub_pd(vy, _mm512_maskz_loadu_pd(m, Y + j));
+        const __m512d dz = _mm512_sub_pd(vz, _mm512_maskz_loadu_pd(m, Z + j));
+        const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+        const __m512d cut = _mm512_add_pd(_mm512_add_pd(vr, _mm512_maskz_loadu_pd(m, R + j)), vs);
+        __mmask8 hit = _mm512_mask_cmp_pd_mask(m, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
+        if (!any) {
+          const __m128i a = _mm_maskz_loadu_epi8(m, act + j);
+          hit &= static_cast<__mmask8>(_mm_test_epi8_mask(a, a));
+        }
+        _mm256_mask_compressstoreu_epi32(
+            o + cnt, hit, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), lane));
+        cnt += static_cast<std::size_t>(__builtin_popcount(hit));
+      }
+#else
       for (std::uint32_t j = j0; j < j1; ++j) {
         const double dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
         const double cut = ri + R[j] + skin;
-        if (dx * dx + dy * dy + dz * dz < cut * cut && (any || act[j])) emit(j);
+        if (dx * dx + dy * dy + dz * dz < cut * cut && (any || act[j])) out[cnt++] = j;
       }
+#endif
     }
+    return cnt;
   };
   // One distance pass over the grains that can own a pair (all of them, or
   // those near the region), split evenly between the threads: each appends its
-  // grains' partners, in grain order, to its own buffer, and the buffers are
-  // then copied into place. The list is the same for any number of threads.
+  // grains' partners, in grain order, to its own buffer (kept from rebuild to
+  // rebuild), and the buffers are then copied into place. The list is the
+  // same for any number of threads.
   std::vector<std::uint32_t> owners;
-  if (!all)
+  if (!all) {
+    owners.reserve(active_idx_.size());
     for (std::size_t i = 0; i < n; ++i)
-      if (nr[i]) owners.push_back(static_cast<std::uint32_t>(i));
+      if (near[i]) owners.push_back(static_cast<std::uint32_t>(i));
+  }
   const std::int64_t no =
       all ? static_cast<std::int64_t>(n) : static_cast<std::int64_t>(owners.size());
   const std::uint32_t* own = owners.data();
   nbr_start_.assign(n + 1, 0);
   const int nt = no >= kParallelMin ? max_threads() : 1;
-  std::vector<std::vector<std::uint32_t>> part(nt);
+  if (static_cast<int>(list_part_.size()) < nt) list_part_.resize(nt);
+  std::vector<std::size_t> filled(nt, 0);
   std::vector<std::int64_t> first(nt, -1);
 #pragma omp parallel num_threads(nt) if (nt > 1)
   {
     const int t = thread_num();
-    std::vector<std::uint32_t>& out = part[t];
+    std::vector<std::uint32_t>& out = list_part_[t];
+    std::size_t cnt = 0;
 #pragma omp for schedule(static)
     for (std::int64_t q = 0; q < no; ++q) {
       const std::uint32_t i = all ? static_cast<std::uint32_t>(q) : own[q];
       if (first[t] < 0) first[t] = i;
-      const std::size_t k0 = out.size();
-      visit(i, [&out](std::uint32_t j) { out.push_back(j); });
-      nbr_start_[i + 1] = static_cast<std::uint32_t>(out.size() - k0);
+      const std::size_t k0 = cnt;
+      cnt = visit(i, out, cnt);
+      nbr_start_[i + 1] = static_cast<std::uint32_t>(cnt - k0);
     }
+    filled[t] = cnt;
   }
   for (std::size_t i = 0; i < n; ++i) nbr_start_[i + 1] += nbr_start_[i];
   nbr_.resize(nbr_start_[n]);
   for (int t = 0; t < nt; ++t)
     if (first[t] >= 0)
-      std::copy(part[t].begin(), part[t].end(), nbr_.begin() + nbr_start_[first[t]]);
+      std::copy(list_part_[t].begin(), list_part_[t].begin() + filled[t],
+                nbr_.begin() + nbr_start_[first[t]]);
   near_wall_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!act[i]) continue;
