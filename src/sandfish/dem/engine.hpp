@@ -401,10 +401,11 @@ class Engine {
   void sync_soa() const;            // copies them back (applied before any reader of g_)
   void refuse_if_preswept() const;  // a read or a force pass while preswept(): std::logic_error
   // Neighbour data.
-  std::vector<double> x0_, y0_, z0_;                   // positions at last build
-  std::vector<std::uint32_t> nbr_start_, nbr_;         // CSR half list
-  std::vector<std::uint32_t> owner_;                   // first grain of each list entry
-  std::vector<std::vector<std::uint32_t>> list_part_;  // rebuild(): each thread's partners
+  std::vector<double> x0_, y0_, z0_;                    // positions at last build
+  std::vector<std::uint32_t> nbr_start_, nbr_;          // CSR half list
+  std::vector<std::uint32_t> owner_;                    // first grain of each list entry
+  std::vector<std::vector<std::uint32_t>> list_part_;   // rebuild(): each thread's partners
+  std::vector<std::array<std::uint32_t, 3>> cell_xyz_;  // rebuild(): each grain's cell
   std::vector<std::uint32_t> near_wall_;  // grains within a skin of a wall at the last build
   // The cell grid of the last rebuild (grains are sorted by cell).
   std::array<double, 3> grid_lo_{0, 0, 0};

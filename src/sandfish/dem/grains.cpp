@@ -44,8 +44,19 @@ void Grains::renumber() {
 
 void Grains::permute(const std::vector<std::uint32_t>& perm) {
   const std::int64_t n = static_cast<std::int64_t>(perm.size());
-  each_array(*this, [&perm, n](auto& a) {
-    std::remove_reference_t<decltype(a)> out(a.size());
+  // One scratch array per element type: after the swap it holds the field
+  // just permuted, whose storage the next field is gathered into.
+  std::vector<double> real;
+  std::vector<std::uint32_t> index;
+  each_array(*this, [&](auto& a) {
+    auto& out = [&]() -> auto& {
+      if constexpr (std::is_same_v<std::remove_reference_t<decltype(a)>, std::vector<double>>)
+        return real;
+      else
+        return index;
+    }
+    ();
+    out.resize(a.size());
 #pragma omp parallel for schedule(static) if (n >= 2000)  // the engine's kParallelMin
     for (std::int64_t i = 0; i < n; ++i) out[i] = a[perm[i]];
     a.swap(out);

@@ -103,7 +103,8 @@ void Engine::rebuild() {
     slab_start_[s] = cell_start[static_cast<std::size_t>(s) * nc[1] * nc[2]];
   // Half neighbour list. Each grain's cell as its three indices, filled
   // slab by slab (no division per grain).
-  std::vector<std::array<std::uint32_t, 3>> cell_xyz(n);
+  std::vector<std::array<std::uint32_t, 3>>& cell_xyz = cell_xyz_;  // kept: no allocation
+  cell_xyz.resize(n);
 #pragma omp parallel for schedule(static) if (sn >= kParallelMin)
   for (int ix = 0; ix < nc[0]; ++ix)
     for (int iy = 0; iy < nc[1]; ++iy)
