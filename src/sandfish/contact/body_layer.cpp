@@ -100,14 +100,11 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
     e.grains_in_box(lo, hi, candidates);
     for (const std::uint32_t i : candidates) {
       dem::Engine::Sphere gs;
-      dem::Engine::Motion gm;
       if (rebuilt) {
         const dem::Grains& g = *rebuilt;
         gs = {g.x[i], g.y[i], g.z[i], g.r[i]};
-        gm = {g.vx[i], g.vy[i], g.vz[i], e.grain_mass(i), g.wx[i], g.wy[i], g.wz[i]};
       } else {
         gs = e.sphere(i);
-        gm = e.motion(i);
       }
       const double r = gs.r;
       const V3 local = to_local(p, {gs.x, gs.y, gs.z});
@@ -118,6 +115,14 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
       const Closest c = closest(prisms_[s], local);
       const double delta = r - c.distance;
       if (delta <= 0) continue;
+      // The grain's motion only for a contact: most candidates need none.
+      dem::Engine::Motion gm;
+      if (rebuilt) {
+        const dem::Grains& g = *rebuilt;
+        gm = {g.vx[i], g.vy[i], g.vz[i], e.grain_mass(i), g.wx[i], g.wy[i], g.wz[i]};
+      } else {
+        gm = e.motion(i);
+      }
       const V3 n = rotate(p, c.normal);  // from the segment towards the grain
       const double a = r - 0.5 * delta;  // grain centre to the contact point
       const V3 P{gs.x - a * n[0], gs.y - a * n[1], gs.z - a * n[2]};
