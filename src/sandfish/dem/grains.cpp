@@ -48,14 +48,14 @@ void Grains::permute(const std::vector<std::uint32_t>& perm) {
   // just permuted, whose storage the next field is gathered into.
   std::vector<double> real;
   std::vector<std::uint32_t> index;
+  auto scratch = [&](auto& a) -> auto& {
+    if constexpr (std::is_same_v<std::decay_t<decltype(a)>, std::vector<double>>)
+      return real;
+    else
+      return index;
+  };
   each_array(*this, [&](auto& a) {
-    auto& out = [&]() -> auto& {
-      if constexpr (std::is_same_v<std::remove_reference_t<decltype(a)>, std::vector<double>>)
-        return real;
-      else
-        return index;
-    }
-    ();
+    auto& out = scratch(a);
     out.resize(a.size());
 #pragma omp parallel for schedule(static) if (n >= 2000)  // the engine's kParallelMin
     for (std::int64_t i = 0; i < n; ++i) out[i] = a[perm[i]];
