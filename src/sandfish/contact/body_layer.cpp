@@ -85,6 +85,16 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
     e.grains_in_box(none_lo, none_hi, candidates_);
     rebuilt = &e.grains();
   }
+  auto sphere_of = [&](std::uint32_t i) -> dem::Engine::Sphere {
+    if (!rebuilt) return e.sphere(i);
+    const dem::Grains& g = *rebuilt;
+    return {g.x[i], g.y[i], g.z[i], g.r[i]};
+  };
+  auto motion_of = [&](std::uint32_t i) -> dem::Engine::Motion {
+    if (!rebuilt) return e.motion(i);
+    const dem::Grains& g = *rebuilt;
+    return {g.vx[i], g.vy[i], g.vz[i], e.grain_mass(i), g.wx[i], g.wy[i], g.wz[i]};
+  };
   const int nt = max_threads();
   if (static_cast<int>(thread_candidates_.size()) < nt) thread_candidates_.resize(nt);
   const History none;
@@ -99,13 +109,7 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
     bounds(prisms_[s], p, e.max_radius(), lo, hi);
     e.grains_in_box(lo, hi, candidates);
     for (const std::uint32_t i : candidates) {
-      dem::Engine::Sphere gs;
-      if (rebuilt) {
-        const dem::Grains& g = *rebuilt;
-        gs = {g.x[i], g.y[i], g.z[i], g.r[i]};
-      } else {
-        gs = e.sphere(i);
-      }
+      const dem::Engine::Sphere gs = sphere_of(i);
       const double r = gs.r;
       const V3 local = to_local(p, {gs.x, gs.y, gs.z});
       // Most candidates of a segment's box lie clear of it (more, the more the
@@ -115,16 +119,9 @@ BodyContactStats BodyContactLayer::apply_with(const Law& law, dem::Engine& e,
       const Closest c = closest(prisms_[s], local);
       const double delta = r - c.distance;
       if (delta <= 0) continue;
-      // The grain's motion only for a contact: most candidates need none.
-      dem::Engine::Motion gm;
-      if (rebuilt) {
-        const dem::Grains& g = *rebuilt;
-        gm = {g.vx[i], g.vy[i], g.vz[i], e.grain_mass(i), g.wx[i], g.wy[i], g.wz[i]};
-      } else {
-        gm = e.motion(i);
-      }
-      const V3 n = rotate(p, c.normal);  // from the segment towards the grain
-      const double a = r - 0.5 * delta;  // grain centre to the contact point
+      const dem::Engine::Motion gm = motion_of(i);  // only for a contact: most need none
+      const V3 n = rotate(p, c.normal);             // from the segment towards the grain
+      const double a = r - 0.5 * delta;             // grain centre to the contact point
       const V3 P{gs.x - a * n[0], gs.y - a * n[1], gs.z - a * n[2]};
       const V3 w_g{gm.wx, gm.wy, gm.wz};
       const V3 rg{-a * n[0], -a * n[1], -a * n[2]};

@@ -103,16 +103,15 @@ void Engine::rebuild() {
     slab_start_[s] = cell_start[static_cast<std::size_t>(s) * nc[1] * nc[2]];
   // Half neighbour list. Each grain's cell as its three indices, filled
   // slab by slab (no division per grain).
-  std::vector<std::array<std::uint32_t, 3>>& cell_xyz = cell_xyz_;  // kept: no allocation
-  cell_xyz.resize(n);
+  cell_xyz_.resize(n);  // a member: no allocation from rebuild to rebuild
 #pragma omp parallel for schedule(static) if (sn >= kParallelMin)
   for (int ix = 0; ix < nc[0]; ++ix)
     for (int iy = 0; iy < nc[1]; ++iy)
       for (int iz = 0; iz < nc[2]; ++iz) {
         const std::size_t c = (static_cast<std::size_t>(ix) * nc[1] + iy) * nc[2] + iz;
         for (std::uint32_t i = cell_start[c]; i < cell_start[c + 1]; ++i)
-          cell_xyz[i] = {static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy),
-                         static_cast<std::uint32_t>(iz)};
+          cell_xyz_[i] = {static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy),
+                          static_cast<std::uint32_t>(iz)};
       }
   // Forward stencil: own cell (j > i) and the 13 cells after it in x-major
   // order. Cells are stored z fastest, so the stencil's cells of one (x, y)
@@ -148,7 +147,7 @@ void Engine::rebuild() {
   // candidates are tested at once and the partners compress-stored, the
   // same comparisons on the same values.
   auto visit = [&](std::uint32_t i, std::vector<std::uint32_t>& out, std::size_t cnt) {
-    const std::array<std::uint32_t, 3> c = cell_xyz[i];
+    const std::array<std::uint32_t, 3> c = cell_xyz_[i];
     const int ix = static_cast<int>(c[0]), iy = static_cast<int>(c[1]), iz = static_cast<int>(c[2]);
     const int z0 = std::max(iz - 1, 0), z1 = std::min(iz + 1, nc[2] - 1);
     const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
