@@ -332,13 +332,12 @@ class Engine {
   double tracked_energy(const std::uint8_t* changed) const;
   // The grain pairs, with `alongside` (or null) run by one thread of the
   // team; it must not throw (compute_forces(alongside) wraps it).
-  // With presweep, the pass also computes the wall contacts and does the
-  // next step's sweep, slab by slab (presweep_next()).
+  // Each slab's wall contacts once its pairs are done (wall_one()); with
+  // presweep, then also the next step's sweep of it (presweep_next()).
   // With sweep_first (sweep_due_), each even slab 2 k first does this step's
   // sweep of slabs 2 k and 2 k + 1 (begin_step() left it to the pass).
   void pair_forces(const std::function<void()>* alongside, bool presweep, bool sweep_first);
   int pass_threads() const;  // the threads the pair pass runs on (1 below kParallelMin grains)
-  void wall_forces();
   template <typename Law>
   void pair_forces_with(const Law& law, const Law& wall_law, const std::function<void()>* alongside,
                         bool presweep, bool sweep_first);
@@ -351,8 +350,6 @@ class Engine {
   // The sweep can move the grains in the records: the list is current and
   // the records are every grain's (with rec_valid_, their current state).
   bool sweep_in_records() const { return !dirty_ && !full_pack_ && sph_.size() == g_.size(); }
-  template <typename Law>
-  void wall_forces_with(const Law& law);
   // The wall contacts of near-wall grain near_wall_[q] into its wrench and
   // wall_sums_[q]; the sums of every near-wall grain, in list order.
   template <typename Law>

@@ -274,62 +274,64 @@ double Engine::compute_forces(const std::function<void()>& alongside) {
   const bool presweep = presweep_next_ && !task && !region_ && rec_valid_ && !kick_pending_ &&
                         sweep_in_records() && !sweep_first;
   presweep_next_ = false;
-  wall_elastic_ = wall_dissipation_ = 0;
-  if (presweep || sweep_first) {
+  // The pass's per-slab sums (their count changes at a rebuild), and the
+  // wall contacts, which it adds slab by slab once a slab's pairs are done.
+  auto prepare = [&] {
+    const std::size_t ns = slab_start_.empty() ? 0 : slab_start_.size() - 1;
     wall_sums_.resize(p_.walls ? near_wall_.size() : 0);
-    const std::size_t ns = slab_start_.size() - 1;
     slab_maxd2_.assign(ns, 0.0);
     slab_wall_s_.assign(ns, 0.0);
     slab_sweep_s_.assign(ns, 0.0);
-  }
+  };
+  // Thread-seconds, as the pass's share of wall time on its team.
+  const double share = 1.0 / pass_threads();
+  auto in_pass = [&](const std::vector<double>& slab_s) {
+    double sum = 0;
+    for (const double x : slab_s) sum += x;
+    return sum * share;
+  };
+  prepare();
   pair_forces(task ? &task : nullptr, presweep, sweep_first);
   double t1 = wall_seconds();
-  double inside = 0;  // the pass's wall contacts and sweep, moved to their phases
+  // The pass's wall contacts and sweep, moved to their phases.
+  double inside = in_pass(slab_wall_s_);
+  times_.wall += inside;
   if (sweep_first) {
     // The records now hold the moved grains (g_ lags them), as after
     // begin_step()'s own sweep.
     soa_stale_ = true;
-    double maxd2 = 0, sweep_s = 0;
-    for (std::size_t s = 0; s < slab_maxd2_.size(); ++s) {
-      maxd2 = std::max(maxd2, slab_maxd2_[s]);
-      sweep_s += slab_sweep_s_[s];
-    }
-    inside = sweep_s / pass_threads();
-    times_.integrate += inside;
+    double maxd2 = 0;
+    for (const double d2 : slab_maxd2_) maxd2 = std::max(maxd2, d2);
+    const double sweep_s = in_pass(slab_sweep_s_);
+    times_.integrate += sweep_s;
+    inside += sweep_s;
     if (maxd2 > 0.25 * p_.skin * p_.skin) {
       // A grain moved beyond half a skin: the pass may have missed a contact.
       // Rebuild, as begin_step() would have after the sweep, and do the pass
-      // again (its task has run).
+      // again (its task has run; its wall contacts are done again too).
       times_.pair += t1 - t0 - task_s - inside;
-      inside = 0;
       rebuild();
       t0 = wall_seconds();
       times_.neighbor += t0 - t1;
       task_in_pass = false;
       pack();
+      prepare();
       pair_forces(nullptr, false, false);
       t1 = wall_seconds();
+      inside = in_pass(slab_wall_s_);
+      times_.wall += inside;
     }
   }
   if (presweep) {
-    double wall_s = 0, sweep_s = 0;
     presweep_maxd2_ = 0;
-    for (std::size_t s = 0; s < slab_maxd2_.size(); ++s) {
-      presweep_maxd2_ = std::max(presweep_maxd2_, slab_maxd2_[s]);
-      wall_s += slab_wall_s_[s];
-      sweep_s += slab_sweep_s_[s];
-    }
-    // Thread-seconds, as the pass's share of wall time on its team.
-    const double share = 1.0 / pass_threads();
-    times_.wall += wall_s * share;
-    times_.integrate += sweep_s * share;
-    inside = (wall_s + sweep_s) * share;
-    if (p_.walls) sum_walls();
+    for (const double d2 : slab_maxd2_) presweep_maxd2_ = std::max(presweep_maxd2_, d2);
+    const double sweep_s = in_pass(slab_sweep_s_);
+    times_.integrate += sweep_s;
+    inside += sweep_s;
   }
+  sum_walls();  // zero without walls
   times_.pair += t1 - t0 - (task_in_pass ? task_s : 0) - inside;
-  if (p_.walls && !presweep) wall_forces();
   ext_power_ = ext_dissipation_ = ext_elastic_ = 0;
-  times_.wall += wall_seconds() - t1;
   if (presweep) {
     // The grains are now between this step and the next (preswept()): the
     // records hold their new state, g_ lags, the next begin_step() only

@@ -464,18 +464,20 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
     wait[k].store(2 * k + 2 < nslab ? 2 : 1, std::memory_order_relaxed);
   // A slab whose grains have every pair contribution of the pass: after the
   // slab itself, if odd, or slab 0; after the odd slab before it, if even.
-  // Nothing in the pass reads them again, so a pass that sweeps adds their
-  // wall contacts (in the order of the wall pass: after every pair) and moves
-  // them to the next step (presweep_next()).
+  // Nothing in the pass reads them again, so the pass adds their wall
+  // contacts at once, while their records are in this core's cache (each
+  // grain's order is a wall pass's: after every pair), and a pass that
+  // sweeps moves them to the next step (presweep_next()).
   const bool walls = p_.walls;
   auto complete = [&](int s) {
-    if (!presweep) return;
+    if (!walls && !presweep) return;
     const double t0 = wall_seconds();
     if (walls)
       for (std::uint32_t q = wall_slab_[s]; q < wall_slab_[s + 1]; ++q) wall_one(wall_law, q);
     const double t1 = wall_seconds();
-    slab_maxd2_[s] = sweep_records(slab_start_[s], slab_start_[s + 1], true);
     slab_wall_s_[s] = t1 - t0;
+    if (!presweep) return;
+    slab_maxd2_[s] = sweep_records(slab_start_[s], slab_start_[s + 1], true);
     slab_sweep_s_[s] = wall_seconds() - t1;
   };
   // This step's sweep of slab s, just before the pairs that read it (with

@@ -4,16 +4,12 @@
 #include "sandfish/dem/engine_detail.hpp"
 
 namespace sandfish::dem {
-using detail::kParallelMin;
-using detail::store_fence;
 
-void Engine::wall_forces() {
-  contact::with_law(p_.material(p_.mu_pw), [&](const auto& law) { wall_forces_with(law); });
-}
-
-// Wall w of near_wall_[q] keeps its history in wall_hist_[5 q + w]. One
-// compiled body for the wall pass below and the pass that sweeps
-// (pair_kernel.cpp): not inlined, so that both round alike by construction.
+// Wall w of near_wall_[q] keeps its history in wall_hist_[5 q + w]. The
+// force pass calls it slab by slab (pair_kernel.cpp). Not inlined: so it
+// stays one compiled body, which rounds as the separate wall pass that
+// called it until 2026-12-25 did (inlined into the pass, the compiler may
+// contract its sums into other FMAs).
 template <typename Law>
 __attribute__((noinline)) void Engine::wall_one(const Law& law, std::int64_t q) {
   constexpr bool kHistory = Law::kHistory;
@@ -73,27 +69,6 @@ __attribute__((noinline)) void Engine::wall_one(const Law& law, std::int64_t q) 
     ++contacts;
   }
   wall_sums_[q] = {elastic, overlap, dissipation, contacts};
-}
-
-template <typename Law>
-void Engine::wall_forces_with(const Law& law) {
-  // Only grains that were within a skin of a wall at the last rebuild can touch one.
-  const std::int64_t n = static_cast<std::int64_t>(near_wall_.size());
-  // Each near-wall grain's sums, added in list order after the parallel loop
-  // (so the energies do not depend on the thread count).
-  wall_sums_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t q = 0; q < n; ++q) {
-    // Grains near walls lie scattered through memory: fetch ahead.
-    if (q + 16 < n) {
-      const std::uint32_t a = near_wall_[q + 16];
-      __builtin_prefetch(&sph_[a], 0, 2);
-      __builtin_prefetch(&mot_[a], 0, 2);
-      __builtin_prefetch(&wrench[a], 1, 2);
-    }
-    wall_one(law, q);
-  }
-  sum_walls();
 }
 
 void Engine::sum_walls() {
