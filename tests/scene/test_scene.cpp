@@ -231,3 +231,39 @@ TEST(GoodScenes, RunNamesMakeOneSafeFolder) {
   EXPECT_EQ(dir("a/b c"), "runs/a_b_c");
   EXPECT_EQ(dir(".."), "runs/scene");
 }
+
+TEST(GoodScenes, AnArchivedRunsStudyFolderReadsAsTheArchive) {
+  // scripts/study_archive.py writes the packed study's folder as {study}.
+  // In the committed archive the scene's bed.file is then the archived bed.
+  const std::string root = kSrc + "/results/swim_paper_settings";
+  const std::string run = root +
+                          "/swims/steps_per_contact=25,coupling_substeps=1,"
+                          "active_margin=0.02/seed1";
+  ASSERT_TRUE(fs::exists(run + "/ARCHIVED.json")) << run;
+  const auto s = scene::load_scene(run + "/scene.yaml");
+  ASSERT_TRUE(s.bed);
+  EXPECT_EQ(s.bed->file, root + "/beds/base/seed1/bed.h5");
+  EXPECT_TRUE(fs::is_regular_file(s.bed->file));
+  EXPECT_EQ(s.output.dir, run);
+  // Another archive: the nearest folder above with an index.json.
+  const fs::path other = fs::path(SANDFISH_TEST_OUT) / "archive_token";
+  fs::remove_all(other);
+  fs::create_directories(other / "outer" / "inner" / "swims" / "a");
+  std::ofstream(other / "outer" / "index.json") << "{}\n";
+  std::ofstream(other / "outer" / "inner" / "index.json") << "{}\n";
+  const fs::path here = other / "outer" / "inner" / "swims" / "a";
+  std::ofstream(here / "ARCHIVED.json") << "{}\n";
+  fs::copy_file(run + "/scene.yaml", here / "scene.yaml");
+  fs::create_directories(other / "outer" / "inner" / "beds" / "base" / "seed1");
+  fs::create_symlink(root + "/beds/base/seed1/bed.h5",
+                     other / "outer" / "inner" / "beds" / "base" / "seed1" / "bed.h5");
+  const auto t = scene::load_scene((here / "scene.yaml").string());
+  EXPECT_EQ(t.bed->file, (other / "outer" / "inner").string() + "/beds/base/seed1/bed.h5");
+  // Without ARCHIVED.json beside it, the scene is in no archive: refused at
+  // the first value holding the token, with the key and the way out.
+  fs::remove(here / "ARCHIVED.json");
+  const std::string e = error_of((here / "scene.yaml").string());
+  EXPECT_EQ(e.rfind((here / "scene.yaml").string() + ":8:9: bed.file: '{study}' stands for", 0), 0u)
+      << e;
+  EXPECT_NE(e.find("study_archive.py restore ARCHIVE FOLDER"), std::string::npos) << e;
+}

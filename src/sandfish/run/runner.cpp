@@ -96,6 +96,13 @@ constexpr const char* kOutputs[] = {"summary.json",
 // (nothing is lost by a slip of -o), and with it the old files go first (no
 // stale bed.h5 or summary.json beside the new run's).
 void clear_folder(const std::string& dir, const RunOptions& opt) {
+  // A study archive's run (scripts/study_archive.py) is kept, not replaced:
+  // an archived scene's output.dir is that folder.
+  if (fs::exists(fs::path(dir) / "ARCHIVED.json"))
+    throw UsageError(fmt::format(
+        "{} is a run of a study archive (it holds ARCHIVED.json), which a run does not write "
+        "into; choose another folder with -o DIR",
+        dir));
   if (opt.resume) return;
   std::vector<std::string> found;
   for (const char* f : kOutputs)

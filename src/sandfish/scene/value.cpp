@@ -172,9 +172,66 @@ void deep_merge(Value& base, const Value& over) {
 }
 
 namespace {
+
+// An archived study run's scene (scripts/study_archive.py) writes the study
+// folder it was packed from as {study}, which YAML does not read unquoted.
+// There it stands for the archive's own folder: the nearest folder above the
+// scene that holds the archive's index.json, where the run's ARCHIVED.json
+// lies beside the scene (as a study reads an archive it takes runs from,
+// study.cpp). So an archived swim's bed.file names the archived bed.
+const std::string kStudyToken = "{study}";
+
+std::string archive_folder(const std::string& path) {
+  std::error_code ec;
+  const fs::path dir = fs::absolute(fs::path(path), ec).lexically_normal().parent_path();
+  if (ec || !fs::is_regular_file(dir / "ARCHIVED.json", ec)) return "";
+  for (fs::path d = dir.parent_path(); !d.empty(); d = d.parent_path()) {
+    if (fs::is_regular_file(d / "index.json", ec)) return d.string();
+    if (d == d.root_path()) break;
+  }
+  return "";
+}
+
+// The first scalar, in document order, that holds `what`; its dotted key.
+const Value* holding(const Value& v, const std::string& what, const std::string& key,
+                     std::string& at) {
+  if (v.is_scalar() && v.scalar.find(what) != std::string::npos) {
+    at = key;
+    return &v;
+  }
+  for (const auto& [k, c] : v.map)
+    if (const Value* h = holding(c, what, key.empty() ? k : key + "." + k, at)) return h;
+  for (std::size_t i = 0; i < v.seq.size(); ++i)
+    if (const Value* h = holding(v.seq[i], what, key + "[" + std::to_string(i) + "]", at)) return h;
+  return nullptr;
+}
+
+Value load_scene_file(const std::string& path) {
+  std::string text = read_yaml_text(path);
+  if (text.find(kStudyToken) == std::string::npos) return parse_yaml(text, path);
+  const std::string root = archive_folder(path);
+  // Outside an archive the token is refused at the first value that holds
+  // it (a comment may hold it). A plain word in its place, to parse.
+  const std::string with = root.empty() ? "sandfish-study-folder" : root;
+  for (std::size_t at = text.find(kStudyToken); at != std::string::npos;
+       at = text.find(kStudyToken, at + with.size()))
+    text.replace(at, kStudyToken.size(), with);
+  Value v = parse_yaml(text, path);
+  std::string key;
+  if (const Value* h = root.empty() ? holding(v, with, "", key) : nullptr)
+    throw SceneError(
+        h->mark, key,
+        "'{study}' stands for the folder of the study this run was archived from "
+        "(scripts/study_archive.py writes it so), and this scene lies in no study archive (no "
+        "ARCHIVED.json beside it with an index.json in a folder above). Write the path in its "
+        "place, or restore the archive into a study folder (/usr/bin/python3 "
+        "scripts/study_archive.py restore ARCHIVE FOLDER) and run the scene there");
+  return v;
+}
+
 Value load_chain(const std::string& path, std::set<std::string>& seen) {
   const std::string canon = fs::weakly_canonical(fs::path(path)).string();
-  Value v = load_yaml_file(path);
+  Value v = load_scene_file(path);
   if (!v.is_map()) throw SceneError(v.mark, "", "a scene file must be a map of keys");
   const Value* base = v.find("base");
   if (!base) return v;
