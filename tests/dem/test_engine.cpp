@@ -284,6 +284,85 @@ TEST(Neighbours, ForcesMatchBruteForce) {
   }
 }
 
+TEST(Walls, ForcesAndTorquesMatchADirectSum) {
+  // Grains on a grid that fills a box, apart from one another, the outer
+  // layers pushed into the walls by up to 50 um or held clear of them by up
+  // to 50 um (within the skin): faces, edges and corners, moving and
+  // spinning. The engine's wall forces and torques (a block of grains at a
+  // time, walls.cpp's walls_of) equal the law applied wall by wall here.
+  dem::EngineParams p = test::free_space(2e-6);
+  p.walls = true;
+  p.skin = 2e-4;
+  const double s = 3.6e-3, r_max = 1.7e-3;
+  const int K[3] = {7, 5, 6};
+  p.box = {2 * r_max + (K[0] - 1) * s, 2 * r_max + (K[1] - 1) * s, 1.0};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  dem::Grains g;
+  for (int a = 0; a < K[0]; ++a)
+    for (int b = 0; b < K[1]; ++b)
+      for (int c = 0; c < K[2]; ++c) {
+        const double r = u(rng) < 0.5 ? 1.5e-3 : r_max;
+        auto d = [&] { return 5e-5 * (2 * u(rng) - 1); };  // > 0: into the wall
+        double x = r_max + a * s, y = r_max + b * s, z = r_max + c * s;
+        if (a == 0) x = r - d();
+        if (a == K[0] - 1) x = p.box[0] - r + d();
+        if (b == 0) y = r - d();
+        if (b == K[1] - 1) y = p.box[1] - r + d();
+        if (c == 0) z = r - d();
+        g.add(x, y, z, r);
+        g.vx.back() = 0.2 * (u(rng) - 0.5), g.vy.back() = 0.2 * (u(rng) - 0.5);
+        g.vz.back() = 0.2 * (u(rng) - 0.5);
+        g.wx.back() = 100 * (u(rng) - 0.5), g.wy.back() = 100 * (u(rng) - 0.5);
+        g.wz.back() = 100 * (u(rng) - 0.5);
+      }
+  dem::Engine e(p, g);
+  e.compute_forces();
+  const auto& G = e.grains();
+  const double kc = p.kappa / p.dt * (2.0 / 7.0);
+  std::size_t contacts = 0, edges = 0;
+  double elastic = 0, fmax = 0;
+  std::vector<std::array<double, 6>> want(G.size());
+  for (std::size_t i = 0; i < G.size(); ++i) {
+    const double r = G.r[i], m = e.grain_mass(i);
+    const double gap[5] = {G.z[i], G.x[i], p.box[0] - G.x[i], G.y[i], p.box[1] - G.y[i]};
+    const double nrm[5][3] = {{0, 0, 1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+    const double w[3] = {G.wx[i], G.wy[i], G.wz[i]};
+    int touching = 0;
+    for (int k = 0; k < 5; ++k) {
+      const double delta = r - gap[k];
+      if (delta <= 0) continue;
+      const double* n = nrm[k];
+      const double a = r - delta;
+      // The contact point's velocity v + w x (-a n).
+      const double v[3] = {G.vx[i] - a * (w[1] * n[2] - w[2] * n[1]),
+                           G.vy[i] - a * (w[2] * n[0] - w[0] * n[2]),
+                           G.vz[i] - a * (w[0] * n[1] - w[1] * n[0])};
+      contact::LawParams law{p.k, p.G_n, p.mu_pw, kc * m};
+      double f[3];
+      contact::contact_force(law, delta, n, v, f);
+      for (int d = 0; d < 3; ++d) want[i][d] += f[d];
+      want[i][3] -= a * (n[1] * f[2] - n[2] * f[1]);
+      want[i][4] -= a * (n[2] * f[0] - n[0] * f[2]);
+      want[i][5] -= a * (n[0] * f[1] - n[1] * f[0]);
+      elastic += 0.4 * p.k * std::pow(delta, 2.5);
+      ++contacts, ++touching;
+    }
+    edges += touching >= 2;
+    for (int d = 0; d < 3; ++d) fmax = std::max(fmax, std::abs(want[i][d]));
+  }
+  ASSERT_EQ(e.thermo().contacts, 0u);  // no grain touches another
+  EXPECT_GT(contacts, 50u);
+  EXPECT_GT(edges, 5u);  // grains on two or three walls
+  EXPECT_EQ(e.thermo().wall_contacts, contacts);
+  EXPECT_NEAR(e.thermo().elastic, elastic, 1e-12 * elastic);
+  for (std::size_t i = 0; i < G.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(e.wrench_on(i).f[d], want[i][d], 1e-12 * fmax) << i << " " << d;
+      EXPECT_NEAR(e.wrench_on(i).t[d], want[i][3 + d], 1e-12 * fmax * r_max) << i << " " << d;
+    }
+}
+
 TEST(Determinism, BitIdenticalRunToRunAndAcrossThreadCounts) {
   const auto a = poured_hash(1, 1500);
   EXPECT_EQ(a, poured_hash(1, 1500));

@@ -354,6 +354,9 @@ class Engine {
   // wall_sums_[q]; the sums of every near-wall grain, in list order.
   template <typename Law>
   void wall_one(const Law& law, std::int64_t q);
+  // wall_one() for near_wall_[q0 .. q1 - 1], a block of grains at a time.
+  template <typename Law>
+  void walls_of(const Law& law, std::uint32_t q0, std::uint32_t q1);
   void sum_walls();
   // The sweep in the records of grains q0 .. q1 - 1 (or idx[q0] ..
   // idx[q1 - 1]): the deferred half-kick if pending, this step's half-kick,

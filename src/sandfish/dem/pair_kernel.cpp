@@ -472,8 +472,7 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
   auto complete = [&](int s) {
     if (!walls && !presweep) return;
     const double t0 = wall_seconds();
-    if (walls)
-      for (std::uint32_t q = wall_slab_[s]; q < wall_slab_[s + 1]; ++q) wall_one(wall_law, q);
+    if (walls) walls_of(wall_law, wall_slab_[s], wall_slab_[s + 1]);
     const double t1 = wall_seconds();
     slab_wall_s_[s] = t1 - t0;
     if (!presweep) return;

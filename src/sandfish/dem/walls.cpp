@@ -71,6 +71,92 @@ __attribute__((noinline)) void Engine::wall_one(const Law& law, std::int64_t q) 
   wall_sums_[q] = {elastic, overlap, dissipation, contacts};
 }
 
+// The wall contacts of near-wall grains near_wall_[q0 .. q1 - 1], as
+// wall_one() for each in turn: the same operations on the same values, so
+// the same forces to the bit. A law without memory takes a block of grains
+// at a time: their touching walls listed (grain by grain, in wall order),
+// the law evaluated for the list in a vectorised loop (wall_one() is one
+// contact at a time, a dependent chain of square roots and divisions), then
+// the forces added to each grain's wrench and the energies to its sums in
+// list order. The normals are per contact, loaded as wall_one()'s are (its
+// loop over the walls is not unrolled), so every expression contracts to
+// the same FMAs. One difference in rounding: wall_one() fused a grain's
+// second wall energy into its sum (an FMA, for grains on an edge); here each
+// energy is rounded, then added.
+template <typename Law>
+__attribute__((noinline)) void Engine::walls_of(const Law& law, std::uint32_t q0,
+                                                std::uint32_t q1) {
+  if constexpr (Law::kHistory) {
+    for (std::uint32_t q = q0; q < q1; ++q) wall_one(law, q);
+  } else {
+    constexpr int kBlock = 32, kMax = 5 * kBlock;
+    static constexpr int axis[5] = {2, 0, 0, 1, 1};
+    static constexpr double sign[5] = {1, 1, -1, 1, -1};
+    const double L0 = p_.box[0], L1 = p_.box[1];
+    // Per contact: its grain in the block, overlap, normal, radius, the
+    // grain's motion; then the law's force, energy and power.
+    alignas(64) double D[kMax], N[3][kMax], R[kMax], V[7][kMax], F[3][kMax], A[kMax], E[kMax],
+        P[kMax];
+    std::uint8_t of[kMax];
+    for (std::uint32_t c0 = q0; c0 < q1; c0 += kBlock) {
+      const int m = static_cast<int>(std::min<std::uint32_t>(kBlock, q1 - c0));
+      int nc = 0;
+      for (int g = 0; g < m; ++g) {
+        const std::uint32_t i = near_wall_[c0 + g];
+        const Sphere& s = sph_[i];
+        const Motion& v = mot_[i];
+        // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).
+        const double gap[5] = {s.z, s.x, L0 - s.x, s.y, L1 - s.y};
+        for (int w = 0; w < 5; ++w) {
+          const double delta = s.r - gap[w];
+          if (!(delta > 0)) continue;
+          D[nc] = delta;
+          N[0][nc] = N[1][nc] = N[2][nc] = 0;
+          N[axis[w]][nc] = sign[w];
+          R[nc] = s.r;
+          V[0][nc] = v.vx, V[1][nc] = v.vy, V[2][nc] = v.vz, V[3][nc] = v.m;
+          V[4][nc] = v.wx, V[5][nc] = v.wy, V[6][nc] = v.wz;
+          of[nc++] = static_cast<std::uint8_t>(g);
+        }
+      }
+#pragma omp simd
+      for (int c = 0; c < nc; ++c) {
+        const double r = R[c], delta = D[c];
+        const double n0 = N[0][c], n1 = N[1][c], n2 = N[2][c];
+        const double a = r - delta;  // centre to contact point on the wall plane
+        // Contact point velocity: v + w x (-a n).
+        const double u0 = V[0][c] - a * (V[5][c] * n2 - V[6][c] * n1);
+        const double u1 = V[1][c] - a * (V[6][c] * n0 - V[4][c] * n2);
+        const double u2 = V[2][c] - a * (V[4][c] * n1 - V[5][c] * n0);
+        double fx, fy, fz, cx, cy, cz, e, p;
+        law.force(delta, n0, n1, n2, u0, u1, u2, V[4][c], V[5][c], V[6][c], V[3][c], 0.0, r,
+                  nullptr, nullptr, fx, fy, fz, cx, cy, cz, e, p);
+        F[0][c] = fx, F[1][c] = fy, F[2][c] = fz;
+        A[c] = a, E[c] = e, P[c] = p;
+      }
+      WallSums sums[kBlock] = {};
+      for (int c = 0; c < nc; ++c) {
+        const int g = of[c];
+        Wrench& W = wrench[near_wall_[c0 + g]];
+        const double nrm[3] = {N[0][c], N[1][c], N[2][c]};
+        const double f[3] = {F[0][c], F[1][c], F[2][c]};
+        const double a = A[c];
+        for (int d = 0; d < 3; ++d) W.f[d] += f[d];
+        // Torque (-a n) x f.
+        W.t[0] -= a * (nrm[1] * f[2] - nrm[2] * f[1]);
+        W.t[1] -= a * (nrm[2] * f[0] - nrm[0] * f[2]);
+        W.t[2] -= a * (nrm[0] * f[1] - nrm[1] * f[0]);
+        WallSums& S = sums[g];
+        S.elastic += E[c];
+        S.dissipation += P[c];
+        S.overlap = std::max(S.overlap, D[c] / (2 * R[c]));
+        ++S.contacts;
+      }
+      for (int g = 0; g < m; ++g) wall_sums_[c0 + g] = sums[g];
+    }
+  }
+}
+
 void Engine::sum_walls() {
   double elastic = 0, overlap = 0, dissipation = 0;
   std::size_t contacts = 0;
@@ -88,5 +174,7 @@ void Engine::sum_walls() {
 
 template void Engine::wall_one(const contact::PaperLaw&, std::int64_t);
 template void Engine::wall_one(const contact::HertzMindlin&, std::int64_t);
+template void Engine::walls_of(const contact::PaperLaw&, std::uint32_t, std::uint32_t);
+template void Engine::walls_of(const contact::HertzMindlin&, std::uint32_t, std::uint32_t);
 
 }  // namespace sandfish::dem
