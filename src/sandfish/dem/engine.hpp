@@ -332,7 +332,7 @@ class Engine {
   double tracked_energy(const std::uint8_t* changed) const;
   // The grain pairs, with `alongside` (or null) run by one thread of the
   // team; it must not throw (compute_forces(alongside) wraps it).
-  // Each slab's wall contacts once its pairs are done (wall_one()); with
+  // Each slab's wall contacts once its pairs are done (walls_of()); with
   // presweep, then also the next step's sweep of it (presweep_next()).
   // With sweep_first (sweep_due_), each even slab 2 k first does this step's
   // sweep of slabs 2 k and 2 k + 1 (begin_step() left it to the pass).

@@ -6,10 +6,10 @@
 namespace sandfish::dem {
 
 // Wall w of near_wall_[q] keeps its history in wall_hist_[5 q + w]. The
-// force pass calls it slab by slab (pair_kernel.cpp). Not inlined: so it
-// stays one compiled body, which rounds as the separate wall pass that
-// called it until 2026-12-25 did (inlined into the pass, the compiler may
-// contract its sums into other FMAs).
+// force pass calls it, through walls_of(), for a law with memory. Not
+// inlined: so it stays one compiled body, which rounds as the separate wall
+// pass that called it until 2026-12-25 did (inlined into the pass, the
+// compiler may contract its sums into other FMAs).
 template <typename Law>
 __attribute__((noinline)) void Engine::wall_one(const Law& law, std::int64_t q) {
   constexpr bool kHistory = Law::kHistory;
@@ -109,7 +109,7 @@ __attribute__((noinline)) void Engine::walls_of(const Law& law, std::uint32_t q0
         const double gap[5] = {s.z, s.x, L0 - s.x, s.y, L1 - s.y};
         for (int w = 0; w < 5; ++w) {
           const double delta = s.r - gap[w];
-          if (!(delta > 0)) continue;
+          if (delta <= 0) continue;  // as wall_one(): a NaN goes on, to the guards
           D[nc] = delta;
           N[0][nc] = N[1][nc] = N[2][nc] = 0;
           N[axis[w]][nc] = sign[w];
