@@ -12,7 +12,8 @@ Cases:
   - a checkpoint whose `time` is a string, resumed;
   - a full disk (RLIMIT_FSIZE): the run fails naming the file, run.h5 is not
     marked complete, no summary.json, no crash at exit;
-  - an earlier run's folder (refused without --overwrite, cleared with it);
+  - an earlier run's folder (refused without --overwrite, cleared with it), and a
+    study archive's run folder (refused even with --overwrite);
   - a fuzz run: random mutations of the shipped scenes and meshes through
     `sandfish check` for a bounded time, which must never crash or hang.
 
@@ -257,6 +258,19 @@ if rc != 0 or os.path.exists(os.path.join(again, "bed.h5")):
           f"{os.path.exists(os.path.join(again, 'bed.h5'))}: {err}")
 else:
     print("ok   --overwrite replaced the run and removed the stale bed.h5")
+# A study archive's run (ARCHIVED.json, scripts/study_archive.py) is never
+# written into, not even with --overwrite: an archived scene's output.dir.
+open(os.path.join(again, "ARCHIVED.json"), "w").write("{}")
+before = open(os.path.join(again, "summary.json")).read()
+cases += 1
+rc, _, err = sandfish("run", falling, "-o", again, "-q", "--set", "time.duration=0.01",
+                      "--overwrite")
+if rc != 64 or "study archive" not in err or "-o DIR" not in err or \
+        open(os.path.join(again, "summary.json")).read() != before:
+    failures.append("an archive's run is kept")
+    print(f"FAIL an archive's run is kept: exit {rc}: {err}")
+else:
+    print(f"ok   an archive's run is kept: {err.strip()[:160]}")
 
 # --- fuzz ------------------------------------------------------------------------
 rng = random.Random(12345)
