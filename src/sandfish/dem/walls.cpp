@@ -172,8 +172,6 @@ void Engine::sum_walls() {
   wall_contacts_ = contacts;
 }
 
-template void Engine::wall_one(const contact::PaperLaw&, std::int64_t);
-template void Engine::wall_one(const contact::HertzMindlin&, std::int64_t);
 template void Engine::walls_of(const contact::PaperLaw&, std::uint32_t, std::uint32_t);
 template void Engine::walls_of(const contact::HertzMindlin&, std::uint32_t, std::uint32_t);
 
