@@ -150,6 +150,14 @@ std::string read_yaml_text(const std::string& path) {
 
 Value load_yaml_file(const std::string& path) { return parse_yaml(read_yaml_text(path), path); }
 
+std::size_t replace_all(std::string& text, const std::string& from, const std::string& to) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size()), ++n)
+    text.replace(at, from.size(), to);
+  return n;
+}
+
 void deep_merge(Value& base, const Value& over) {
   if (!base.is_map() || !over.is_map()) {
     base = over;
@@ -179,8 +187,6 @@ namespace {
 // scene that holds the archive's index.json, where the run's ARCHIVED.json
 // lies beside the scene (as a study reads an archive it takes runs from,
 // study.cpp). So an archived swim's bed.file names the archived bed.
-const std::string kStudyToken = "{study}";
-
 std::string archive_folder(const std::string& path) {
   std::error_code ec;
   const fs::path dir = fs::absolute(fs::path(path), ec).lexically_normal().parent_path();
@@ -213,9 +219,7 @@ Value load_scene_file(const std::string& path) {
   // Outside an archive the token is refused at the first value that holds
   // it (a comment may hold it). A plain word in its place, to parse.
   const std::string with = root.empty() ? "sandfish-study-folder" : root;
-  for (std::size_t at = text.find(kStudyToken); at != std::string::npos;
-       at = text.find(kStudyToken, at + with.size()))
-    text.replace(at, kStudyToken.size(), with);
+  replace_all(text, kStudyToken, with);
   Value v = parse_yaml(text, path);
   std::string key;
   if (const Value* h = root.empty() ? holding(v, with, "", key) : nullptr)

@@ -42,6 +42,12 @@ Value parse_yaml(const std::string& text, const std::string& origin);
 std::string read_yaml_text(const std::string& path);
 // Parse a file (throws SceneError naming the file if unreadable).
 Value load_yaml_file(const std::string& path);
+// What scripts/study_archive.py writes in place of the study folder it
+// packed. A scene in an archive reads it as the archive's folder
+// (load_scene_tree); a study taking runs from an archive, as that folder.
+inline const std::string kStudyToken = "{study}";
+// Every `from` in text replaced by `to`, left to right; how many.
+std::size_t replace_all(std::string& text, const std::string& from, const std::string& to);
 // Load a scene file and resolve its `base:` chain (deep merge, child wins;
 // a child value of null removes the parent's entry). Cycles are refused.
 Value load_scene_tree(const std::string& path);

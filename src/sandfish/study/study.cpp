@@ -608,18 +608,6 @@ bool gone_file(const Value* other, const Value* ours) {
   return !fs::exists(fs::path(other->scalar), ec) && fs::is_regular_file(ours->scalar, ec);
 }
 
-// What scripts/study_archive.py writes in place of the folder it packed.
-const std::string kStudyToken = "{study}";
-
-// Every `from` in text replaced by `to`, left to right; how many.
-std::size_t replace_all(std::string& text, const std::string& from, const std::string& to) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(from); at != std::string::npos;
-       at = text.find(from, at + to.size()), ++n)
-    text.replace(at, from.size(), to);
-  return n;
-}
-
 }  // namespace
 
 std::string first_change(const Value& a, const Value& b, const std::string& path) {
@@ -867,7 +855,7 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
         // names the archived bed beside it.
         const std::string file = (it->path() / "scene.yaml").string();
         std::string text = scene::read_yaml_text(file);
-        const bool token = replace_all(text, kStudyToken, root.string()) > 0;
+        const bool token = scene::replace_all(text, scene::kStudyToken, root.string()) > 0;
         found.push_back({it->path(), scene::parse_yaml(text, file), text, token});
       } catch (const SceneError&) {
         // A folder whose scene does not parse is no run to take.
@@ -936,7 +924,7 @@ std::vector<std::string> take_finished(Plan& plan, const std::vector<std::string
       // reads as the archive folder.
       if (c.token || !now_at.empty()) {
         std::string text = c.text;
-        for (const auto& [was, is] : now_at) replace_all(text, was, is);
+        for (const auto& [was, is] : now_at) scene::replace_all(text, was, is);
         io::write_text_atomic((fs::path(r.dir) / "scene.yaml").string(), text);
       }
       r.state = run_state(r.dir);
