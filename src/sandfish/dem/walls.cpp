@@ -4,6 +4,19 @@
 #include "sandfish/dem/engine_detail.hpp"
 
 namespace sandfish::dem {
+namespace {
+
+// The five planes: the floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0
+// (+y) and y = Ly (-y); each one's normal as its axis and sign.
+constexpr int kAxis[5] = {2, 0, 0, 1, 1};
+constexpr double kSign[5] = {1, 1, -1, 1, -1};
+
+// A grain's distance from each of the five planes.
+std::array<double, 5> wall_gaps(const Engine::Sphere& s, const std::array<double, 3>& box) {
+  return {s.z, s.x, box[0] - s.x, s.y, box[1] - s.y};
+}
+
+}  // namespace
 
 // Wall w of near_wall_[q] keeps its history in wall_hist_[5 q + w]. The
 // force pass calls it, through walls_of(), for a law with memory. Not
@@ -15,14 +28,12 @@ __attribute__((noinline)) void Engine::wall_one(const Law& law, std::int64_t q) 
   constexpr bool kHistory = Law::kHistory;
   const contact::History* hold = wall_hist_.data();
   contact::History* hnew = wall_hist_next_.data();
-  const double L[3] = {p_.box[0], p_.box[1], p_.box[2]};
   double elastic = 0, overlap = 0, dissipation = 0;
   std::size_t contacts = 0;
   const std::uint32_t i = near_wall_[q];
   const Sphere& s = sph_[i];
   const double r = s.r;
-  // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).
-  const double gap[5] = {s.z, s.x, L[0] - s.x, s.y, L[1] - s.y};
+  const std::array<double, 5> gap = wall_gaps(s, p_.box);
   if (std::min({gap[0], gap[1], gap[2], gap[3], gap[4]}) >= r) {
     if constexpr (kHistory)
       for (int w = 0; w < 5; ++w) {
@@ -32,8 +43,6 @@ __attribute__((noinline)) void Engine::wall_one(const Law& law, std::int64_t q) 
     wall_sums_[q] = {elastic, overlap, dissipation, contacts};
     return;
   }
-  static constexpr int axis[5] = {2, 0, 0, 1, 1};
-  static constexpr double sign[5] = {1, 1, -1, 1, -1};
   const Motion& m = mot_[i];
   for (int w = 0; w < 5; ++w) {
     const double delta = r - gap[w];
@@ -45,7 +54,7 @@ __attribute__((noinline)) void Engine::wall_one(const Law& law, std::int64_t q) 
       continue;
     }
     double nrm[3] = {0, 0, 0};
-    nrm[axis[w]] = sign[w];
+    nrm[kAxis[w]] = kSign[w];
     const double a = r - delta;  // centre to contact point on the wall plane
     // Contact point velocity: v + w x (-a n).
     const double v[3] = {m.vx - a * (m.wy * nrm[2] - m.wz * nrm[1]),
@@ -90,9 +99,6 @@ __attribute__((noinline)) void Engine::walls_of(const Law& law, std::uint32_t q0
     for (std::uint32_t q = q0; q < q1; ++q) wall_one(law, q);
   } else {
     constexpr int kBlock = 32, kMax = 5 * kBlock;
-    static constexpr int axis[5] = {2, 0, 0, 1, 1};
-    static constexpr double sign[5] = {1, 1, -1, 1, -1};
-    const double L0 = p_.box[0], L1 = p_.box[1];
     // Per contact: its grain in the block, overlap, normal, radius, the
     // grain's motion; then the law's force, energy and power.
     alignas(64) double D[kMax], N[3][kMax], R[kMax], V[7][kMax], F[3][kMax], A[kMax], E[kMax],
@@ -105,14 +111,13 @@ __attribute__((noinline)) void Engine::walls_of(const Law& law, std::uint32_t q0
         const std::uint32_t i = near_wall_[c0 + g];
         const Sphere& s = sph_[i];
         const Motion& v = mot_[i];
-        // Five planes: floor (normal +z), x = 0 (+x), x = Lx (-x), y = 0 (+y), y = Ly (-y).
-        const double gap[5] = {s.z, s.x, L0 - s.x, s.y, L1 - s.y};
+        const std::array<double, 5> gap = wall_gaps(s, p_.box);
         for (int w = 0; w < 5; ++w) {
           const double delta = s.r - gap[w];
           if (delta <= 0) continue;  // as wall_one(): a NaN goes on, to the guards
           D[nc] = delta;
           N[0][nc] = N[1][nc] = N[2][nc] = 0;
-          N[axis[w]][nc] = sign[w];
+          N[kAxis[w]][nc] = kSign[w];
           R[nc] = s.r;
           V[0][nc] = v.vx, V[1][nc] = v.vy, V[2][nc] = v.vz, V[3][nc] = v.m;
           V[4][nc] = v.wx, V[5][nc] = v.wy, V[6][nc] = v.wz;
