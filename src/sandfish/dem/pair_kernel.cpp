@@ -16,6 +16,9 @@ namespace {
 // The pair kernel takes a slab's pairs kChunk at a time (its buffers, with the
 // staged inputs, fit L1; the prefetch runs one chunk ahead).
 constexpr int kChunk = 64;
+// A staged column's length: a chunk and one vector more, for the stores of
+// keep_close(), which write eight lanes at the kept count.
+constexpr int kCol = kChunk + 8;
 
 #if defined(__AVX512F__)
 // GCC 12's AVX-512 intrinsics pass an undefined vector as the unused merge
@@ -63,8 +66,7 @@ inline void transpose4(__m256d& a, __m256d& b, __m256d& c, __m256d& d) {
 // records of grains idx[0..n): the packed records of eight grains are loaded
 // whole and transposed (faster than gathering field by field: docs/benchmark.md).
 template <int kFields, int kStride>
-inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
-                          double (*col)[kChunk]) {
+inline void stage_columns(const double* rec, const std::uint32_t* idx, int n, double (*col)[kCol]) {
   static_assert(kFields <= kStride && (kStride == 4 || kStride == 8));
   int q = 0;
 #if defined(__AVX512F__)
@@ -113,6 +115,65 @@ inline void stage_columns(const double* rec, const std::uint32_t* idx, int n,
 }
 #if defined(__AVX512F__)
 #pragma GCC diagnostic pop
+#endif
+
+// The separation d = x_i - x_j of each staged pair, into si[0..2] (the law
+// reads it there, whether or not keep_close() chose the pairs).
+inline void separations(double (*si)[kCol], const double (*sj)[kCol], int m) {
+  for (int k = 0; k < 3; ++k)
+#pragma omp simd
+    for (int q = 0; q < m; ++q) si[k][q] -= sj[k][q];
+}
+
+#if defined(__AVX512F__)
+// The pairs of a chunk that may touch, before the law (memoryless laws): a
+// pair is kept where d^2 < (r_i + r_j)^2 (1 + 1e-9). The law's own test,
+// r_i + r_j - sqrt(d^2) > 0, passes only pairs well inside that margin (the
+// two d^2 differ by a few ulps at most), and a non-finite distance fails
+// both. So every pair the law finds touching is kept, in list order, and the
+// law, the motion staging and the scatter run on these alone, with the same
+// operations on the same values (about a third of the listed pairs lie
+// apart). Of the staged spheres si, sj, the kept pairs' separations go to
+// si[0..2] and their radii stay in si[3], sj[3], compressed in place (a
+// group's compressed store ends no later than the group); their grains go
+// to ki, kj. Returns the count rounded up to whole vectors: the padding lanes
+// hold a pair a metre apart, of radius 0, which the law finds apart
+// (overlap 0), between two grains of the chunk.
+inline int keep_close(double (*si)[kCol], double (*sj)[kCol], const std::uint32_t* oc,
+                      const std::uint32_t* nc, int m, std::uint32_t* ki, std::uint32_t* kj) {
+  const __m512d slack = _mm512_set1_pd(1 + 1e-9);
+  int n = 0;
+  for (int q = 0; q < m; q += 8) {
+    const __mmask8 valid = m - q >= 8 ? 0xff : static_cast<__mmask8>((1u << (m - q)) - 1);
+    __m512d d[3];
+    for (int k = 0; k < 3; ++k)
+      d[k] = _mm512_sub_pd(_mm512_maskz_load_pd(valid, &si[k][q]),
+                           _mm512_maskz_load_pd(valid, &sj[k][q]));
+    const __m512d ar = _mm512_maskz_load_pd(valid, &si[3][q]);
+    const __m512d br = _mm512_maskz_load_pd(valid, &sj[3][q]);
+    const __m512d rs = _mm512_add_pd(ar, br);
+    const __m512d d2 =
+        _mm512_fmadd_pd(d[2], d[2], _mm512_fmadd_pd(d[1], d[1], _mm512_mul_pd(d[0], d[0])));
+    const __mmask8 keep =
+        _mm512_mask_cmp_pd_mask(valid, d2, _mm512_mul_pd(_mm512_mul_pd(rs, rs), slack), _CMP_LT_OQ);
+    for (int k = 0; k < 3; ++k) _mm512_storeu_pd(&si[k][n], _mm512_maskz_compress_pd(keep, d[k]));
+    _mm512_storeu_pd(&si[3][n], _mm512_maskz_compress_pd(keep, ar));
+    _mm512_storeu_pd(&sj[3][n], _mm512_maskz_compress_pd(keep, br));
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, oc + q);
+    const __m256i j = _mm256_maskz_loadu_epi32(valid, nc + q);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(ki + n), _mm256_maskz_compress_epi32(keep, i));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(kj + n), _mm256_maskz_compress_epi32(keep, j));
+    n += __builtin_popcount(keep);
+  }
+  const int n8 = (n + 7) & ~7;
+  for (int t = n; t < n8; ++t) {
+    si[0][t] = 1;
+    si[1][t] = si[2][t] = si[3][t] = sj[3][t] = 0;
+    ki[t] = oc[0];
+    kj[t] = nc[0];
+  }
+  return n8;
+}
 #endif
 
 // Contact between grains i and j, if they overlap: the force on i (f), the
@@ -237,15 +298,25 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
       }
       const std::uint32_t* oc = own + c0;
       const std::uint32_t* nc = nbr + c0;
-      alignas(64) double si[4][kChunk], sj[4][kChunk], mi[7][kChunk], mj[7][kChunk];
+      alignas(64) double si[4][kCol], sj[4][kCol], mi[7][kCol], mj[7][kCol];
       stage_columns<4, 4>(S, oc, m, si);
       stage_columns<4, 4>(S, nc, m, sj);
-      stage_columns<7, 8>(M, oc, m, mi);
-      stage_columns<7, 8>(M, nc, m, mj);
+      int mk = m;  // the pairs the law runs on: all, or those that may touch
+#if defined(__AVX512F__)
+      alignas(64) std::uint32_t ki[kCol], kj[kCol];
+      if constexpr (!kHistory) {
+        mk = keep_close(si, sj, oc, nc, m, ki, kj);
+        oc = ki;
+        nc = kj;
+      } else
+#endif
+        separations(si, sj, m);
+      stage_columns<7, 8>(M, oc, mk, mi);
+      stage_columns<7, 8>(M, nc, mk, mj);
 #pragma omp simd
-      for (int q = 0; q < m; ++q) {
+      for (int q = 0; q < mk; ++q) {
         const double ar = si[3][q], br = sj[3][q];
-        const double dx = si[0][q] - sj[0][q], dy = si[1][q] - sj[1][q], dz = si[2][q] - sj[2][q];
+        const double dx = si[0][q], dy = si[1][q], dz = si[2][q];
         const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
         const double rs = ar + br;
         const double delta = std::max(0.0, rs - dist);  // 0: not touching
@@ -285,13 +356,13 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
       // The touching pairs of the chunk, without a branch per pair (which
       // mispredicts: about a third of the listed pairs do not touch).
       int nt = 0;
-      for (int q = 0; q < m; ++q) {
+      for (int q = 0; q < mk; ++q) {
         touch[nt] = static_cast<std::uint16_t>(q);
         nt += bd[q] > 0;
       }
       if constexpr (kHistory) {
         // A pair that opened this pass releases its springs' energy (bp).
-        for (int q = 0; q < m; ++q)
+        for (int q = 0; q < mk; ++q)
           if (!(bd[q] > 0)) dissipation += bp[q];
       }
 #if defined(__AVX512F__)
@@ -302,13 +373,13 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
         // the same roundings as the scalar sums (f exact times 1, the torque one FMA).
         alignas(64) double rec[kChunk][8];
         int q8 = 0;
-        for (; q8 + 8 <= m; q8 += 8) {
+        for (; q8 + 8 <= mk; q8 += 8) {
           __m512d r[8], w[8];
           for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&col[l][q8]);
           transpose8(r, w);
           for (int l = 0; l < 8; ++l) _mm512_store_pd(rec[q8 + l], w[l]);
         }
-        for (; q8 < m; ++q8)
+        for (; q8 < mk; ++q8)
           for (int l = 0; l < 8; ++l) rec[q8][l] = col[l][q8];
         const __m512d minus = _mm512_set1_pd(-1.0), plus = _mm512_set1_pd(1.0);
         constexpr __mmask8 kTorque = 0x38, kUsed = 0x3f;
@@ -355,7 +426,7 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
         // A_j = (1, 1, 1, a_j | a_j, a_j, 0, 0); the scalar sums' roundings.
         alignas(64) double rec[kChunk][8];
         int q4 = 0;
-        for (; q4 + 4 <= m; q4 += 4)
+        for (; q4 + 4 <= mk; q4 += 4)
           for (int h = 0; h < 8; h += 4) {
             __m256d a = _mm256_load_pd(&col[h][q4]), b = _mm256_load_pd(&col[h + 1][q4]),
                     c = _mm256_load_pd(&col[h + 2][q4]), d = _mm256_load_pd(&col[h + 3][q4]);
@@ -365,7 +436,7 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
             _mm256_store_pd(rec[q4 + 2] + h, c);
             _mm256_store_pd(rec[q4 + 3] + h, d);
           }
-        for (; q4 < m; ++q4)
+        for (; q4 < mk; ++q4)
           for (int l = 0; l < 8; ++l) rec[q4][l] = col[l][q4];
         const __m256d minus = _mm256_set1_pd(-1.0), plus = _mm256_set1_pd(1.0),
                       zero = _mm256_setzero_pd();
