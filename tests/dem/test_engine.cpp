@@ -284,6 +284,77 @@ TEST(Neighbours, ForcesMatchBruteForce) {
   }
 }
 
+TEST(Neighbours, PairsAtTheEdgeOfContactAreTheLawsToDecide) {
+  // Isolated pairs whose centres lie (r_i + r_j)(1 + eps) apart, eps from
+  // -1e-6 to 1e-6: those a relative 1e-10 or 1e-13 inside contact lie within
+  // the margin of the kernel's cut before the law (pair_kernel.cpp,
+  // keep_close) and must still count, those as far outside must not. The
+  // count and each grain's force equal the law applied pair by pair.
+  dem::EngineParams p = test::free_space(2e-6);
+  p.skin = 2e-4;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double eps[6] = {-1e-6, -1e-10, -1e-13, 1e-13, 1e-10, 1e-6};
+  dem::Grains g;
+  std::size_t planned = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double ra = u(rng) < 0.5 ? 1.5e-3 : 1.7e-3, rb = u(rng) < 0.5 ? 1.5e-3 : 1.7e-3;
+    const double e = eps[k % 6];
+    planned += e < 0;
+    const double dist = (ra + rb) * (1 + e);
+    const double cz = 2 * u(rng) - 1, ph = 2 * M_PI * u(rng), sz = std::sqrt(1 - cz * cz);
+    const double n[3] = {sz * std::cos(ph), sz * std::sin(ph), cz};
+    const double c[3] = {0.01 + 0.01 * (k % 10), 0.01 + 0.01 * (k / 10), 0.02};
+    g.add(c[0] + 0.5 * dist * n[0], c[1] + 0.5 * dist * n[1], c[2] + 0.5 * dist * n[2], ra);
+    g.add(c[0] - 0.5 * dist * n[0], c[1] - 0.5 * dist * n[1], c[2] - 0.5 * dist * n[2], rb);
+    for (std::size_t i = g.size() - 2; i < g.size(); ++i) {
+      g.vx[i] = u(rng) - 0.5, g.vy[i] = u(rng) - 0.5, g.vz[i] = u(rng) - 0.5;
+      g.wx[i] = 100 * (u(rng) - 0.5), g.wy[i] = 100 * (u(rng) - 0.5);
+      g.wz[i] = 100 * (u(rng) - 0.5);
+    }
+  }
+  dem::Engine e(p, g);
+  e.compute_forces();
+  const auto& s = e.grains();
+  std::size_t contacts = 0;
+  double fmax = 0;
+  std::vector<double> f(3 * s.size(), 0.0);
+  contact::LawParams law{p.k, p.G_n, p.mu_pp, 0};
+  for (std::size_t i = 0; i < s.size(); ++i)  // the engine orders the grains its own way
+    for (std::size_t j = i + 1; j < s.size(); ++j) {
+      const double d[3] = {s.x[i] - s.x[j], s.y[i] - s.y[j], s.z[i] - s.z[j]};
+      const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double delta = s.r[i] + s.r[j] - dist;
+      if (delta <= 0) continue;
+      ++contacts;
+      const double nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
+      const double ai = s.r[i] - delta / 2, aj = s.r[j] - delta / 2;
+      const double w[3] = {ai * s.wx[i] + aj * s.wx[j], ai * s.wy[i] + aj * s.wy[j],
+                           ai * s.wz[i] + aj * s.wz[j]};
+      const double v[3] = {s.vx[i] - s.vx[j] - (w[1] * nn[2] - w[2] * nn[1]),
+                           s.vy[i] - s.vy[j] - (w[2] * nn[0] - w[0] * nn[2]),
+                           s.vz[i] - s.vz[j] - (w[0] * nn[1] - w[1] * nn[0])};
+      const double mi = e.grain_mass(i), mj = e.grain_mass(j);
+      law.c_max = p.kappa / p.dt * (2.0 / 7.0) * mi * mj / (mi + mj);
+      double fij[3];
+      contact::contact_force(law, delta, nn, v, fij);
+      for (int k = 0; k < 3; ++k) {
+        f[3 * i + k] += fij[k];
+        f[3 * j + k] -= fij[k];
+        fmax = std::max(fmax, std::abs(fij[k]));
+      }
+    }
+  ASSERT_EQ(contacts, planned);  // the placement's rounding decides no pair
+  EXPECT_EQ(e.thermo().contacts, planned);
+  ASSERT_GT(fmax, 0);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      // The pairs a relative 1e-13 inside push, by about 1e-17 N: not zero.
+      EXPECT_EQ(e.wrench_on(i).f[k] == 0, f[3 * i + k] == 0) << i << " " << k;
+      EXPECT_NEAR(e.wrench_on(i).f[k], f[3 * i + k], 1e-12 * fmax) << i << " " << k;
+    }
+}
+
 TEST(Walls, ForcesAndTorquesMatchADirectSum) {
   // Grains on a grid that fills a box, apart from one another, the outer
   // layers pushed into the walls by up to 50 um or held clear of them by up
