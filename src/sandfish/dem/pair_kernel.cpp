@@ -261,22 +261,25 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
                               const std::function<void()>* alongside, bool presweep,
                               bool sweep_first) {
   constexpr bool kHistory = Law::kHistory;
-  const Sphere* sph = sph_.data();
-  const Motion* mot = mot_.data();
   static_assert(sizeof(Sphere) == 4 * sizeof(double) && sizeof(Motion) == 8 * sizeof(double));
-  const double* S = &sph->x;  // grain i's sphere at S[4 i], its motion at M[8 i]
-  const double* M = &mot->vx;
-  Wrench* W = wrench.data();
   const std::uint32_t* start = nbr_start_.data();
-  const std::uint32_t* nbr = nbr_.data();
-  const std::uint32_t* own = owner_.data();
-  const contact::History* hold = hist_.data();
-  contact::History* hnew = hist_next_.data();
   const int nslab = static_cast<int>(slab_start_.size()) - 1;
   // A slab's pairs are processed in chunks: first the contact law for every
   // pair of the chunk (reads only, so it vectorises), then the forces are
   // added to both grains in list order (so the sums do not depend on threads).
   auto slab = [&](int s) {
+    // The arrays as the slab's own locals: a vector store may alias any
+    // memory (the intrinsics' types), so a pointer captured from outside is
+    // loaded again after each store, in the scatter and the prefetch loop.
+    const Sphere* const sph = sph_.data();
+    const Motion* const mot = mot_.data();
+    const double* const S = &sph->x;  // grain i's sphere at S[4 i], its motion at M[8 i]
+    const double* const M = &mot->vx;
+    Wrench* const W = wrench.data();
+    const std::uint32_t* const nbr = nbr_.data();
+    const std::uint32_t* const own = owner_.data();
+    const contact::History* const hold = hist_.data();
+    contact::History* const hnew = hist_next_.data();
     double elastic = 0, overlap = 0, dissipation = 0;
     std::size_t contacts = 0;
     // Per pair: the force on i (col 0-2), n x f (3-5), the lever arms a_i, a_j
