@@ -287,7 +287,7 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
     alignas(64) double col[8][kChunk];
     alignas(64) double rc[kHistory ? 3 : 1][kChunk];
     alignas(64) double bd[kChunk], bp[kChunk], be[kChunk], bo[kChunk];
-    std::uint16_t touch[kChunk];
+    alignas(32) std::int32_t touch[kCol];
     const std::uint32_t p0 = start[slab_start_[s]], p1 = start[slab_start_[s + 1]];
     for (std::uint32_t c0 = p0; c0 < p1; c0 += kChunk) {
       const int m = static_cast<int>(std::min<std::uint32_t>(kChunk, p1 - c0));
@@ -359,10 +359,24 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
       // The touching pairs of the chunk, without a branch per pair (which
       // mispredicts: about a third of the listed pairs do not touch).
       int nt = 0;
+#if defined(__AVX512F__)
+      // Eight at a time: the lanes with an overlap, compressed.
+      for (int q = 0; q < mk; q += 8) {
+        const __mmask8 valid = mk - q >= 8 ? 0xff : static_cast<__mmask8>((1u << (mk - q)) - 1);
+        const __mmask8 on = _mm512_mask_cmp_pd_mask(valid, _mm512_maskz_load_pd(valid, bd + q),
+                                                    _mm512_setzero_pd(), _CMP_GT_OQ);
+        const __m256i lanes =
+            _mm256_add_epi32(_mm256_set1_epi32(q), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(touch + nt),
+                            _mm256_maskz_compress_epi32(on, lanes));
+        nt += __builtin_popcount(on);
+      }
+#else
       for (int q = 0; q < mk; ++q) {
-        touch[nt] = static_cast<std::uint16_t>(q);
+        touch[nt] = q;
         nt += bd[q] > 0;
       }
+#endif
       if constexpr (kHistory) {
         // A pair that opened this pass releases its springs' energy (bp).
         for (int q = 0; q < mk; ++q)
