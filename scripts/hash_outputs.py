@@ -2,10 +2,10 @@
 """Hash the physics outputs of every shipped small scene, to prove that a
 refactoring changed no bit of them.
 
-Runs a fixed list of cases (the small shipped scenes, the regression bed and
-swim, a swim with coupling substeps and an active region, rod drag at a
-constant speed and oscillating, RFT along a swim's kinematics) with one
-thread (--threads N: N; the hashes must be the same), then hashes each case:
+Runs a fixed list of cases (the small shipped scenes, the regression bed
+with each contact law, the regression swim, a swim with coupling substeps
+and an active region, rod drag at a constant speed and oscillating, RFT
+along a swim's kinematics) with one thread (--threads N: N; the hashes must be the same), then hashes each case:
   - every dataset of run.h5 and bed.h5 outside /h5md, /parameters and a bed
     file's /scene (those hold the version, the command line and the scene
     text, which lists every key, new ones included), byte for byte;
@@ -64,6 +64,10 @@ def cases(work, paper_bed=None):
         ("rft_tapered", "scenes/rft_tapered.yaml", []),
         ("bed_demo", "scenes/bed_demo.yaml", []),
         ("golden_bed", "tests/golden/bed.yaml", []),
+        # The law with memory and rolling resistance: its own paths in the
+        # pair and wall kernels.
+        ("golden_bed_mindlin", "tests/golden/bed.yaml",
+         ["material.contact_law=hertz_mindlin", "material.rolling_friction=0.05"]),
         ("golden_swim", "tests/golden/swim.yaml", swim),
         ("swim_substeps_region", "tests/golden/swim.yaml",
          swim + ["swimmer.coupling_substeps=10", "swimmer.active_margin=0.02",

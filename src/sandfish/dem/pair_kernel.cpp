@@ -117,14 +117,6 @@ inline void stage_columns(const double* rec, const std::uint32_t* idx, int n, do
 #pragma GCC diagnostic pop
 #endif
 
-// The separation d = x_i - x_j of each staged pair, into si[0..2] (the law
-// reads it there, whether or not keep_close() chose the pairs).
-inline void separations(double (*si)[kCol], const double (*sj)[kCol], int m) {
-  for (int k = 0; k < 3; ++k)
-#pragma omp simd
-    for (int q = 0; q < m; ++q) si[k][q] -= sj[k][q];
-}
-
 #if defined(__AVX512F__)
 // The pairs of a chunk that may touch, before the law (memoryless laws): a
 // pair is kept where d^2 < (r_i + r_j)^2 (1 + 1e-9). The law's own test,
@@ -306,20 +298,24 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
       stage_columns<4, 4>(S, nc, m, sj);
       int mk = m;  // the pairs the law runs on: all, or those that may touch
 #if defined(__AVX512F__)
+      constexpr bool kCut = !kHistory;  // keep_close() gives the separations
       alignas(64) std::uint32_t ki[kCol], kj[kCol];
-      if constexpr (!kHistory) {
+      if constexpr (kCut) {
         mk = keep_close(si, sj, oc, nc, m, ki, kj);
         oc = ki;
         nc = kj;
-      } else
+      }
+#else
+      constexpr bool kCut = false;
 #endif
-        separations(si, sj, m);
       stage_columns<7, 8>(M, oc, mk, mi);
       stage_columns<7, 8>(M, nc, mk, mj);
 #pragma omp simd
       for (int q = 0; q < mk; ++q) {
         const double ar = si[3][q], br = sj[3][q];
-        const double dx = si[0][q], dy = si[1][q], dz = si[2][q];
+        const double dx = kCut ? si[0][q] : si[0][q] - sj[0][q],
+                     dy = kCut ? si[1][q] : si[1][q] - sj[1][q],
+                     dz = kCut ? si[2][q] : si[2][q] - sj[2][q];
         const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
         const double rs = ar + br;
         const double delta = std::max(0.0, rs - dist);  // 0: not touching
