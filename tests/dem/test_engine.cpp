@@ -228,28 +228,17 @@ TEST(Conservation, FreeCloudConservesMomentumAndAngularMomentum) {
   }
 }
 
-TEST(Neighbours, ForcesMatchBruteForce) {
-  // A compressed random packing: the engine's cell/Verlet/slab forces equal a
-  // direct O(N^2) sum of the same contact law over all pairs.
-  dem::EngineParams p = test::free_space(2e-6);
-  p.skin = 2e-4;
-  std::mt19937_64 rng(21);
-  std::uniform_real_distribution<double> u(0, 1);
-  dem::Grains g;
-  for (int i = 0; i < 800; ++i) {
-    const double r = u(rng) < 0.5 ? 1.5e-3 : 1.7e-3;
-    g.add(0.03 * u(rng), 0.02 * u(rng), 0.02 * u(rng), r);
-    g.vx.back() = u(rng) - 0.5, g.wz.back() = 100 * (u(rng) - 0.5);
-  }
-  dem::Engine e(p, g);
-  for (int s = 0; s < 50; ++s) e.step();  // let the list age through rebuilds
-  ASSERT_GT(e.rebuilds(), 1u);
-  e.compute_forces();
+namespace {
+// The paper law summed directly over every pair of the engine's grains
+// (O(N^2), in the engine's order of grains): the force on each grain, three
+// numbers a grain, and the number of touching pairs.
+std::vector<double> direct_pair_forces(const dem::Engine& e, const dem::EngineParams& p,
+                                       std::size_t& contacts) {
   const auto& s = e.grains();
   const std::size_t n = s.size();
   std::vector<double> f(3 * n, 0.0);
   contact::LawParams law{p.k, p.G_n, p.mu_pp, 0};
-  std::size_t contacts = 0;
+  contacts = 0;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
       const double d[3] = {s.x[i] - s.x[j], s.y[i] - s.y[j], s.z[i] - s.z[j]};
@@ -273,6 +262,30 @@ TEST(Neighbours, ForcesMatchBruteForce) {
         f[3 * j + k] -= fij[k];
       }
     }
+  return f;
+}
+}  // namespace
+
+TEST(Neighbours, ForcesMatchBruteForce) {
+  // A compressed random packing: the engine's cell/Verlet/slab forces equal a
+  // direct O(N^2) sum of the same contact law over all pairs.
+  dem::EngineParams p = test::free_space(2e-6);
+  p.skin = 2e-4;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0, 1);
+  dem::Grains g;
+  for (int i = 0; i < 800; ++i) {
+    const double r = u(rng) < 0.5 ? 1.5e-3 : 1.7e-3;
+    g.add(0.03 * u(rng), 0.02 * u(rng), 0.02 * u(rng), r);
+    g.vx.back() = u(rng) - 0.5, g.wz.back() = 100 * (u(rng) - 0.5);
+  }
+  dem::Engine e(p, g);
+  for (int s = 0; s < 50; ++s) e.step();  // let the list age through rebuilds
+  ASSERT_GT(e.rebuilds(), 1u);
+  e.compute_forces();
+  const std::size_t n = e.grains().size();
+  std::size_t contacts = 0;
+  const std::vector<double> f = direct_pair_forces(e, p, contacts);
   EXPECT_GT(contacts, 100u);
   EXPECT_EQ(e.thermo().contacts, contacts);
   double fmax = 0;
@@ -315,39 +328,14 @@ TEST(Neighbours, PairsAtTheEdgeOfContactAreTheLawsToDecide) {
   }
   dem::Engine e(p, g);
   e.compute_forces();
-  const auto& s = e.grains();
   std::size_t contacts = 0;
+  const std::vector<double> f = direct_pair_forces(e, p, contacts);
   double fmax = 0;
-  std::vector<double> f(3 * s.size(), 0.0);
-  contact::LawParams law{p.k, p.G_n, p.mu_pp, 0};
-  for (std::size_t i = 0; i < s.size(); ++i)  // the engine orders the grains its own way
-    for (std::size_t j = i + 1; j < s.size(); ++j) {
-      const double d[3] = {s.x[i] - s.x[j], s.y[i] - s.y[j], s.z[i] - s.z[j]};
-      const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      const double delta = s.r[i] + s.r[j] - dist;
-      if (delta <= 0) continue;
-      ++contacts;
-      const double nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
-      const double ai = s.r[i] - delta / 2, aj = s.r[j] - delta / 2;
-      const double w[3] = {ai * s.wx[i] + aj * s.wx[j], ai * s.wy[i] + aj * s.wy[j],
-                           ai * s.wz[i] + aj * s.wz[j]};
-      const double v[3] = {s.vx[i] - s.vx[j] - (w[1] * nn[2] - w[2] * nn[1]),
-                           s.vy[i] - s.vy[j] - (w[2] * nn[0] - w[0] * nn[2]),
-                           s.vz[i] - s.vz[j] - (w[0] * nn[1] - w[1] * nn[0])};
-      const double mi = e.grain_mass(i), mj = e.grain_mass(j);
-      law.c_max = p.kappa / p.dt * (2.0 / 7.0) * mi * mj / (mi + mj);
-      double fij[3];
-      contact::contact_force(law, delta, nn, v, fij);
-      for (int k = 0; k < 3; ++k) {
-        f[3 * i + k] += fij[k];
-        f[3 * j + k] -= fij[k];
-        fmax = std::max(fmax, std::abs(fij[k]));
-      }
-    }
+  for (double x : f) fmax = std::max(fmax, std::abs(x));
   ASSERT_EQ(contacts, planned);  // the placement's rounding decides no pair
   EXPECT_EQ(e.thermo().contacts, planned);
   ASSERT_GT(fmax, 0);
-  for (std::size_t i = 0; i < s.size(); ++i)
+  for (std::size_t i = 0; i < e.grains().size(); ++i)
     for (int k = 0; k < 3; ++k) {
       // The pairs a relative 1e-13 inside push, by about 1e-17 N: not zero.
       EXPECT_EQ(e.wrench_on(i).f[k] == 0, f[3 * i + k] == 0) << i << " " << k;
