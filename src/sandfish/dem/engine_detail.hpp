@@ -35,4 +35,12 @@ inline void store_fence() {
 #endif
 }
 
+#if defined(__AVX512F__)
+// The first min(left, 8) lanes of an eight-lane vector: the mask of a loop's
+// last, partial vector.
+inline __mmask8 first_lanes(std::int64_t left) {
+  return left >= 8 ? 0xFF : static_cast<__mmask8>((1u << left) - 1);
+}
+#endif
+
 }  // namespace sandfish::dem::detail

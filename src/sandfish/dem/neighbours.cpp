@@ -166,7 +166,7 @@ void Engine::rebuild() {
       const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
       std::uint32_t* o = out.data();
       for (std::uint32_t j = j0; j < j1; j += 8) {
-        const __mmask8 m = j1 - j >= 8 ? 0xFF : static_cast<__mmask8>((1u << (j1 - j)) - 1);
+        const __mmask8 m = detail::first_lanes(j1 - j);
         const __m512d dx = _mm512_sub_pd(vx, _mm512_maskz_loadu_pd(m, X + j));
         const __m512d dy = _mm512_sub_pd(vy, _mm512_maskz_loadu_pd(m, Y + j));
         const __m512d dz = _mm512_sub_pd(vz, _mm512_maskz_loadu_pd(m, Z + j));

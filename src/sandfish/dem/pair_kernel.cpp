@@ -117,7 +117,7 @@ inline void stage_columns(const double* rec, const std::uint32_t* idx, int n, do
 #pragma GCC diagnostic pop
 #endif
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512VL__)
 // The pairs of a chunk that may touch, before the law (memoryless laws): a
 // pair is kept where d^2 < (r_i + r_j)^2 (1 + 1e-9). The law's own test,
 // r_i + r_j - sqrt(d^2) > 0, passes only pairs well inside that margin (the
@@ -136,7 +136,7 @@ inline int keep_close(double (*si)[kCol], double (*sj)[kCol], const std::uint32_
   const __m512d slack = _mm512_set1_pd(1 + 1e-9);
   int n = 0;
   for (int q = 0; q < m; q += 8) {
-    const __mmask8 valid = m - q >= 8 ? 0xff : static_cast<__mmask8>((1u << (m - q)) - 1);
+    const __mmask8 valid = detail::first_lanes(m - q);
     __m512d d[3];
     for (int k = 0; k < 3; ++k)
       d[k] = _mm512_sub_pd(_mm512_maskz_load_pd(valid, &si[k][q]),
@@ -297,7 +297,7 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
       stage_columns<4, 4>(S, oc, m, si);
       stage_columns<4, 4>(S, nc, m, sj);
       int mk = m;  // the pairs the law runs on: all, or those that may touch
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512VL__)
       constexpr bool kCut = !kHistory;  // keep_close() gives the separations
       alignas(64) std::uint32_t ki[kCol], kj[kCol];
       if constexpr (kCut) {
@@ -353,12 +353,12 @@ void Engine::pair_forces_with(const Law& law, const Law& wall_law,
         bo[q] = delta * inv;  // delta / (r_i + r_j) = x / (1 + x), x = delta / dist
       }
       // The touching pairs of the chunk, without a branch per pair (which
-      // mispredicts: about a third of the listed pairs do not touch).
+      // mispredicts where pairs lie apart).
       int nt = 0;
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512VL__)
       // Eight at a time: the lanes with an overlap, compressed.
       for (int q = 0; q < mk; q += 8) {
-        const __mmask8 valid = mk - q >= 8 ? 0xff : static_cast<__mmask8>((1u << (mk - q)) - 1);
+        const __mmask8 valid = detail::first_lanes(mk - q);
         const __mmask8 on = _mm512_mask_cmp_pd_mask(valid, _mm512_maskz_load_pd(valid, bd + q),
                                                     _mm512_setzero_pd(), _CMP_GT_OQ);
         const __m256i lanes =
